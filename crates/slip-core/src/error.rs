@@ -1,0 +1,63 @@
+//! The one error type of the core.
+
+use thiserror::Error;
+
+/// Why a computation could not start or finish.
+///
+/// Physical outcomes (a stumble, a reversal, ...) are not errors: they are a
+/// [`Status`](crate::Status) on a result.
+#[derive(Debug, Clone, PartialEq, Error)]
+pub enum Error {
+    /// A model parameter or an argument is outside its valid range.
+    #[error("{name} must be {range}; got {value}")]
+    InvalidParameter {
+        /// The parameter's public name.
+        name: &'static str,
+        /// The offending value.
+        value: f64,
+        /// The valid range, in words.
+        range: &'static str,
+    },
+    /// An option string is not one of the accepted names.
+    #[error("{name} must be one of {allowed}; got {value:?}")]
+    InvalidOption {
+        /// The option's public name.
+        name: &'static str,
+        /// The offending value.
+        value: String,
+        /// The accepted values.
+        allowed: &'static str,
+    },
+    /// The requested combination of model and stance is not defined.
+    #[error("{0}")]
+    Unsupported(&'static str),
+    /// The computation was interrupted (Ctrl-C).
+    #[error("interrupted")]
+    Interrupted,
+}
+
+/// `Ok(x)` when `x` is finite and strictly positive.
+pub(crate) fn positive(name: &'static str, x: f64) -> Result<f64, Error> {
+    if x.is_finite() && x > 0.0 {
+        Ok(x)
+    } else {
+        Err(Error::InvalidParameter {
+            name,
+            value: x,
+            range: "finite and > 0",
+        })
+    }
+}
+
+/// `Ok(x)` when `x` is finite and not negative.
+pub(crate) fn non_negative(name: &'static str, x: f64) -> Result<f64, Error> {
+    if x.is_finite() && x >= 0.0 {
+        Ok(x)
+    } else {
+        Err(Error::InvalidParameter {
+            name,
+            value: x,
+            range: "finite and >= 0",
+        })
+    }
+}

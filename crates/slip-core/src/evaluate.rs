@@ -1,0 +1,232 @@
+//! Batch entry points: validate the inputs of many points, then evaluate them in parallel.
+//!
+//! These are what the bindings call; they hold the input rules so that every front end applies
+//! the same ones.
+
+use crate::batch::Executor;
+use crate::error::Error;
+use crate::gravity_free::{Step, return_map, stance_map};
+use crate::hopper::Hopper;
+use crate::scalar::Scalar;
+use crate::spring::Spring;
+use crate::status::Status;
+use crate::sweep::{in_closed_range, sweep_angle, turning_point};
+use num_dual::Dual64;
+
+/// Points per chunk between interruption checks (about a millisecond of work).
+pub const CHUNK: usize = 4096;
+
+/// The callback run around each chunk: it must call the work closure, and may check for
+/// interruption or report progress afterwards (the second argument is the number of points done).
+pub type Between<'a> = &'a mut dyn FnMut(&mut (dyn FnMut() + Send), usize) -> Result<(), Error>;
+
+/// One evaluated step of a map, flattened for transfer into arrays.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct StepRecord {
+    /// [`Status`] code.
+    pub status: i8,
+    /// Next touchdown speed.
+    pub v: f64,
+    /// Next touchdown angle.
+    pub delta: f64,
+    /// Liftoff speed.
+    pub v_lo: f64,
+    /// Liftoff angle.
+    pub delta_lo: f64,
+    /// Sweep angle Δψ.
+    pub sweep: f64,
+    /// dδ_{n+1}/dδ_n (NaN unless derivatives were asked for).
+    pub ddelta: f64,
+    /// ∂Δψ/∂δ_n (NaN unless derivatives were asked for).
+    pub dsweep: f64,
+}
+
+impl Default for StepRecord {
+    fn default() -> Self {
+        Self {
+            status: Status::NanInput.code(),
+            v: f64::NAN,
+            delta: f64::NAN,
+            v_lo: f64::NAN,
+            delta_lo: f64::NAN,
+            sweep: f64::NAN,
+            ddelta: f64::NAN,
+            dsweep: f64::NAN,
+        }
+    }
+}
+
+/// Speeds must be finite and positive; NaN is allowed and yields [`Status::NanInput`].
+pub fn check_speeds(v: &[f64]) -> Result<(), Error> {
+    match v.iter().find(|&&x| x.is_infinite() || x <= 0.0) {
+        Some(&bad) => Err(Error::InvalidParameter {
+            name: "v",
+            value: bad,
+            range: "finite and > 0 (NaN gives status NAN_INPUT)",
+        }),
+        None => Ok(()),
+    }
+}
+
+/// Touchdown angles must be finite or NaN; values outside the touchdown range are a status.
+pub fn check_angles(delta: &[f64]) -> Result<(), Error> {
+    match delta.iter().find(|x| x.is_infinite()) {
+        Some(&bad) => Err(Error::InvalidParameter {
+            name: "delta",
+            value: bad,
+            range: "finite (NaN gives status NAN_INPUT)",
+        }),
+        None => Ok(()),
+    }
+}
+
+fn check_lengths(v: &[f64], delta: &[f64]) -> Result<(), Error> {
+    if v.len() == delta.len() {
+        Ok(())
+    } else {
+        Err(Error::Unsupported("v and delta must have the same length"))
+    }
+}
+
+fn record<T: Scalar>(step: &Step<T>, deriv: impl Fn(T) -> f64) -> StepRecord {
+    StepRecord {
+        status: step.status.code(),
+        v: step.v.value(),
+        delta: step.delta.value(),
+        v_lo: step.liftoff.v_lo.value(),
+        delta_lo: step.liftoff.delta_lo.value(),
+        sweep: step.liftoff.sweep.value(),
+        ddelta: deriv(step.delta),
+        dsweep: deriv(step.liftoff.sweep),
+    }
+}
+
+fn seeded(v: f64, delta: f64) -> (Dual64, Dual64) {
+    (Dual64::from_re(v), Dual64::from_re(delta).derivative())
+}
+
+/// Which gravity-free map to evaluate.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Stage {
+    /// The stance map P_st (2.18): the next-touchdown fields stay NaN.
+    Stance,
+    /// The full return map P (2.20).
+    Return,
+}
+
+fn step_of<T: Scalar, S: Spring>(hopper: &Hopper<S>, stage: Stage, v: T, delta: T) -> Step<T> {
+    match stage {
+        Stage::Return => return_map(hopper, v, delta),
+        Stage::Stance => {
+            let liftoff = stance_map(hopper, v, delta);
+            let nan = T::nan();
+            Step {
+                status: liftoff.status,
+                v: nan,
+                delta: nan,
+                liftoff,
+            }
+        }
+    }
+}
+
+/// The gravity-free stance or return map at every (v[i], delta[i]).
+#[allow(clippy::too_many_arguments)]
+pub fn gravity_free_batch<S: Spring>(
+    hopper: &Hopper<S>,
+    stage: Stage,
+    v: &[f64],
+    delta: &[f64],
+    derivative: bool,
+    exec: &Executor,
+    out: &mut [StepRecord],
+    between: Between<'_>,
+) -> Result<(), Error> {
+    check_lengths(v, delta)?;
+    check_speeds(v)?;
+    check_angles(delta)?;
+    if hopper.params().d != 0.0 {
+        return Err(Error::Unsupported(
+            "the gravity-free map of section 2.1 needs d = 0 (the hip at the centre of mass)",
+        ));
+    }
+    let eval = |i: usize| -> StepRecord {
+        if derivative {
+            let (vi, di) = seeded(v[i], delta[i]);
+            record(&step_of(hopper, stage, vi, di), |x: Dual64| x.eps)
+        } else {
+            record(&step_of(hopper, stage, v[i], delta[i]), |_| f64::NAN)
+        }
+    };
+    exec.fill_chunked(out, CHUNK, &eval, between)
+}
+
+/// Δψ and, when asked, ∂Δψ/∂δ at every point. δ must lie in the closed touchdown range.
+#[allow(clippy::too_many_arguments)]
+pub fn sweep_batch<S: Spring>(
+    hopper: &Hopper<S>,
+    v: &[f64],
+    delta: &[f64],
+    derivative: bool,
+    exec: &Executor,
+    out: &mut [(f64, f64)],
+    between: Between<'_>,
+) -> Result<(), Error> {
+    check_range(hopper, v, delta)?;
+    let eval = |i: usize| {
+        if derivative {
+            let (vi, di) = seeded(v[i], delta[i]);
+            let r = sweep_angle(hopper, vi, di);
+            (r.re, r.eps)
+        } else {
+            (sweep_angle(hopper, v[i], delta[i]), f64::NAN)
+        }
+    };
+    exec.fill_chunked(out, CHUNK, &eval, between)
+}
+
+/// The midstance leg length ζ_b at every point (δ strictly inside the touchdown range).
+pub fn turning_point_batch<S: Spring>(
+    hopper: &Hopper<S>,
+    v: &[f64],
+    delta: &[f64],
+    exec: &Executor,
+    out: &mut [f64],
+    between: Between<'_>,
+) -> Result<(), Error> {
+    check_range(hopper, v, delta)?;
+    let beta = hopper.params().beta;
+    let eval = |i: usize| {
+        let d = delta[i];
+        if d == beta || d == beta - std::f64::consts::FRAC_PI_2 {
+            // The limits: no compression at glancing contact; at δ = β the radial bounce.
+            return if d == beta {
+                turning_point(hopper, v[i], d.next_down()).zeta
+            } else {
+                hopper.params().eta0
+            };
+        }
+        turning_point::<f64, _>(hopper, v[i], d).zeta
+    };
+    exec.fill_chunked(out, CHUNK, &eval, between)
+}
+
+fn check_range<S: Spring>(hopper: &Hopper<S>, v: &[f64], delta: &[f64]) -> Result<(), Error> {
+    check_lengths(v, delta)?;
+    if let Some(&bad) = v.iter().find(|&&x| !(x.is_finite() && x > 0.0)) {
+        return Err(Error::InvalidParameter {
+            name: "v",
+            value: bad,
+            range: "finite and > 0",
+        });
+    }
+    let beta = hopper.params().beta;
+    if let Some(&bad) = delta.iter().find(|&&d| !in_closed_range(beta, d)) {
+        return Err(Error::InvalidParameter {
+            name: "delta",
+            value: bad,
+            range: "in the touchdown range [beta - pi/2, beta]",
+        });
+    }
+    Ok(())
+}

@@ -1,0 +1,59 @@
+//! The number type that flows through the maps.
+//!
+//! Every map is written once, generic over [`Scalar`]: with `f64` it gives values, with
+//! [`Dual64`] the exact first derivative with respect to whichever input was seeded
+//! (forward-mode automatic differentiation through the root solve and the quadrature).
+
+use num_dual::{Dual64, DualNum};
+
+/// A real number or a dual number carrying derivatives.
+pub trait Scalar: DualNum<f64> + Copy + Send + Sync {
+    /// The value part.
+    fn value(self) -> f64;
+
+    /// NaN in every part (an undefined result carries no derivative either).
+    fn nan() -> Self;
+
+    /// `f(self)` for a function known only through `f`, `f'` and `f''` at the value part.
+    fn lift(self, f0: f64, f1: f64, f2: f64) -> Self;
+}
+
+impl Scalar for f64 {
+    #[inline(always)]
+    fn nan() -> Self {
+        f64::NAN
+    }
+
+    #[inline(always)]
+    fn value(self) -> f64 {
+        self
+    }
+
+    #[inline(always)]
+    fn lift(self, f0: f64, _f1: f64, _f2: f64) -> Self {
+        f0
+    }
+}
+
+impl Scalar for Dual64 {
+    #[inline(always)]
+    fn nan() -> Self {
+        Dual64::new(f64::NAN, f64::NAN)
+    }
+
+    #[inline(always)]
+    fn value(self) -> f64 {
+        self.re
+    }
+
+    #[inline(always)]
+    fn lift(self, f0: f64, f1: f64, _f2: f64) -> Self {
+        Dual64::new(f0, f1 * self.eps)
+    }
+}
+
+/// `x` as a constant of type `T`.
+#[inline(always)]
+pub fn c<T: Scalar>(x: f64) -> T {
+    T::from(x)
+}

@@ -1,0 +1,37 @@
+"""slipfast: the spring-loaded inverted pendulum (SLIP) running model, fast.
+
+Stance, flight and touchdown-to-touchdown return maps of Ghigliazza, Altendorfer, Holmes &
+Koditschek, *A Simply Stabilized Running Model* (SIAM J. Applied Dynamical Systems 2, 2003),
+computed by a Rust core.
+
+Examples
+--------
+>>> import slipfast
+>>> hopper = slipfast.Hopper(slipfast.LinearSpring(k=100.0), m=1.0, eta0=1.5, beta=1.25)
+>>> round(hopper.sweep_angle(5.0, 0.3), 12)
+0.711147493234
+>>> hopper.return_map(5.0, 0.3).status
+<Status.OK: 0>
+
+"""
+
+from slipfast._core import __version__
+from slipfast.exceptions import InvalidParameterError, SlipError
+from slipfast.hopper import Hopper
+from slipfast.results import MapResult, StanceResult
+from slipfast.springs import AirSpring, AirSpringLLS, LinearSpring, Spring
+from slipfast.status import Status
+
+__all__ = [
+    "AirSpring",
+    "AirSpringLLS",
+    "Hopper",
+    "InvalidParameterError",
+    "LinearSpring",
+    "MapResult",
+    "SlipError",
+    "Spring",
+    "StanceResult",
+    "Status",
+    "__version__",
+]

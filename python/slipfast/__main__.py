@@ -1,0 +1,55 @@
+"""``python -m slipfast``: a first look at the gravity-free return map of Figure 7."""
+
+from __future__ import annotations
+
+import argparse
+import math
+import sys
+import time
+
+import numpy as np
+
+from slipfast import Hopper, LinearSpring, Status
+
+
+def main(argv: list[str] | None = None) -> int:
+    """Print the sweep angle and the return map P₂ of (2.20) for one hopper and speed."""
+    parser = argparse.ArgumentParser(
+        prog="python -m slipfast",
+        description="Gravity-free SLIP return map (section 2.1) of a linear-spring hopper.",
+    )
+    parser.add_argument("--k", type=float, default=100.0, help="stiffness (default 100)")
+    parser.add_argument("--m", type=float, default=1.0, help="mass (default 1)")
+    parser.add_argument("--eta0", type=float, default=1.5, help="rest length (default 1.5)")
+    parser.add_argument("--beta", type=float, default=1.25, help="touchdown angle (default 1.25)")
+    parser.add_argument("--v", type=float, default=5.0, help="speed v̄ (default 5, Figure 7)")
+    parser.add_argument("--points", type=int, default=12, help="rows of the table")
+    args = parser.parse_args(argv)
+    try:
+        hopper = Hopper(LinearSpring(args.k), m=args.m, eta0=args.eta0, beta=args.beta)
+    except ValueError as err:
+        parser.error(str(err))
+    lo, hi = hopper.touchdown_range
+    deltas = np.linspace(lo, hi, args.points + 2)[1:-1]
+    res = hopper.return_map(args.v, deltas, derivative=True)
+    print(f"{hopper}, v̄ = {args.v}")
+    print(f"fixed points solve Δψ = π − 2β = {math.pi - 2 * args.beta:.6f}")
+    print(f"{'δ_n':>10} {'Δψ':>10} {'δ_n+1':>10} {'dδ_n+1/dδ_n':>12}  status")
+    columns = [np.asarray(c) for c in (res.sweep, res.delta, res.ddelta, res.status)]
+    for d, s, dn, dd, st in zip(deltas, *columns, strict=True):
+        print(f"{d:10.5f} {s:10.6f} {dn:10.6f} {dd:12.5f}  {Status(int(st)).name}")
+    n = 1_000_000
+    rng = np.random.default_rng(0)
+    v = rng.uniform(0.5 * args.v, 1.5 * args.v, n)
+    d = rng.uniform(lo, hi, n)
+    t0 = time.perf_counter()
+    batch = hopper.return_map(v, d)
+    dt = time.perf_counter() - t0
+    counts = np.bincount(batch.status, minlength=len(Status))
+    summary = ", ".join(f"{Status(i).name} {c}" for i, c in enumerate(counts) if c)
+    print(f"\n{n:,} random points in {dt:.3f} s: {summary}")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

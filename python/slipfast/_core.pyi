@@ -1,0 +1,65 @@
+"""The compiled core of slipfast (private; use the ``slipfast`` package)."""
+
+from collections.abc import Callable
+from typing import final
+
+import numpy as np
+import numpy.typing as npt
+
+__all__ = ["STATUS_CODES", "Hopper", "Spring", "__version__"]
+
+__version__: str
+STATUS_CODES: list[tuple[str, int]]
+
+_F64 = npt.NDArray[np.float64]
+
+@final
+class Spring:
+    """A leg-spring law (built by ``slipfast.LinearSpring``, ``AirSpring``, ``AirSpringLLS``)."""
+
+    @staticmethod
+    def linear(k: float) -> Spring: ...
+    @staticmethod
+    def air(c: float) -> Spring: ...
+    @staticmethod
+    def air_lls(c: float) -> Spring: ...
+
+@final
+class Hopper:
+    """A validated hopper; the numerics behind ``slipfast.Hopper``."""
+
+    def __new__(
+        cls,
+        spring: Spring,
+        m: float,
+        eta0: float,
+        beta: float,
+        g: float,
+        d: float,
+        inertia: float | None,
+        protocol: str,
+    ) -> Hopper: ...
+    def sweep_angle(
+        self,
+        v: _F64,
+        delta: _F64,
+        derivative: bool,
+        n_threads: int | None = None,
+        progress: Callable[[int], None] | None = None,
+    ) -> tuple[_F64, _F64 | None]: ...
+    def turning_point(
+        self,
+        v: _F64,
+        delta: _F64,
+        n_threads: int | None = None,
+        progress: Callable[[int], None] | None = None,
+    ) -> _F64: ...
+    def gravity_free(
+        self,
+        stage: str,
+        v: _F64,
+        delta: _F64,
+        derivative: bool,
+        n_threads: int | None = None,
+        progress: Callable[[int], None] | None = None,
+    ) -> dict[str, npt.NDArray[np.float64] | npt.NDArray[np.int8]]: ...

@@ -1,0 +1,35 @@
+"""Progress bars for long batch calls (tqdm, optional)."""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from typing import Any
+
+# Below this many points a call takes well under a second: no bar by default.
+AUTO_THRESHOLD = 2_000_000
+
+
+def progress_callback(progress: bool | None, total: int) -> Callable[[int], None] | None:
+    """A callback ``f(done)`` that advances a tqdm bar, or None for no bar.
+
+    ``progress=None`` shows a bar only for inputs of at least ``AUTO_THRESHOLD`` points and only
+    when tqdm is installed; ``True`` requires tqdm; ``False`` never shows one.
+    """
+    if progress is False or (progress is None and total < AUTO_THRESHOLD):
+        return None
+    try:
+        from tqdm.auto import tqdm
+    except ImportError:
+        if progress:
+            raise ImportError(
+                "progress=True needs tqdm: pip install 'slipfast[progress]'"
+            ) from None
+        return None
+    bar: Any = tqdm(total=total, unit="pt", unit_scale=True, leave=False)
+
+    def update(done: int) -> None:
+        bar.update(done - bar.n)
+        if done >= total:
+            bar.close()
+
+    return update

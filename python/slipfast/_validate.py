@@ -1,0 +1,59 @@
+"""Conversion of user inputs into what the core takes, with clear errors."""
+
+from __future__ import annotations
+
+import numbers
+from typing import Any
+
+import numpy as np
+import numpy.typing as npt
+
+FloatArray = npt.NDArray[np.float64]
+
+
+def real_parameter(name: str, value: Any) -> float:
+    """Return ``value`` as a float, or raise ``TypeError`` if it is not a real number.
+
+    Range checks are the core's (they raise ``InvalidParameterError``, a ``ValueError``).
+    """
+    if isinstance(value, bool | np.bool_) or not isinstance(value, numbers.Real):
+        raise TypeError(f"{name} must be a real number; got {type(value).__name__} {value!r}")
+    return float(value)
+
+
+def float_array(name: str, value: Any) -> FloatArray:
+    """Return ``value`` as a float64 array (integers and floats are converted).
+
+    Raises
+    ------
+    TypeError
+        For booleans, complex numbers, strings, objects and other non-real dtypes.
+
+    """
+    arr = np.asarray(value)
+    if arr.dtype.kind not in "iuf":
+        raise TypeError(
+            f"{name} must be real numbers (an int or float dtype); got dtype {arr.dtype}"
+        )
+    return arr.astype(np.float64, copy=False)
+
+
+def broadcast_points(
+    **arrays: Any,
+) -> tuple[tuple[int, ...], bool, list[FloatArray]]:
+    """Broadcast named inputs like a ufunc.
+
+    Returns the common shape, whether every input was a scalar, and the inputs as contiguous
+    1-D float64 arrays of equal length.
+    """
+    converted = [float_array(name, value) for name, value in arrays.items()]
+    scalar = all(a.ndim == 0 for a in converted)
+    try:
+        b = np.broadcast_arrays(*converted)
+    except ValueError as err:
+        names = ", ".join(arrays)
+        shapes = ", ".join(str(a.shape) for a in converted)
+        raise ValueError(f"{names} do not broadcast together: shapes {shapes}") from err
+    shape = b[0].shape
+    flat = [np.ascontiguousarray(a.reshape(-1), dtype=np.float64) for a in b]
+    return shape, scalar, flat

@@ -1,0 +1,412 @@
+"""The hopper (section 2, Figure 1) and its maps."""
+
+from __future__ import annotations
+
+import math
+from typing import Any, Literal, overload
+
+import numpy as np
+import numpy.typing as npt
+
+from slipfast import _core as _ext
+from slipfast._progress import progress_callback
+from slipfast._validate import broadcast_points, real_parameter
+from slipfast.results import MapResult, StanceResult
+from slipfast.springs import AirSpring, AirSpringLLS, LinearSpring, Spring
+from slipfast.status import Status
+
+ArrayLike = float | npt.ArrayLike
+FloatOrArray = float | npt.NDArray[np.float64]
+Stance = Literal["gravity-free", "gravity"]
+_STANCES = ("gravity-free", "gravity")
+
+
+class Hopper:
+    """A spring-loaded inverted pendulum: a rigid body on a massless sprung leg.
+
+    Immutable and validated at construction. Equal parameters make equal hoppers; hoppers
+    pickle and have a readable ``repr``.
+
+    Parameters
+    ----------
+    spring : LinearSpring, AirSpring or AirSpringLLS
+        The leg-spring law V(η).
+    m : float, default 1.0
+        Mass in kg, finite and > 0.
+    eta0 : float
+        Leg rest length η0 in m, finite and > 0.
+    beta : float
+        Touchdown leg angle β from the ground, in radians, in (0, π/2).
+    g : float, default 9.81
+        Gravitational acceleration in m/s², finite and ≥ 0.
+    d : float, default 0.0
+        Distance from the centre of mass to the hip, finite and ≥ 0 (section 2.3).
+    inertia : float, optional
+        Moment of inertia about the centre of mass, finite and > 0; required when d > 0.
+    protocol : {"inertial", "body"}, default "inertial"
+        Leg placement when d > 0 (section 2): touchdown at hip height η0 sin β ("inertial") or
+        η0 sin(β − θ) ("body").
+
+    Raises
+    ------
+    InvalidParameterError
+        (a ``ValueError``) naming the parameter and its valid range.
+    TypeError
+        If a parameter is not a real number or ``spring`` is not a spring law.
+
+    Examples
+    --------
+    >>> import slipfast
+    >>> hopper = slipfast.Hopper(slipfast.LinearSpring(k=100.0), eta0=1.5, beta=1.25)
+    >>> step = hopper.return_map(5.0, 0.3)
+    >>> step.status
+    <Status.OK: 0>
+
+    """
+
+    __slots__ = ("_core", "beta", "d", "eta0", "g", "inertia", "m", "protocol", "spring")
+
+    _core: _ext.Hopper
+    spring: Spring
+    m: float
+    eta0: float
+    beta: float
+    g: float
+    d: float
+    inertia: float | None
+    protocol: str
+
+    def __init__(
+        self,
+        spring: Spring,
+        *,
+        m: float = 1.0,
+        eta0: float,
+        beta: float,
+        g: float = 9.81,
+        d: float = 0.0,
+        inertia: float | None = None,
+        protocol: str = "inertial",
+    ) -> None:
+        if not isinstance(spring, LinearSpring | AirSpring | AirSpringLLS):
+            raise TypeError(
+                "spring must be a slipfast spring law (LinearSpring, AirSpring, AirSpringLLS); "
+                f"got {type(spring).__name__}"
+            )
+        if not isinstance(protocol, str):
+            raise TypeError(f"protocol must be a string; got {type(protocol).__name__}")
+        values = {
+            "m": real_parameter("m", m),
+            "eta0": real_parameter("eta0", eta0),
+            "beta": real_parameter("beta", beta),
+            "g": real_parameter("g", g),
+            "d": real_parameter("d", d),
+        }
+        inertia_f = None if inertia is None else real_parameter("inertia", inertia)
+        core = _ext.Hopper(
+            spring._core,
+            values["m"],
+            values["eta0"],
+            values["beta"],
+            values["g"],
+            values["d"],
+            inertia_f,
+            protocol,
+        )
+        set_ = object.__setattr__
+        set_(self, "spring", spring)
+        for name, value in values.items():
+            set_(self, name, value)
+        set_(self, "inertia", inertia_f)
+        set_(self, "protocol", protocol)
+        set_(self, "_core", core)
+
+    def __setattr__(self, name: str, value: Any) -> None:
+        raise AttributeError(f"Hopper is immutable; use Hopper.replace(..., {name}=...)")
+
+    def __delattr__(self, name: str) -> None:
+        raise AttributeError("Hopper is immutable")
+
+    def _key(self) -> tuple[Any, ...]:
+        return (
+            self.spring,
+            self.m,
+            self.eta0,
+            self.beta,
+            self.g,
+            self.d,
+            self.inertia,
+            self.protocol,
+        )
+
+    def _kwargs(self) -> dict[str, Any]:
+        return {
+            "m": self.m,
+            "eta0": self.eta0,
+            "beta": self.beta,
+            "g": self.g,
+            "d": self.d,
+            "inertia": self.inertia,
+            "protocol": self.protocol,
+        }
+
+    def __eq__(self, other: object) -> bool:
+        if not isinstance(other, Hopper):
+            return NotImplemented
+        return self._key() == other._key()
+
+    def __hash__(self) -> int:
+        return hash(self._key())
+
+    def __repr__(self) -> str:
+        parts = [repr(self.spring), f"m={self.m!r}", f"eta0={self.eta0!r}", f"beta={self.beta!r}"]
+        parts.append(f"g={self.g!r}")
+        if self.d != 0.0:
+            parts.append(f"d={self.d!r}")
+        if self.inertia is not None:
+            parts.append(f"inertia={self.inertia!r}")
+        if self.protocol != "inertial":
+            parts.append(f"protocol={self.protocol!r}")
+        return f"Hopper({', '.join(parts)})"
+
+    def __reduce__(self) -> tuple[Any, ...]:
+        return (_rebuild_hopper, (self.spring, self._kwargs()))
+
+    def replace(self, **changes: Any) -> Hopper:
+        """Return a copy with some parameters (or the spring) changed."""
+        kwargs = self._kwargs()
+        spring = changes.pop("spring", self.spring)
+        unknown = set(changes) - set(kwargs)
+        if unknown:
+            raise TypeError(f"unknown Hopper parameter(s): {', '.join(sorted(unknown))}")
+        kwargs.update(changes)
+        return Hopper(spring, **kwargs)
+
+    @property
+    def touchdown_range(self) -> tuple[float, float]:
+        """The open interval (β − π/2, β) of touchdown angles δ in which a stance is entered."""
+        return (self.beta - math.pi / 2, self.beta)
+
+    # ---------------------------------------------------------------- gravity-free stance
+
+    @overload
+    def sweep_angle(
+        self,
+        v: ArrayLike,
+        delta: ArrayLike,
+        *,
+        derivative: Literal[False] = False,
+        n_threads: int | None = None,
+        progress: bool | None = None,
+    ) -> FloatOrArray: ...
+
+    @overload
+    def sweep_angle(
+        self,
+        v: ArrayLike,
+        delta: ArrayLike,
+        *,
+        derivative: Literal[True],
+        n_threads: int | None = None,
+        progress: bool | None = None,
+    ) -> tuple[FloatOrArray, FloatOrArray]: ...
+
+    def sweep_angle(
+        self,
+        v: ArrayLike,
+        delta: ArrayLike,
+        *,
+        derivative: bool = False,
+        n_threads: int | None = None,
+        progress: bool | None = None,
+    ) -> FloatOrArray | tuple[FloatOrArray, FloatOrArray]:
+        """The leg's sweep angle Δψ(v, δ) of the gravity-free stance, the quadrature (2.10).
+
+        Accurate to about 1e-14 rad over the whole touchdown range, for every spring law.
+
+        Parameters
+        ----------
+        v : float or array_like
+            Touchdown speed, finite and > 0.
+        delta : float or array_like
+            Touchdown angle below the horizontal, in the closed range [β − π/2, β]; at both
+            ends Δψ is its limit 0. Broadcasts against ``v``.
+        derivative : bool, default False
+            Also return the exact ∂Δψ/∂δ (forward-mode dual numbers through the turning-point
+            solve and the quadrature).
+        n_threads : int, optional
+            Threads to use (default: all cores).
+        progress : bool, optional
+            Show a progress bar (default: only for very large inputs, when tqdm is installed).
+
+        Returns
+        -------
+        float or ndarray, or a pair of them
+            Δψ, or (Δψ, ∂Δψ/∂δ); scalars for scalar inputs.
+
+        Raises
+        ------
+        InvalidParameterError
+            If a speed is not finite and positive or an angle is outside [β − π/2, β].
+
+        """
+        shape, scalar, (vf, df) = broadcast_points(v=v, delta=delta)
+        values, derivs = self._core.sweep_angle(
+            vf, df, derivative, n_threads, progress_callback(progress, vf.size)
+        )
+        out = _shape(values, shape, scalar)
+        if derivs is not None:
+            return out, _shape(derivs, shape, scalar)
+        return out
+
+    def turning_point(
+        self,
+        v: ArrayLike,
+        delta: ArrayLike,
+        *,
+        n_threads: int | None = None,
+        progress: bool | None = None,
+    ) -> FloatOrArray:
+        """The midstance leg length ζ_b of the gravity-free stance (the root in (2.10)).
+
+        Solved to the last bit: ``eta0 - zeta_b`` is accurate even near glancing contact.
+        Arguments as for :meth:`sweep_angle`.
+        """
+        shape, scalar, (vf, df) = broadcast_points(v=v, delta=delta)
+        values = self._core.turning_point(vf, df, n_threads, progress_callback(progress, vf.size))
+        return _shape(values, shape, scalar)
+
+    def stance_map(
+        self,
+        v: ArrayLike,
+        delta: ArrayLike,
+        *,
+        stance: Stance = "gravity-free",
+        derivative: bool = False,
+        n_threads: int | None = None,
+        progress: bool | None = None,
+    ) -> StanceResult:
+        """The stance map P_st of (2.18): touchdown (v, δ) to liftoff (v_LO, δ_LO).
+
+        Arguments as for :meth:`return_map`.
+        """
+        raw, shape, scalar = self._gravity_free(
+            "stance", v, delta, stance, derivative, n_threads, progress
+        )
+        return StanceResult(
+            v_lo=_shape(raw["v_lo"], shape, scalar),
+            delta_lo=_shape(raw["delta_lo"], shape, scalar),
+            sweep=_shape(raw["sweep"], shape, scalar),
+            status=_status(raw["status"], shape, scalar),
+            dsweep=_shape(raw["dsweep"], shape, scalar) if derivative else None,
+        )
+
+    def return_map(
+        self,
+        v: ArrayLike,
+        delta: ArrayLike,
+        *,
+        stance: Stance = "gravity-free",
+        derivative: bool = False,
+        n_threads: int | None = None,
+        progress: bool | None = None,
+    ) -> MapResult:
+        """The touchdown-to-touchdown return map P of (2.20).
+
+        Parameters
+        ----------
+        v : float or array_like
+            Touchdown speed, finite and > 0 (NaN gives ``Status.NAN_INPUT``).
+        delta : float or array_like
+            Touchdown angle δ below the horizontal, finite (NaN gives ``Status.NAN_INPUT``;
+            outside (β − π/2, β), ``Status.TOUCHDOWN_OUT_OF_RANGE``). Broadcasts against ``v``.
+        stance : {"gravity-free"}, default "gravity-free"
+            The stance model: "gravity-free" is the mixed approximation of section 2.1 (gravity
+            in the flight and the liftoff speed, not in the sweep). The exact stance with
+            gravity ("gravity") is not available yet.
+        derivative : bool, default False
+            Also return the exact dδ_{n+1}/dδ_n and ∂Δψ/∂δ_n.
+        n_threads : int, optional
+            Threads to use (default: all cores).
+        progress : bool, optional
+            Show a progress bar (default: only for very large inputs, when tqdm is installed).
+
+        Returns
+        -------
+        MapResult
+            Next touchdown state, liftoff state and status; scalars for scalar inputs, arrays
+            of the broadcast shape otherwise. Undefined points are NaN with their status; the
+            rest of a batch is unaffected.
+
+        Raises
+        ------
+        InvalidParameterError
+            For a speed that is not finite and positive, an infinite angle, an unknown
+            ``stance``, or the gravity-free stance with d > 0.
+
+        """
+        raw, shape, scalar = self._gravity_free(
+            "return", v, delta, stance, derivative, n_threads, progress
+        )
+        return MapResult(
+            v=_shape(raw["v"], shape, scalar),
+            delta=_shape(raw["delta"], shape, scalar),
+            status=_status(raw["status"], shape, scalar),
+            v_lo=_shape(raw["v_lo"], shape, scalar),
+            delta_lo=_shape(raw["delta_lo"], shape, scalar),
+            sweep=_shape(raw["sweep"], shape, scalar),
+            ddelta=_shape(raw["ddelta"], shape, scalar) if derivative else None,
+            dsweep=_shape(raw["dsweep"], shape, scalar) if derivative else None,
+        )
+
+    def _gravity_free(
+        self,
+        stage: str,
+        v: ArrayLike,
+        delta: ArrayLike,
+        stance: str,
+        derivative: bool,
+        n_threads: int | None,
+        progress: bool | None,
+    ) -> tuple[dict[str, npt.NDArray[Any]], tuple[int, ...], bool]:
+        _check_stance(stance)
+        shape, scalar, (vf, df) = broadcast_points(v=v, delta=delta)
+        raw = self._core.gravity_free(
+            stage, vf, df, bool(derivative), n_threads, progress_callback(progress, vf.size)
+        )
+        return raw, shape, scalar
+
+
+def _rebuild_hopper(spring: Spring, kwargs: dict[str, Any]) -> Hopper:
+    return Hopper(spring, **kwargs)
+
+
+def _check_stance(stance: str) -> None:
+    if stance not in _STANCES:
+        from slipfast.exceptions import InvalidParameterError
+
+        raise InvalidParameterError(
+            f"stance must be one of 'gravity-free', 'gravity'; got {stance!r}"
+        )
+    if stance == "gravity":
+        raise NotImplementedError(
+            "stance='gravity' (the exact stance of (2.6)) is not implemented yet; "
+            "use stance='gravity-free'"
+        )
+
+
+def _shape(values: npt.NDArray[np.float64], shape: tuple[int, ...], scalar: bool) -> FloatOrArray:
+    if scalar:
+        return float(values[0])
+    return values.reshape(shape)
+
+
+def _status(
+    codes: npt.NDArray[np.int8], shape: tuple[int, ...], scalar: bool
+) -> Status | npt.NDArray[np.int8]:
+    if scalar:
+        return Status(int(codes[0]))
+    return codes.reshape(shape)
+
+
+__all__ = ["Hopper"]

@@ -1,0 +1,107 @@
+"""Result types of the maps: arrays (or scalars) plus a status per point."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+import numpy.typing as npt
+
+from slipfast.status import Status
+
+FloatOrArray = float | npt.NDArray[np.float64]
+StatusOrArray = Status | npt.NDArray[np.int8]
+
+
+@dataclass(frozen=True)
+class StanceResult:
+    """The liftoff state of a stance, the stance map P_st of (2.18).
+
+    Attributes
+    ----------
+    v_lo : float or ndarray
+        Liftoff speed v_LO (2.14).
+    delta_lo : float or ndarray
+        Liftoff angle δ_LO above the horizontal (2.16).
+    sweep : float or ndarray
+        The leg's sweep angle Δψ (2.10).
+    status : Status or ndarray of int8
+        ``Status.OK`` where the stance is defined; the reason otherwise (values are then NaN,
+        except that ``sweep`` and ``delta_lo`` stay defined for ``NO_LIFTOFF_ENERGY`` and
+        ``REVERSAL``).
+    dsweep : float or ndarray or None
+        ∂Δψ/∂δ, exact, when requested with ``derivative=True``.
+
+    """
+
+    v_lo: FloatOrArray
+    delta_lo: FloatOrArray
+    sweep: FloatOrArray
+    status: StatusOrArray
+    dsweep: FloatOrArray | None = None
+
+    @property
+    def ok(self) -> bool | npt.NDArray[np.bool_]:
+        """Where the stance is defined."""
+        return _ok(self.status)
+
+
+@dataclass(frozen=True)
+class MapResult:
+    """One touchdown-to-touchdown step of the return map P (2.20).
+
+    Attributes
+    ----------
+    v : float or ndarray
+        Next touchdown speed v_{n+1} (equal to v_n: energy is conserved).
+    delta : float or ndarray
+        Next touchdown angle δ_{n+1} below the horizontal.
+    status : Status or ndarray of int8
+        ``Status.OK`` where the step is defined; the reason otherwise (``v`` and ``delta`` are
+        then NaN).
+    v_lo, delta_lo, sweep : float or ndarray
+        The liftoff state of the stance that led there (see :class:`StanceResult`).
+    ddelta : float or ndarray or None
+        dδ_{n+1}/dδ_n, exact, when requested with ``derivative=True``. At a fixed point it is
+        the stability eigenvalue λ₂ of (2.24).
+    dsweep : float or ndarray or None
+        ∂Δψ/∂δ_n, exact, when requested with ``derivative=True``.
+
+    """
+
+    v: FloatOrArray
+    delta: FloatOrArray
+    status: StatusOrArray
+    v_lo: FloatOrArray
+    delta_lo: FloatOrArray
+    sweep: FloatOrArray
+    ddelta: FloatOrArray | None = None
+    dsweep: FloatOrArray | None = None
+
+    @property
+    def ok(self) -> bool | npt.NDArray[np.bool_]:
+        """Where the step is defined."""
+        return _ok(self.status)
+
+    @property
+    def liftoff(self) -> StanceResult:
+        """The liftoff state of the stance (a stumble happens later, in the flight)."""
+        status: StatusOrArray
+        if isinstance(self.status, np.ndarray):
+            status = np.where(self.status == Status.STUMBLE, Status.OK, self.status).astype(np.int8)
+        else:
+            status = Status.OK if self.status == Status.STUMBLE else self.status
+        return StanceResult(
+            v_lo=self.v_lo,
+            delta_lo=self.delta_lo,
+            sweep=self.sweep,
+            status=status,
+            dsweep=self.dsweep,
+        )
+
+
+def _ok(status: Any) -> bool | npt.NDArray[np.bool_]:
+    if isinstance(status, np.ndarray):
+        return np.asarray(status == Status.OK, dtype=np.bool_)
+    return bool(status == Status.OK)
