@@ -91,10 +91,14 @@ def main() -> int:
     row("return_map, 10^6-point array, all threads", t_ref_map, n_ref, t_sf_map, n_big)
     row("return_map + exact derivatives, 10^6, all threads", t_ref_map, n_ref, t_sf_mapd, n_big)
 
-    print(f"slipfast {slipfast.__version__}; median of {args.repeats} runs; "
-          f"SciPy reference over {n_ref} points, slipfast arrays of {n_big:,} points")
-    print(f"return_map over 10^6 points from Python: {t_sf_map:.3f} s (all threads), "
-          f"{t_sf_map1:.3f} s (1 thread)")
+    print(
+        f"slipfast {slipfast.__version__}; median of {args.repeats} runs; "
+        f"SciPy reference over {n_ref} points, slipfast arrays of {n_big:,} points"
+    )
+    print(
+        f"return_map over 10^6 points from Python: {t_sf_map:.3f} s (all threads), "
+        f"{t_sf_map1:.3f} s (1 thread)"
+    )
     if args.markdown:
         print("\n| benchmark | SciPy reference per eval | slipfast per eval | ratio |")
         print("|---|---:|---:|---:|")

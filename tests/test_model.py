@@ -59,6 +59,7 @@ def hopper(**kw):
         (lambda: hopper().sweep_angle(0.0, 0.3), "v", "> 0"),
         (lambda: hopper().turning_point(5.0, -1.0), "delta", "[beta - pi/2, beta]"),
         (lambda: hopper().return_map(5.0, 0.3, n_threads=0), "n_threads", "positive"),
+        (lambda: hopper().sweep_angle(5.0, 0.3, n_threads=-2), "n_threads", "positive"),
         (lambda: hopper(d=0.1, inertia=0.01).return_map(5.0, 0.3), "d = 0", "gravity-free"),
     ],
 )
@@ -84,6 +85,8 @@ def test_bad_input_raises_a_value_error_naming_the_parameter(make, name, range_t
         lambda: hopper().return_map(5.0, np.array(["0.3"])),
         lambda: hopper().return_map(5.0, [0.3, None]),
         lambda: hopper().sweep_angle(np.array([5], dtype=object), 0.3),
+        lambda: hopper().return_map(5.0, 0.3, n_threads=1.5),
+        lambda: hopper().return_map(5.0, 0.3, n_threads=True),
     ],
 )
 def test_wrong_types_raise_type_error(make):

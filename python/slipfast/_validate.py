@@ -57,3 +57,18 @@ def broadcast_points(
     shape = b[0].shape
     flat = [np.ascontiguousarray(a.reshape(-1), dtype=np.float64) for a in b]
     return shape, scalar, flat
+
+
+def thread_count(n_threads: Any) -> int | None:
+    """Check an ``n_threads`` argument: None (all cores) or a positive integer."""
+    if n_threads is None:
+        return None
+    if isinstance(n_threads, bool | np.bool_) or not isinstance(n_threads, numbers.Integral):
+        raise TypeError(f"n_threads must be an int or None; got {type(n_threads).__name__}")
+    if n_threads < 1:
+        from slipfast.exceptions import InvalidParameterError
+
+        raise InvalidParameterError(
+            f"n_threads must be a positive integer or None; got {n_threads}"
+        )
+    return int(n_threads)

@@ -10,7 +10,7 @@ import numpy.typing as npt
 
 from slipfast import _core as _ext
 from slipfast._progress import progress_callback
-from slipfast._validate import broadcast_points, real_parameter
+from slipfast._validate import broadcast_points, real_parameter, thread_count
 from slipfast.results import MapResult, StanceResult
 from slipfast.springs import AirSpring, AirSpringLLS, LinearSpring, Spring
 from slipfast.status import Status
@@ -252,7 +252,7 @@ class Hopper:
         """
         shape, scalar, (vf, df) = broadcast_points(v=v, delta=delta)
         values, derivs = self._core.sweep_angle(
-            vf, df, derivative, n_threads, progress_callback(progress, vf.size)
+            vf, df, derivative, thread_count(n_threads), progress_callback(progress, vf.size)
         )
         out = _shape(values, shape, scalar)
         if derivs is not None:
@@ -273,7 +273,9 @@ class Hopper:
         Arguments as for :meth:`sweep_angle`.
         """
         shape, scalar, (vf, df) = broadcast_points(v=v, delta=delta)
-        values = self._core.turning_point(vf, df, n_threads, progress_callback(progress, vf.size))
+        values = self._core.turning_point(
+            vf, df, thread_count(n_threads), progress_callback(progress, vf.size)
+        )
         return _shape(values, shape, scalar)
 
     def stance_map(
@@ -372,7 +374,12 @@ class Hopper:
         _check_stance(stance)
         shape, scalar, (vf, df) = broadcast_points(v=v, delta=delta)
         raw = self._core.gravity_free(
-            stage, vf, df, bool(derivative), n_threads, progress_callback(progress, vf.size)
+            stage,
+            vf,
+            df,
+            bool(derivative),
+            thread_count(n_threads),
+            progress_callback(progress, vf.size),
         )
         return raw, shape, scalar
 
