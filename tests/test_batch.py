@@ -67,11 +67,17 @@ def test_ctrl_c_interrupts_a_long_call_promptly(hopper):
     per_point = (time.perf_counter() - t0) / v.size
     n = int(10.0 / per_point)  # about ten seconds of work on one thread
     big_v, big_d = np.resize(v, n), np.resize(d, n)
-    timer = threading.Timer(0.3, _thread.interrupt_main)
+    sent = []
+
+    def interrupt():
+        sent.append(time.perf_counter())
+        _thread.interrupt_main()
+
+    timer = threading.Timer(0.3, interrupt)
     timer.start()
-    t0 = time.perf_counter()
     with pytest.raises(KeyboardInterrupt):
         hopper.return_map(big_v, big_d, n_threads=1)
-    elapsed = time.perf_counter() - t0
+    latency = time.perf_counter() - sent[0]
     timer.cancel()
-    assert elapsed < 3.0
+    # Chunks are about a millisecond of work; allow for a loaded machine.
+    assert latency < 0.5

@@ -200,6 +200,11 @@ def test_no_parameter_makes_construction_panic(m, eta0, beta, g, k):
         pass
 
 
+def _usable_speed(v, m):
+    mv2 = m * v * v
+    return math.isfinite(v) and v > 0 and 1e-300 <= mv2 <= 1e300
+
+
 @given(
     v=any_float,
     delta=any_float,
@@ -208,16 +213,27 @@ def test_no_parameter_makes_construction_panic(m, eta0, beta, g, k):
     beta=st.floats(1e-6, math.pi / 2 - 1e-6),
     m=st.floats(1e-3, 1e3),
     g=st.floats(0, 1e3),
+    law=st.sampled_from([LinearSpring, AirSpring, AirSpringLLS]),
 )
-def test_no_state_makes_the_map_panic_or_return_nan_without_status(v, delta, k, eta0, beta, m, g):
-    h = Hopper(LinearSpring(k), m=m, eta0=eta0, beta=beta, g=g)
+def test_no_state_makes_the_map_panic_or_return_nan_without_status(
+    v, delta, k, eta0, beta, m, g, law
+):
+    h = Hopper(law(k), m=m, eta0=eta0, beta=beta, g=g)
     try:
         res = h.return_map(v, delta, derivative=True)
     except InvalidParameterError:
-        assert not (v > 0 and math.isfinite(v)) or math.isinf(delta)
+        assert (not math.isnan(v) and not _usable_speed(v, m)) or math.isinf(delta)
         return
     if res.status == Status.OK:
         assert math.isfinite(res.delta) and res.v == v
         assert 0 <= res.delta <= math.pi / 2
     else:
         assert math.isnan(res.delta)
+
+
+def test_speeds_outside_floating_point_range_are_rejected():
+    for v in [1e-151, 1e151]:
+        with pytest.raises(InvalidParameterError, match="m v\\^2"):
+            hopper().return_map(v, 0.3)
+        with pytest.raises(InvalidParameterError, match="m v\\^2"):
+            hopper().sweep_angle(v, 0.3)

@@ -72,14 +72,14 @@ fn bench_batch(c: &mut Criterion) {
     let n = 16_384;
     let v = vec![5.0; n];
     let d = vec![0.3; n];
-    let mut out = vec![(0.0, 0.0); n];
+    let mut out = vec![0.0; n];
     let mut g = c.benchmark_group("batch");
     g.throughput(criterion::Throughput::Elements(n as u64));
     for threads in [1, 2] {
         let exec = Executor::new(Some(threads)).expect("pool");
         g.bench_function(format!("sweep {n} points, {threads} threads"), |b| {
             b.iter(|| {
-                evaluate::sweep_batch(&h, &v, &d, false, &exec, &mut out, &mut |work, _| {
+                evaluate::sweep_batch(&h, &v, &d, &exec, &mut out, None, &mut |work, _| {
                     work();
                     Ok(())
                 })

@@ -24,3 +24,5 @@ class Status(IntEnum):
     """The flight never reaches the touchdown height while descending: (2.26) fails."""
     NAN_INPUT = 5
     """An input state was NaN (for instance fed back from an undefined step)."""
+    NUMERICAL_FAILURE = 6
+    """The parameters are so extreme that the computation left floating-point range."""

@@ -86,29 +86,38 @@ impl Executor {
         }
     }
 
-    /// Like [`fill`](Self::fill) over chunks of `chunk` points. For each chunk, `between(work, done)`
-    /// is called with the chunk's work and the number of points done once it has run; `between`
+    /// Evaluates `f` at 0..n in chunks of `chunk` points. Each chunk is computed in parallel into a
+    /// reusable buffer and handed to `write(start, values)` (in order, on the calling thread), so
+    /// memory beyond the caller's outputs stays bounded. For each chunk, `between(work, done)` is
+    /// called with the chunk's work and the number of points done once it has run; `between`
     /// must run `work`, and an error from it (an interrupt) stops the work and is returned.
-    pub fn fill_chunked<R, F, B>(
+    pub fn map_chunked<R, F, W, B>(
         &self,
-        out: &mut [R],
+        n: usize,
         chunk: usize,
         f: &F,
+        mut write: W,
         mut between: B,
     ) -> Result<(), Error>
     where
-        R: Send,
+        R: Send + Copy + Default,
         F: Fn(usize) -> R + Sync,
+        W: FnMut(usize, &[R]) + Send,
         B: FnMut(&mut (dyn FnMut() + Send), usize) -> Result<(), Error>,
     {
         let chunk = chunk.max(1);
-        let mut done = 0;
-        for part in out.chunks_mut(chunk) {
-            let len = part.len();
-            let start = done;
-            let mut work = || self.fill(part, start, f);
-            done += len;
-            between(&mut work, done)?;
+        let mut buf = vec![R::default(); chunk.min(n)];
+        let mut start = 0;
+        while start < n {
+            let len = chunk.min(n - start);
+            let part = &mut buf[..len];
+            let write = &mut write;
+            let mut work = || {
+                self.fill(part, start, f);
+                write(start, part);
+            };
+            between(&mut work, start + len)?;
+            start += len;
         }
         Ok(())
     }
@@ -129,24 +138,28 @@ mod tests {
     }
 
     #[test]
-    fn chunks_cover_everything_and_stop_on_error() {
+    fn chunks_cover_everything_in_order_and_stop_on_error() {
         let exec = Executor::new(None).unwrap();
         let mut out = vec![0usize; 1000];
-        exec.fill_chunked(&mut out, 128, &|i| i, |work, _| {
-            work();
-            Ok(())
-        })
-        .unwrap();
-        assert!(out.iter().enumerate().all(|(i, &x)| i == x));
+        let run = |out: &mut Vec<usize>, stop_after: usize| {
+            exec.map_chunked(
+                1000,
+                128,
+                &|i| i + 1,
+                |start, vals: &[usize]| out[start..start + vals.len()].copy_from_slice(vals),
+                |work, done| {
+                    if done > stop_after {
+                        return Err(Error::Interrupted);
+                    }
+                    work();
+                    Ok(())
+                },
+            )
+        };
+        run(&mut out, usize::MAX).unwrap();
+        assert!(out.iter().enumerate().all(|(i, &x)| i + 1 == x));
         let mut out = vec![0usize; 1000];
-        let r = exec.fill_chunked(&mut out, 128, &|i| i + 1, |work, done| {
-            if done > 256 {
-                return Err(Error::Interrupted);
-            }
-            work();
-            Ok(())
-        });
-        assert_eq!(r, Err(Error::Interrupted));
+        assert_eq!(run(&mut out, 256), Err(Error::Interrupted));
         assert_eq!(out[255], 256);
         assert_eq!(out[256], 0);
     }

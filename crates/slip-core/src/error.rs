@@ -31,6 +31,18 @@ pub enum Error {
     /// The requested combination of model and stance is not defined.
     #[error("{0}")]
     Unsupported(&'static str),
+    /// A result left floating-point range although the inputs were valid (extreme parameters).
+    #[error(
+        "{what} is not representable in floating point at v = {v}, delta = {delta}; the parameters are too extreme"
+    )]
+    Overflow {
+        /// The quantity.
+        what: &'static str,
+        /// The speed.
+        v: f64,
+        /// The touchdown angle.
+        delta: f64,
+    },
     /// The computation was interrupted (Ctrl-C).
     #[error("interrupted")]
     Interrupted,

@@ -56,13 +56,67 @@ impl Default for StepRecord {
     }
 }
 
-/// Speeds must be finite and positive; NaN is allowed and yields [`Status::NanInput`].
-pub fn check_speeds(v: &[f64]) -> Result<(), Error> {
-    match v.iter().find(|&&x| x.is_infinite() || x <= 0.0) {
+/// Output columns of a batch of steps: one slice per field, all of the batch's length.
+#[derive(Debug)]
+pub struct StepColumns<'a> {
+    /// [`Status`] codes.
+    pub status: &'a mut [i8],
+    /// Next touchdown speed.
+    pub v: &'a mut [f64],
+    /// Next touchdown angle.
+    pub delta: &'a mut [f64],
+    /// Liftoff speed.
+    pub v_lo: &'a mut [f64],
+    /// Liftoff angle.
+    pub delta_lo: &'a mut [f64],
+    /// Sweep angle Δψ.
+    pub sweep: &'a mut [f64],
+    /// dδ_{n+1}/dδ_n, when derivatives are asked for.
+    pub ddelta: Option<&'a mut [f64]>,
+    /// ∂Δψ/∂δ_n, when derivatives are asked for.
+    pub dsweep: Option<&'a mut [f64]>,
+}
+
+impl StepColumns<'_> {
+    fn len(&self) -> usize {
+        self.status.len()
+    }
+
+    fn write(&mut self, start: usize, records: &[StepRecord]) {
+        for (i, r) in records.iter().enumerate() {
+            let j = start + i;
+            self.status[j] = r.status;
+            self.v[j] = r.v;
+            self.delta[j] = r.delta;
+            self.v_lo[j] = r.v_lo;
+            self.delta_lo[j] = r.delta_lo;
+            self.sweep[j] = r.sweep;
+            if let Some(d) = self.ddelta.as_deref_mut() {
+                d[j] = r.ddelta;
+            }
+            if let Some(d) = self.dsweep.as_deref_mut() {
+                d[j] = r.dsweep;
+            }
+        }
+    }
+}
+
+/// Whether `v` is a usable speed: finite, positive, and with m v² far enough from the ends of
+/// floating-point range that the energy ratios of the stance stay representable.
+fn valid_speed(m: f64, v: f64) -> bool {
+    let mv2 = m * v * v;
+    v.is_finite() && v > 0.0 && (1e-300..=1e300).contains(&mv2)
+}
+
+const SPEED_RANGE: &str = "finite and > 0, with m v^2 in [1e-300, 1e300]";
+
+/// Speeds must be valid (see [`SPEED_RANGE`]); NaN is allowed and yields [`Status::NanInput`].
+pub fn check_speeds(m: f64, v: &[f64]) -> Result<(), Error> {
+    match v.iter().find(|&&x| !x.is_nan() && !valid_speed(m, x)) {
         Some(&bad) => Err(Error::InvalidParameter {
             name: "v",
             value: bad,
-            range: "finite and > 0 (NaN gives status NAN_INPUT)",
+            range: "finite and > 0, with m v^2 in [1e-300, 1e300] (NaN gives status NAN_INPUT)",
         }),
         None => Ok(()),
     }
@@ -130,20 +184,30 @@ fn step_of<T: Scalar, S: Spring>(hopper: &Hopper<S>, stage: Stage, v: T, delta: 
     }
 }
 
-/// The gravity-free stance or return map at every (v[i], delta[i]).
+/// The gravity-free stance or return map at every (v[i], delta[i]), into `out` (with
+/// derivatives when its derivative columns are given).
 #[allow(clippy::too_many_arguments)]
 pub fn gravity_free_batch<S: Spring>(
     hopper: &Hopper<S>,
     stage: Stage,
     v: &[f64],
     delta: &[f64],
-    derivative: bool,
     exec: &Executor,
-    out: &mut [StepRecord],
+    out: &mut StepColumns<'_>,
     between: Between<'_>,
 ) -> Result<(), Error> {
     check_lengths(v, delta)?;
-    check_speeds(v)?;
+    if out.len() != v.len()
+        || [&out.v, &out.delta, &out.v_lo, &out.delta_lo, &out.sweep]
+            .iter()
+            .any(|c| c.len() != v.len())
+    {
+        return Err(Error::Unsupported(
+            "output columns must have the batch's length",
+        ));
+    }
+    let derivative = out.ddelta.is_some() || out.dsweep.is_some();
+    check_speeds(hopper.params().m, v)?;
     check_angles(delta)?;
     if hopper.params().d != 0.0 {
         return Err(Error::Unsupported(
@@ -158,21 +222,33 @@ pub fn gravity_free_batch<S: Spring>(
             record(&step_of(hopper, stage, v[i], delta[i]), |_| f64::NAN)
         }
     };
-    exec.fill_chunked(out, CHUNK, &eval, between)
+    exec.map_chunked(
+        v.len(),
+        CHUNK,
+        &eval,
+        |start, recs| out.write(start, recs),
+        between,
+    )
 }
 
-/// Δψ and, when asked, ∂Δψ/∂δ at every point. δ must lie in the closed touchdown range.
+/// Δψ and, when `derivatives` is given, ∂Δψ/∂δ at every point. δ must lie in the closed touchdown range.
 #[allow(clippy::too_many_arguments)]
 pub fn sweep_batch<S: Spring>(
     hopper: &Hopper<S>,
     v: &[f64],
     delta: &[f64],
-    derivative: bool,
     exec: &Executor,
-    out: &mut [(f64, f64)],
+    values: &mut [f64],
+    mut derivatives: Option<&mut [f64]>,
     between: Between<'_>,
 ) -> Result<(), Error> {
     check_range(hopper, v, delta)?;
+    if values.len() != v.len() || derivatives.as_ref().is_some_and(|d| d.len() != v.len()) {
+        return Err(Error::Unsupported(
+            "output arrays must have the batch's length",
+        ));
+    }
+    let derivative = derivatives.is_some();
     let eval = |i: usize| {
         if derivative {
             let (vi, di) = seeded(v[i], delta[i]);
@@ -182,7 +258,32 @@ pub fn sweep_batch<S: Spring>(
             (sweep_angle(hopper, v[i], delta[i]), f64::NAN)
         }
     };
-    exec.fill_chunked(out, CHUNK, &eval, between)
+    let write = |start: usize, pairs: &[(f64, f64)]| {
+        for (i, &(x, dx)) in pairs.iter().enumerate() {
+            values[start + i] = x;
+            if let Some(d) = derivatives.as_deref_mut() {
+                d[start + i] = dx;
+            }
+        }
+    };
+    exec.map_chunked(v.len(), CHUNK, &eval, write, between)?;
+    overflow_check("the sweep angle", v, delta, values.iter().copied())
+}
+
+/// Valid inputs must give finite results; where they do not, say so instead of returning NaN.
+fn overflow_check(
+    what: &'static str,
+    v: &[f64],
+    delta: &[f64],
+    values: impl Iterator<Item = f64>,
+) -> Result<(), Error> {
+    match values
+        .zip(v.iter().zip(delta))
+        .find(|(x, _)| !x.is_finite())
+    {
+        Some((_, (&v, &delta))) => Err(Error::Overflow { what, v, delta }),
+        None => Ok(()),
+    }
 }
 
 /// The midstance leg length ζ_b at every point (δ strictly inside the touchdown range).
@@ -208,16 +309,24 @@ pub fn turning_point_batch<S: Spring>(
         }
         turning_point::<f64, _>(hopper, v[i], d).zeta
     };
-    exec.fill_chunked(out, CHUNK, &eval, between)
+    if out.len() != v.len() {
+        return Err(Error::Unsupported(
+            "output array must have the batch's length",
+        ));
+    }
+    let write = |start: usize, zs: &[f64]| out[start..start + zs.len()].copy_from_slice(zs);
+    exec.map_chunked(v.len(), CHUNK, &eval, write, between)?;
+    overflow_check("the turning point", v, delta, out.iter().copied())
 }
 
 fn check_range<S: Spring>(hopper: &Hopper<S>, v: &[f64], delta: &[f64]) -> Result<(), Error> {
     check_lengths(v, delta)?;
-    if let Some(&bad) = v.iter().find(|&&x| !(x.is_finite() && x > 0.0)) {
+    let m = hopper.params().m;
+    if let Some(&bad) = v.iter().find(|&&x| !valid_speed(m, x)) {
         return Err(Error::InvalidParameter {
             name: "v",
             value: bad,
-            range: "finite and > 0",
+            range: SPEED_RANGE,
         });
     }
     let beta = hopper.params().beta;

@@ -60,6 +60,9 @@ pub fn stance_map<T: Scalar, S: Spring>(hopper: &Hopper<S>, v: T, delta: T) -> L
         return undefined(Status::TouchdownOutOfRange);
     }
     let sweep = sweep_angle(hopper, v, delta);
+    if !sweep.value().is_finite() {
+        return undefined(Status::NumericalFailure);
+    }
     let s = -one_minus_s(p.g, p.eta0, p.beta, v, sweep) + 1.0;
     let delta_lo = delta - sweep + (PI - 2.0 * p.beta); // (2.16)
     if s.value() < 0.0 {
@@ -114,10 +117,14 @@ pub fn return_map<T: Scalar, S: Spring>(hopper: &Hopper<S>, v: T, delta: T) -> S
         return undefined(Status::Stumble, liftoff);
     }
     let s = -oms + 1.0;
+    let next = radicand.sqrt().atan2(s.sqrt() * cos_t);
+    if !next.value().is_finite() {
+        return undefined(Status::NumericalFailure, liftoff);
+    }
     Step {
         status: Status::Ok,
         v,
-        delta: radicand.sqrt().atan2(s.sqrt() * cos_t),
+        delta: next,
         liftoff,
     }
 }

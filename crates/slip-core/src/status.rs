@@ -18,17 +18,20 @@ pub enum Status {
     Stumble = 4,
     /// An input state was NaN (for instance fed back from an undefined step).
     NanInput = 5,
+    /// The parameters are so extreme that the computation left floating-point range.
+    NumericalFailure = 6,
 }
 
 impl Status {
     /// Every status, in code order.
-    pub const ALL: [Status; 6] = [
+    pub const ALL: [Status; 7] = [
         Status::Ok,
         Status::TouchdownOutOfRange,
         Status::NoLiftoffEnergy,
         Status::Reversal,
         Status::Stumble,
         Status::NanInput,
+        Status::NumericalFailure,
     ];
 
     /// The public name (Python's `slipfast.Status` member).
@@ -40,6 +43,7 @@ impl Status {
             Status::Reversal => "REVERSAL",
             Status::Stumble => "STUMBLE",
             Status::NanInput => "NAN_INPUT",
+            Status::NumericalFailure => "NUMERICAL_FAILURE",
         }
     }
 

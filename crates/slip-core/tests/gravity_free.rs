@@ -1,6 +1,6 @@
 //! Properties of the gravity-free map through the public API of slip-core.
 
-use slip_core::evaluate::{Stage, StepRecord, gravity_free_batch};
+use slip_core::evaluate::{Stage, StepColumns, gravity_free_batch};
 use slip_core::roots::newton_bracketed;
 use slip_core::{
     AirSpring, Dual64, Executor, Hopper, LinearSpring, Params, SpringLaw, Status, gravity_free,
@@ -60,6 +60,42 @@ fn sweep_is_positive_inside_the_range_and_below_pi() {
     }
 }
 
+/// Owned output columns for a batch of `n` steps.
+struct Columns {
+    status: Vec<i8>,
+    v: Vec<f64>,
+    delta: Vec<f64>,
+    v_lo: Vec<f64>,
+    delta_lo: Vec<f64>,
+    sweep: Vec<f64>,
+}
+
+impl Columns {
+    fn new(n: usize) -> Self {
+        Self {
+            status: vec![0; n],
+            v: vec![0.0; n],
+            delta: vec![0.0; n],
+            v_lo: vec![0.0; n],
+            delta_lo: vec![0.0; n],
+            sweep: vec![0.0; n],
+        }
+    }
+
+    fn view(&mut self) -> StepColumns<'_> {
+        StepColumns {
+            status: &mut self.status,
+            v: &mut self.v,
+            delta: &mut self.delta,
+            v_lo: &mut self.v_lo,
+            delta_lo: &mut self.delta_lo,
+            sweep: &mut self.sweep,
+            ddelta: None,
+            dsweep: None,
+        }
+    }
+}
+
 #[test]
 fn batch_equals_pointwise_and_marks_bad_points() {
     let h = Hopper::new(
@@ -69,40 +105,29 @@ fn batch_equals_pointwise_and_marks_bad_points() {
     .expect("valid");
     let v = vec![5.0, 5.0, f64::NAN, 6.0];
     let d = vec![0.3, 2.0, 0.3, 0.62];
-    let mut out = vec![StepRecord::default(); 4];
+    let mut cols = Columns::new(4);
     let exec = Executor::new(Some(2)).expect("pool");
-    gravity_free_batch(
-        &h,
-        Stage::Return,
-        &v,
-        &d,
-        false,
-        &exec,
-        &mut out,
-        &mut |work, _| {
-            work();
-            Ok(())
-        },
-    )
-    .expect("valid inputs");
-    assert_eq!(out[0].status, 0);
-    assert_eq!(out[0].delta, gravity_free::return_map(&h, 5.0, 0.3).delta);
-    assert_eq!(out[1].status, Status::TouchdownOutOfRange.code());
-    assert_eq!(out[2].status, Status::NanInput.code());
-    assert!(out[1].delta.is_nan() && out[2].delta.is_nan());
+    let mut run = |work: &mut (dyn FnMut() + Send), _| {
+        work();
+        Ok(())
+    };
+    gravity_free_batch(&h, Stage::Return, &v, &d, &exec, &mut cols.view(), &mut run)
+        .expect("valid inputs");
+    assert_eq!(cols.status[0], 0);
+    assert_eq!(cols.delta[0], gravity_free::return_map(&h, 5.0, 0.3).delta);
+    assert_eq!(cols.status[1], Status::TouchdownOutOfRange.code());
+    assert_eq!(cols.status[2], Status::NanInput.code());
+    assert!(cols.delta[1].is_nan() && cols.delta[2].is_nan());
     // v ≤ 0 is an input error, not a status.
+    let mut one = Columns::new(1);
     let err = gravity_free_batch(
         &h,
         Stage::Return,
         &[-1.0],
         &[0.3],
-        false,
         &exec,
-        &mut out[..1],
-        &mut |work, _| {
-            work();
-            Ok(())
-        },
+        &mut one.view(),
+        &mut run,
     );
     assert!(err.is_err());
 }

@@ -2,10 +2,11 @@
 
 use crate::errors::to_py;
 use crate::run::run_detached;
-use numpy::{IntoPyArray, PyArray1, PyReadonlyArray1};
+use numpy::{PyArray1, PyArrayMethods, PyReadonlyArray1};
+use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
-use slip_core::evaluate::{self, Stage, StepRecord};
+use slip_core::evaluate::{self, Stage, StepColumns};
 use slip_core::{AirSpring, AirSpringLls, Executor, Hopper, LinearSpring, Params, SpringLaw};
 
 /// A leg-spring law (built by `slipfast.LinearSpring`, `AirSpring`, `AirSpringLLS`).
@@ -64,25 +65,9 @@ fn executor(n_threads: Option<usize>) -> PyResult<Executor> {
     Executor::new(n_threads).map_err(to_py)
 }
 
-fn records_to_dict<'py>(
-    py: Python<'py>,
-    records: &[StepRecord],
-    derivative: bool,
-) -> PyResult<Bound<'py, PyDict>> {
-    let col = |f: fn(&StepRecord) -> f64| records.iter().map(f).collect::<Vec<f64>>();
-    let dict = PyDict::new(py);
-    let status: Vec<i8> = records.iter().map(|r| r.status).collect();
-    dict.set_item("status", status.into_pyarray(py))?;
-    dict.set_item("v", col(|r| r.v).into_pyarray(py))?;
-    dict.set_item("delta", col(|r| r.delta).into_pyarray(py))?;
-    dict.set_item("v_lo", col(|r| r.v_lo).into_pyarray(py))?;
-    dict.set_item("delta_lo", col(|r| r.delta_lo).into_pyarray(py))?;
-    dict.set_item("sweep", col(|r| r.sweep).into_pyarray(py))?;
-    if derivative {
-        dict.set_item("ddelta", col(|r| r.ddelta).into_pyarray(py))?;
-        dict.set_item("dsweep", col(|r| r.dsweep).into_pyarray(py))?;
-    }
-    Ok(dict)
+/// A fresh zeroed float64 array of length `n`.
+fn zeros<'py>(py: Python<'py>, n: usize) -> Bound<'py, PyArray1<f64>> {
+    PyArray1::zeros(py, n, false)
 }
 
 #[pymethods]
@@ -126,13 +111,21 @@ impl PyHopper {
     ) -> PyResult<ValuesAndDerivatives<'py>> {
         let (v, delta) = (v.as_slice()?, delta.as_slice()?);
         let exec = executor(n_threads)?;
-        let mut out = vec![(f64::NAN, f64::NAN); v.len()];
-        run_detached(py, progress.as_ref(), |between| {
-            evaluate::sweep_batch(&self.hopper, v, delta, derivative, &exec, &mut out, between)
-        })?;
-        let values: Vec<f64> = out.iter().map(|p| p.0).collect();
-        let derivs = derivative.then(|| out.iter().map(|p| p.1).collect::<Vec<f64>>());
-        Ok((values.into_pyarray(py), derivs.map(|d| d.into_pyarray(py))))
+        let values = zeros(py, v.len());
+        let derivs = derivative.then(|| zeros(py, v.len()));
+        {
+            let mut vals = values.readwrite();
+            let mut ders = derivs.as_ref().map(|d| d.readwrite());
+            let vals = vals.as_slice_mut()?;
+            let ders = match ders.as_mut() {
+                Some(d) => Some(d.as_slice_mut()?),
+                None => None,
+            };
+            run_detached(py, progress.as_ref(), |between| {
+                evaluate::sweep_batch(&self.hopper, v, delta, &exec, vals, ders, between)
+            })?;
+        }
+        Ok((values, derivs))
     }
 
     /// The midstance leg length ζ_b at each point.
@@ -147,11 +140,15 @@ impl PyHopper {
     ) -> PyResult<Bound<'py, PyArray1<f64>>> {
         let (v, delta) = (v.as_slice()?, delta.as_slice()?);
         let exec = executor(n_threads)?;
-        let mut out = vec![f64::NAN; v.len()];
-        run_detached(py, progress.as_ref(), |between| {
-            evaluate::turning_point_batch(&self.hopper, v, delta, &exec, &mut out, between)
-        })?;
-        Ok(out.into_pyarray(py))
+        let out = zeros(py, v.len());
+        {
+            let mut guard = out.readwrite();
+            let slice = guard.as_slice_mut()?;
+            run_detached(py, progress.as_ref(), |between| {
+                evaluate::turning_point_batch(&self.hopper, v, delta, &exec, slice, between)
+            })?;
+        }
+        Ok(out)
     }
 
     /// The gravity-free stance map (`stage="stance"`) or return map (`"return"`) as a dict of
@@ -181,19 +178,61 @@ impl PyHopper {
         };
         let (v, delta) = (v.as_slice()?, delta.as_slice()?);
         let exec = executor(n_threads)?;
-        let mut out = vec![StepRecord::default(); v.len()];
-        run_detached(py, progress.as_ref(), |between| {
-            evaluate::gravity_free_batch(
-                &self.hopper,
-                stage,
-                v,
-                delta,
-                derivative,
-                &exec,
-                &mut out,
-                between,
-            )
-        })?;
-        records_to_dict(py, &out, derivative)
+        let n = v.len();
+        let status = PyArray1::<i8>::zeros(py, n, false);
+        let names = ["v", "delta", "v_lo", "delta_lo", "sweep"];
+        let floats: Vec<_> = names.iter().map(|_| zeros(py, n)).collect();
+        let derivs: Vec<_> = if derivative {
+            vec![zeros(py, n), zeros(py, n)]
+        } else {
+            Vec::new()
+        };
+        {
+            let mut st = status.readwrite();
+            let mut fl: Vec<_> = floats.iter().map(|a| a.readwrite()).collect();
+            let mut de: Vec<_> = derivs.iter().map(|a| a.readwrite()).collect();
+            let fl: Vec<&mut [f64]> = fl
+                .iter_mut()
+                .map(|g| g.as_slice_mut())
+                .collect::<Result<_, _>>()?;
+            let [v_next, delta_next, v_lo, delta_lo, sweep]: [&mut [f64]; 5] = fl
+                .try_into()
+                .map_err(|_| PyValueError::new_err("internal: five output columns expected"))?;
+            let mut de = de
+                .iter_mut()
+                .map(|g| g.as_slice_mut())
+                .collect::<Result<Vec<_>, _>>()?
+                .into_iter();
+            let mut cols = StepColumns {
+                status: st.as_slice_mut()?,
+                v: v_next,
+                delta: delta_next,
+                v_lo,
+                delta_lo,
+                sweep,
+                ddelta: de.next(),
+                dsweep: de.next(),
+            };
+            run_detached(py, progress.as_ref(), |between| {
+                evaluate::gravity_free_batch(
+                    &self.hopper,
+                    stage,
+                    v,
+                    delta,
+                    &exec,
+                    &mut cols,
+                    between,
+                )
+            })?;
+        }
+        let dict = PyDict::new(py);
+        dict.set_item("status", status)?;
+        for (name, arr) in names.iter().zip(floats) {
+            dict.set_item(*name, arr)?;
+        }
+        for (name, arr) in ["ddelta", "dsweep"].iter().zip(derivs) {
+            dict.set_item(*name, arr)?;
+        }
+        Ok(dict)
     }
 }
