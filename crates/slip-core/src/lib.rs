@@ -14,6 +14,7 @@
 //! ```
 
 pub mod batch;
+pub mod eft;
 pub mod error;
 pub mod evaluate;
 pub mod gravity_free;

@@ -6,6 +6,7 @@
 //! (η, s) with s = η0 − η the compression, both accurate, so a law can use whichever form is
 //! cancellation-free near rest length.
 
+use crate::eft::two_prod;
 use crate::error::{Error, positive};
 use crate::scalar::{Scalar, c};
 
@@ -173,13 +174,6 @@ impl Spring for LinearSpring {
             x + y + kappa * (x * sx + y * sy) * (-(sx + sy) + eta0)
         }
     }
-}
-
-/// `(p, e)` with `p = fl(a b)` and `a b = p + e` exactly.
-#[inline]
-fn two_prod(a: f64, b: f64) -> (f64, f64) {
-    let p = a * b;
-    (p, a.mul_add(b, -p))
 }
 
 /// The paper's air spring V(η) = c/2 (1/η² − 1/η0²) (sections 3.2, 4.2; Appendix A).

@@ -16,6 +16,7 @@
 //! Everything is generic over [`Scalar`], so a dual-number input yields the exact derivative of
 //! the computed Δψ (through the root, by one Newton step in dual arithmetic, and the quadrature).
 
+use crate::eft::two_sum;
 use crate::hopper::Hopper;
 use crate::quadrature::{MAX_SEGMENTS, Tolerance, integrate};
 use crate::roots::newton_signed;
@@ -52,14 +53,6 @@ struct Geometry<T> {
 /// π/2 − fl(π/2): the low part of π/2 in double-double.
 const FRAC_PI_2_LO: f64 = 6.123_233_995_736_766e-17;
 
-/// `(s, e)` with `s = fl(x + y)` and `x + y = s + e` exactly.
-#[inline]
-fn two_sum(x: f64, y: f64) -> (f64, f64) {
-    let s = x + y;
-    let bb = s - x;
-    (s, (x - (s - bb)) + (y - bb))
-}
-
 impl<T: Scalar> Geometry<T> {
     fn new<S: Spring>(spring: &S, eta0: f64, m: f64, beta: f64, v: T, delta: T) -> Self {
         // θ = β − δ (the leg's angle from the touchdown velocity) and γ = π/2 − θ (the angle from
@@ -73,8 +66,8 @@ impl<T: Scalar> Geometry<T> {
             sin_theta += th_hi.cos() * th_lo;
         }
         let a = sin_theta * eta0;
-        // η0 − a directly is exact (Sterbenz) and inherits only a's rounding; near glancing
-        // contact (a → η0) that rounding dominates and 2 η0 sin²(γ/2) is better.
+        // η0 − a directly (exact for a ≥ η0/2, by Sterbenz) inherits only a's rounding; near
+        // glancing contact (a → η0) that rounding dominates and 2 η0 sin²(γ/2) is better.
         let e = if a.value() < 0.75 * eta0 {
             -a + eta0
         } else {
