@@ -140,6 +140,23 @@ def test_scalars_in_give_scalars_out():
     assert isinstance(dpsi, float) and isinstance(ddpsi, float)
 
 
+def test_the_scalar_fast_path_agrees_with_arrays_bit_for_bit():
+    h = hopper()
+    for v, d in [(5.0, 0.3), (6, 0.4), (5.0, 1.3), (5.0, math.nan), (1.75, 1.2), (0.8, -0.2)]:
+        one = h.return_map(v, d, derivative=True)
+        arr = h.return_map(np.array([v], dtype=float), np.array([d]), derivative=True)
+        assert int(one.status) == arr.status[0]
+        for name in ["v", "delta", "v_lo", "delta_lo", "sweep", "ddelta", "dsweep"]:
+            a, b = getattr(one, name), getattr(arr, name)[0]
+            assert (math.isnan(a) and math.isnan(b)) or a == b, name
+        st = h.stance_map(v, d, derivative=True)
+        assert st.sweep == one.sweep or (math.isnan(st.sweep) and math.isnan(one.sweep))
+        if -0.32 < d < 1.25:
+            assert h.sweep_angle(v, d, derivative=True) == (one.sweep, one.dsweep)
+            assert h.turning_point(v, d) == h.turning_point(np.array([v], dtype=float), d)[0]
+    assert h.return_map(5.0, 0.3).ddelta is None
+
+
 def test_hoppers_are_immutable_values():
     a = hopper(g=9.81)
     b = hopper()

@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 import math
-from typing import Any, Literal, overload
+from typing import Any, Literal, TypeGuard, overload
 
 import numpy as np
 import numpy.typing as npt
@@ -250,6 +250,10 @@ class Hopper:
             If a speed is not finite and positive or an angle is outside [β − π/2, β].
 
         """
+        if _is_scalar(v) and _is_scalar(delta):
+            thread_count(n_threads)
+            x, dx = self._core.sweep_angle_scalar(float(v), float(delta), bool(derivative))
+            return (x, dx) if derivative else x
         shape, scalar, (vf, df) = broadcast_points(v=v, delta=delta)
         values, derivs = self._core.sweep_angle(
             vf, df, derivative, thread_count(n_threads), progress_callback(progress, vf.size)
@@ -272,6 +276,9 @@ class Hopper:
         Solved to the last bit: ``eta0 - zeta_b`` is accurate even near glancing contact.
         Arguments as for :meth:`sweep_angle`.
         """
+        if _is_scalar(v) and _is_scalar(delta):
+            thread_count(n_threads)
+            return self._core.turning_point_scalar(float(v), float(delta))
         shape, scalar, (vf, df) = broadcast_points(v=v, delta=delta)
         values = self._core.turning_point(
             vf, df, thread_count(n_threads), progress_callback(progress, vf.size)
@@ -292,6 +299,13 @@ class Hopper:
 
         Arguments as for :meth:`return_map`.
         """
+        if _is_scalar(v) and _is_scalar(delta):
+            _check_stance(stance)
+            thread_count(n_threads)
+            st, _, _, vlo, dlo, sw, _, dsw = self._core.gravity_free_scalar(
+                "stance", float(v), float(delta), bool(derivative)
+            )
+            return StanceResult(vlo, dlo, sw, Status(st), dsw if derivative else None)
         raw, shape, scalar = self._gravity_free(
             "stance", v, delta, stance, derivative, n_threads, progress
         )
@@ -347,6 +361,15 @@ class Hopper:
             ``stance``, or the gravity-free stance with d > 0.
 
         """
+        if _is_scalar(v) and _is_scalar(delta):
+            _check_stance(stance)
+            thread_count(n_threads)
+            st, vn, dn, vlo, dlo, sw, dd, dsw = self._core.gravity_free_scalar(
+                "return", float(v), float(delta), bool(derivative)
+            )
+            if derivative:
+                return MapResult(vn, dn, Status(st), vlo, dlo, sw, dd, dsw)
+            return MapResult(vn, dn, Status(st), vlo, dlo, sw)
         raw, shape, scalar = self._gravity_free(
             "return", v, delta, stance, derivative, n_threads, progress
         )
@@ -382,6 +405,11 @@ class Hopper:
             progress_callback(progress, vf.size),
         )
         return raw, shape, scalar
+
+
+def _is_scalar(x: object) -> TypeGuard[float]:
+    """A plain real number (not a bool), taking the fast path that skips numpy."""
+    return isinstance(x, float | int) and not isinstance(x, bool)
 
 
 def _rebuild_hopper(spring: Spring, kwargs: dict[str, Any]) -> Hopper:

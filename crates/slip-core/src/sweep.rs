@@ -7,11 +7,12 @@
 //! * ζ_b is solved to the last bit, in the compression s = η0 − ζ when the root lies in the upper
 //!   half of the leg (near glancing contact) and in ζ otherwise, so that both ζ_b and s_b carry full
 //!   relative precision (SPEC §5: an error ε in ζ_b would move Δψ by √ε).
-//! * The substitution ζ = ζ_b (1 + t²)/(1 − t²) (t = tan(φ/2) for ζ = ζ_b sec φ) removes the
-//!   inverse square root at ζ_b, and writing Q = (ζ − ζ_b) D(ζ) with the divided difference
-//!   W[ζ, ζ_b] of W = ζ² V leaves the integrand
-//!   Δψ = (4 a / ζ_b) ∫₀^{t_m} dt / ((1 + t²) √(1 − ε (1 − t²) W[ζ, ζ_b] / (2 ζ_b))),
-//!   which is exactly 4/(1 + t²) when V = 0 and smooth in general; t_m = √(s_b / (η0 + ζ_b)).
+//! * The substitution ζ = ζ_b + s_b u² (SPEC §5) removes the inverse square root at ζ_b, and
+//!   writing Q = (ζ − ζ_b) G[ζ, ζ_b] with the law's cancellation-free divided difference G[·,·] of
+//!   G(ζ) = ζ²(1 − ε V(ζ)) leaves a smooth integrand over a fixed interval:
+//!   Δψ = 4 a √s_b ∫₀¹ du / (ζ √G[ζ, ζ_b]).
+//!   (ζ = ζ_b sec φ, exact when V = 0, was tried too; it costs a second division per node and
+//!   was not more accurate.)
 //!
 //! Everything is generic over [`Scalar`], so a dual-number input yields the exact derivative of
 //! the computed Δψ (through the root, by one Newton step in dual arithmetic, and the quadrature).
@@ -217,41 +218,36 @@ pub fn sweep_angle<T: Scalar, S: Spring>(hopper: &Hopper<S>, v: T, delta: T) -> 
     let geo = Geometry::new(spring, eta0, p.m, p.beta, v, delta);
     let tp = solve_turning_point(spring, eta0, &geo);
     let (zb, sb) = (tp.zeta, tp.s);
-    let tm = (sb / (zb + eta0)).sqrt();
-    let inv_2zb = (zb * 2.0).recip();
-    let integrand = |w: f64| {
-        let t = tm * w;
-        let t2 = t * t;
-        let one_m = -t2 + 1.0;
-        let rise = zb * t2 * 2.0 * one_m.recip(); // ζ − ζ_b
-        let zeta = zb + rise;
-        let s = sb - rise;
-        // r = G[ζ, ζ_b] (1 − t²) / (2 ζ_b), which is 1 when V = 0.
-        let r = spring.g_divided_difference(&geo.kin, zeta, s, zb, sb, eta0) * one_m * inv_2zb;
-        ((t2 + 1.0) * r.sqrt()).recip()
+    // u-substitution: ζ = ζ_b + s_b u², Δψ = 4 a √s_b ∫₀¹ du / (ζ √G[ζ, ζ_b]).
+    let integrand = |u: f64| {
+        let zeta = zb + sb * (u * u);
+        let s = sb * (1.0 - u * u);
+        let g = spring.g_divided_difference(&geo.kin, zeta, s, zb, sb, eta0);
+        (zeta * g.sqrt()).recip()
     };
-    let breaks = breakpoints(zb.value() / eta0, tm.value());
+    let breaks = breakpoints(zb.value() / eta0, sb.value() / eta0);
     let q = integrate(integrand, &breaks.points[..breaks.len], SWEEP_TOLERANCE);
-    q.value * geo.a * tm * 4.0 / zb
+    q.value * geo.a * sb.sqrt() * 4.0
 }
 
-/// Initial partition of w = t / t_m ∈ [0, 1]: when ζ_b ≪ η0 the integrand changes on the scale
-/// of ζ itself, so split where ζ / ζ_b = 4, 16, 64, … (geometric in ζ).
+/// Initial partition of u ∈ [0, 1]. When ζ_b ≪ η0 (the linear spring above its change of type,
+/// fast air springs near δ = β) the integrand changes on the scale of ζ itself, so split where
+/// ζ / ζ_b = 4, 16, 64, … (geometric in ζ; ζ / ζ_b = 1 + (s_b / ζ_b) u²).
 struct Breaks {
     points: [f64; MAX_SEGMENTS / 2],
     len: usize,
 }
 
-fn breakpoints(zb_over_eta0: f64, tm: f64) -> Breaks {
+fn breakpoints(zb_over_eta0: f64, sb_over_eta0: f64) -> Breaks {
     let mut points = [0.0; MAX_SEGMENTS / 2];
     let mut len = 1;
     let mut q = 4.0;
     while q * zb_over_eta0 < 0.5 && len < points.len() - 1 {
-        let w = ((q - 1.0) / (q + 1.0)).sqrt() / tm;
-        if w >= 1.0 {
+        let u = ((q - 1.0) * zb_over_eta0 / sb_over_eta0).sqrt();
+        if u >= 1.0 {
             break;
         }
-        points[len] = w;
+        points[len] = u;
         len += 1;
         q *= 4.0;
     }

@@ -65,6 +65,33 @@ fn executor(n_threads: Option<usize>) -> PyResult<Executor> {
     Executor::new(n_threads).map_err(to_py)
 }
 
+fn parse_stage(stage: &str) -> PyResult<Stage> {
+    match stage {
+        "stance" => Ok(Stage::Stance),
+        "return" => Ok(Stage::Return),
+        other => Err(to_py(slip_core::Error::InvalidOption {
+            name: "stage",
+            value: other.to_owned(),
+            allowed: "'stance', 'return'",
+        })),
+    }
+}
+
+/// Runs a one-point batch on the calling thread (no GIL release: it takes microseconds).
+fn one_point(
+    job: impl FnOnce(&Executor, slip_core::evaluate::Between<'_>) -> Result<(), slip_core::Error>,
+) -> PyResult<()> {
+    let exec = executor(None)?;
+    job(&exec, &mut |work, _| {
+        work();
+        Ok(())
+    })
+    .map_err(to_py)
+}
+
+/// One step as a tuple (status, v, delta, v_lo, delta_lo, sweep, ddelta, dsweep).
+type StepTuple = (i8, f64, f64, f64, f64, f64, f64, f64);
+
 /// A fresh zeroed float64 array of length `n`.
 fn zeros<'py>(py: Python<'py>, n: usize) -> Bound<'py, PyArray1<f64>> {
     PyArray1::zeros(py, n, false)
@@ -165,17 +192,7 @@ impl PyHopper {
         n_threads: Option<usize>,
         progress: Option<Bound<'py, PyAny>>,
     ) -> PyResult<Bound<'py, PyDict>> {
-        let stage = match stage {
-            "stance" => Stage::Stance,
-            "return" => Stage::Return,
-            other => {
-                return Err(to_py(slip_core::Error::InvalidOption {
-                    name: "stage",
-                    value: other.to_owned(),
-                    allowed: "'stance', 'return'",
-                }));
-            }
-        };
+        let stage = parse_stage(stage)?;
         let (v, delta) = (v.as_slice()?, delta.as_slice()?);
         let exec = executor(n_threads)?;
         let n = v.len();
@@ -234,5 +251,62 @@ impl PyHopper {
             dict.set_item(*name, arr)?;
         }
         Ok(dict)
+    }
+
+    /// Δψ and ∂Δψ/∂δ (NaN unless `derivative`) at one point, without numpy.
+    fn sweep_angle_scalar(&self, v: f64, delta: f64, derivative: bool) -> PyResult<(f64, f64)> {
+        let (mut x, mut dx) = ([f64::NAN], [f64::NAN]);
+        let dx_out = derivative.then_some(&mut dx[..]);
+        one_point(|exec, between| {
+            evaluate::sweep_batch(&self.hopper, &[v], &[delta], exec, &mut x, dx_out, between)
+        })?;
+        Ok((x[0], dx[0]))
+    }
+
+    /// ζ_b at one point, without numpy.
+    fn turning_point_scalar(&self, v: f64, delta: f64) -> PyResult<f64> {
+        let mut z = [f64::NAN];
+        one_point(|exec, between| {
+            evaluate::turning_point_batch(&self.hopper, &[v], &[delta], exec, &mut z, between)
+        })?;
+        Ok(z[0])
+    }
+
+    /// One gravity-free step as (status, v, delta, v_lo, delta_lo, sweep, ddelta, dsweep).
+    fn gravity_free_scalar(
+        &self,
+        stage: &str,
+        v: f64,
+        delta: f64,
+        derivative: bool,
+    ) -> PyResult<StepTuple> {
+        let stage = parse_stage(stage)?;
+        let mut c = [[f64::NAN]; 7];
+        let mut status = [0i8];
+        let [cv, cd, clo, cdlo, csw, cdd, cds] = &mut c;
+        let mut cols = StepColumns {
+            status: &mut status,
+            v: cv,
+            delta: cd,
+            v_lo: clo,
+            delta_lo: cdlo,
+            sweep: csw,
+            ddelta: derivative.then_some(&mut cdd[..]),
+            dsweep: derivative.then_some(&mut cds[..]),
+        };
+        one_point(|exec, between| {
+            evaluate::gravity_free_batch(
+                &self.hopper,
+                stage,
+                &[v],
+                &[delta],
+                exec,
+                &mut cols,
+                between,
+            )
+        })?;
+        Ok((
+            status[0], c[0][0], c[1][0], c[2][0], c[3][0], c[4][0], c[5][0], c[6][0],
+        ))
     }
 }
