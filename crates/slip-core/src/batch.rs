@@ -51,7 +51,7 @@ impl Executor {
             .num_threads(n)
             .thread_name(|i| format!("slipfast-{i}"))
             .build()
-            .map_err(|_| Error::Unsupported("could not start a thread pool"))?;
+            .map_err(|_| Error::ThreadPool(n))?;
         let pool = Arc::new(pool);
         map.insert(n, pool.clone());
         Ok(Self { pool: Some(pool) })

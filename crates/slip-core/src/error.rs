@@ -28,9 +28,9 @@ pub enum Error {
         /// The accepted values.
         allowed: &'static str,
     },
-    /// The requested combination of model and stance is not defined.
+    /// The inputs do not fit together (a model the map does not cover, arrays of unequal length).
     #[error("{0}")]
-    Unsupported(&'static str),
+    InvalidInput(&'static str),
     /// A result left floating-point range although the inputs were valid (extreme parameters).
     #[error(
         "{what} is not representable in floating point at v = {v}, delta = {delta}; the parameters are too extreme"
@@ -43,6 +43,9 @@ pub enum Error {
         /// The touchdown angle.
         delta: f64,
     },
+    /// The operating system refused the threads of a pool.
+    #[error("could not start a pool of {0} threads")]
+    ThreadPool(usize),
     /// The computation was interrupted (Ctrl-C).
     #[error("interrupted")]
     Interrupted,

@@ -138,7 +138,7 @@ fn check_lengths(v: &[f64], delta: &[f64]) -> Result<(), Error> {
     if v.len() == delta.len() {
         Ok(())
     } else {
-        Err(Error::Unsupported("v and delta must have the same length"))
+        Err(Error::InvalidInput("v and delta must have the same length"))
     }
 }
 
@@ -197,12 +197,14 @@ pub fn gravity_free_batch<S: Spring>(
     between: Between<'_>,
 ) -> Result<(), Error> {
     check_lengths(v, delta)?;
+    let optional = [out.ddelta.as_deref(), out.dsweep.as_deref()];
     if out.len() != v.len()
         || [&out.v, &out.delta, &out.v_lo, &out.delta_lo, &out.sweep]
             .iter()
             .any(|c| c.len() != v.len())
+        || optional.iter().flatten().any(|c| c.len() != v.len())
     {
-        return Err(Error::Unsupported(
+        return Err(Error::InvalidInput(
             "output columns must have the batch's length",
         ));
     }
@@ -210,7 +212,7 @@ pub fn gravity_free_batch<S: Spring>(
     check_speeds(hopper.params().m, v)?;
     check_angles(delta)?;
     if hopper.params().d != 0.0 {
-        return Err(Error::Unsupported(
+        return Err(Error::InvalidInput(
             "the gravity-free map of section 2.1 needs d = 0 (the hip at the centre of mass)",
         ));
     }
@@ -244,7 +246,7 @@ pub fn sweep_batch<S: Spring>(
 ) -> Result<(), Error> {
     check_range(hopper, v, delta)?;
     if values.len() != v.len() || derivatives.as_ref().is_some_and(|d| d.len() != v.len()) {
-        return Err(Error::Unsupported(
+        return Err(Error::InvalidInput(
             "output arrays must have the batch's length",
         ));
     }
@@ -310,7 +312,7 @@ pub fn turning_point_batch<S: Spring>(
         turning_point::<f64, _>(hopper, v[i], d).zeta
     };
     if out.len() != v.len() {
-        return Err(Error::Unsupported(
+        return Err(Error::InvalidInput(
             "output array must have the batch's length",
         ));
     }

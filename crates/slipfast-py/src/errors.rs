@@ -4,7 +4,7 @@
 //! inherit from the standard `ValueError`); this module imports them.
 
 use pyo3::PyErr;
-use pyo3::exceptions::PyKeyboardInterrupt;
+use pyo3::exceptions::{PyKeyboardInterrupt, PyRuntimeError};
 use slip_core::Error;
 
 pyo3::import_exception!(slipfast.exceptions, InvalidParameterError);
@@ -13,6 +13,7 @@ pyo3::import_exception!(slipfast.exceptions, InvalidParameterError);
 pub fn to_py(err: Error) -> PyErr {
     match err {
         Error::Interrupted => PyKeyboardInterrupt::new_err("interrupted"),
+        Error::ThreadPool(_) => PyRuntimeError::new_err(err.to_string()),
         other => InvalidParameterError::new_err(other.to_string()),
     }
 }
