@@ -19,6 +19,7 @@ pub mod error;
 pub mod evaluate;
 pub mod gravity_free;
 pub mod hopper;
+pub mod ode;
 pub mod quadrature;
 pub mod roots;
 pub mod scalar;

@@ -1,0 +1,538 @@
+//! Adaptive Dormand–Prince 5(4) on fixed-size states, with dense output and event location.
+//!
+//! Hairer's `DOPRI5` in structure: automatic first step (`hinit`), PI step-size control, FSAL,
+//! Shampine's continuous extension, statistics, and hard bounds on steps and step size reported as
+//! errors. Events are located on the dense output of each accepted step: the event functions are
+//! sampled at [`EVENT_SAMPLES`] points inside the step (so that two sign changes within one step
+//! are seen and the earliest is taken, where a check of the step's ends would miss both; a dip of
+//! |g| between samples is searched for a hidden crossing pair, as at a near-grazing contact), then the
+//! crossing is solved by a bracketed Illinois iteration to a few ulps in time. A function that is
+//! zero at the start of the integration does not fire there. Nothing is allocated per step.
+
+use super::tableau::*;
+use nalgebra::SVector;
+use thiserror::Error;
+
+/// A state of dimension `N`.
+pub type State<const N: usize> = SVector<f64, N>;
+
+/// Samples of each event function per step (sign changes closer than h / `EVENT_SAMPLES` can pair
+/// up unseen: a grazing contact within one sample interval).
+pub const EVENT_SAMPLES: usize = 8;
+
+/// Error control: the local error of each component is kept below `atol + rtol |y|`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Tolerances {
+    /// Relative tolerance.
+    pub rtol: f64,
+    /// Absolute tolerance.
+    pub atol: f64,
+}
+
+/// Hard bounds; hitting one is an [`OdeError`], never a hang.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Limits {
+    /// Most steps (accepted and rejected).
+    pub max_steps: usize,
+    /// Smallest step size allowed.
+    pub h_min: f64,
+    /// Largest step size allowed.
+    pub h_max: f64,
+}
+
+impl Default for Limits {
+    fn default() -> Self {
+        Self {
+            max_steps: 100_000,
+            h_min: 1e-14,
+            h_max: f64::INFINITY,
+        }
+    }
+}
+
+/// Work done by an integration.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+pub struct Stats {
+    /// Right-hand-side evaluations.
+    pub evaluations: usize,
+    /// Accepted steps.
+    pub accepted: usize,
+    /// Rejected steps.
+    pub rejected: usize,
+}
+
+/// Why an integration stopped before its end.
+#[derive(Debug, Clone, Copy, PartialEq, Error)]
+pub enum OdeError {
+    /// More than `max_steps` steps.
+    #[error("more than {max_steps} integration steps before t = {t}")]
+    TooManySteps {
+        /// Where the integration stopped.
+        t: f64,
+        /// The bound.
+        max_steps: usize,
+    },
+    /// The step size fell below `h_min`.
+    #[error("integration step {h:e} below the minimum at t = {t}")]
+    StepTooSmall {
+        /// Where the integration stopped.
+        t: f64,
+        /// The rejected step size.
+        h: f64,
+    },
+}
+
+/// Which sign changes of an event function count.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Direction {
+    /// From negative to non-negative.
+    Rising,
+    /// From positive to non-positive.
+    Falling,
+    /// Either.
+    Either,
+}
+
+/// An event g(t, y) = 0.
+pub struct Event<'a, const N: usize> {
+    /// The event function.
+    pub g: &'a dyn Fn(f64, &State<N>) -> f64,
+    /// Which crossings count.
+    pub direction: Direction,
+    /// Whether the integration stops at the event.
+    pub terminal: bool,
+}
+
+/// A located event.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct EventHit<const N: usize> {
+    /// Index of the event in the list given.
+    pub index: usize,
+    /// Event time.
+    pub t: f64,
+    /// State at the event (from the dense output).
+    pub y: State<N>,
+}
+
+/// The continuous extension of one accepted step: y(t) for t in [t0, t1].
+#[derive(Debug, Clone, Copy)]
+pub struct DenseStep<const N: usize> {
+    /// Start of the step.
+    pub t0: f64,
+    /// End of the part of the step that was integrated (t0 + h, or a terminal event's time).
+    pub t1: f64,
+    /// Step size.
+    pub h: f64,
+    r: [State<N>; 5],
+}
+
+impl<const N: usize> DenseStep<N> {
+    /// y at time t (fourth-order accurate inside the step, exact at its ends).
+    #[inline]
+    pub fn eval(&self, t: f64) -> State<N> {
+        let th = (t - self.t0) / self.h;
+        let th1 = 1.0 - th;
+        let [r1, r2, r3, r4, r5] = &self.r;
+        r1 + (r2 + (r3 + (r4 + r5 * th1) * th) * th1) * th
+    }
+}
+
+/// What the observer of an integration is shown.
+pub enum Observation<'s, const N: usize> {
+    /// An accepted step (up to a terminal event, if one ends it).
+    Step(&'s DenseStep<N>),
+    /// A non-terminal event.
+    Event(&'s EventHit<N>),
+}
+
+/// The end of an integration.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Solution<const N: usize> {
+    /// Final time (t_end, or the time of the terminal event).
+    pub t: f64,
+    /// Final state.
+    pub y: State<N>,
+    /// The terminal event that ended it, if any.
+    pub event: Option<EventHit<N>>,
+    /// Work done.
+    pub stats: Stats,
+}
+
+#[inline]
+fn weighted_rms<const N: usize>(
+    e: &State<N>,
+    y0: &State<N>,
+    y1: &State<N>,
+    tol: Tolerances,
+) -> f64 {
+    let mut acc = 0.0;
+    for i in 0..N {
+        let sc = tol.atol + tol.rtol * y0[i].abs().max(y1[i].abs());
+        let r = e[i] / sc;
+        acc += r * r;
+    }
+    (acc / N as f64).sqrt()
+}
+
+/// Hairer's `hinit`: a first step from the size of y, f(y) and an estimate of y″.
+fn initial_step<const N: usize, F: FnMut(f64, &State<N>) -> State<N>>(
+    f: &mut F,
+    t0: f64,
+    y0: &State<N>,
+    f0: &State<N>,
+    tol: Tolerances,
+    h_max: f64,
+    stats: &mut Stats,
+) -> f64 {
+    let sk = y0.map(|y| tol.atol + tol.rtol * y.abs());
+    let dnf = f0.component_div(&sk).norm_squared() / N as f64;
+    let dny = y0.component_div(&sk).norm_squared() / N as f64;
+    let mut h = if dnf <= 1e-10 || dny <= 1e-10 {
+        1e-6
+    } else {
+        (dny / dnf).sqrt() * 0.01
+    };
+    h = h.min(h_max);
+    let y1 = y0 + f0 * h;
+    let f1 = f(t0 + h, &y1);
+    stats.evaluations += 1;
+    let der2 = ((f1 - f0).component_div(&sk).norm_squared() / N as f64).sqrt() / h;
+    let der12 = der2.abs().max(dnf.sqrt());
+    let h1 = if der12 <= 1e-15 {
+        (h * 1e-3).max(1e-6)
+    } else {
+        (0.01 / der12).powf(1.0 / 5.0)
+    };
+    (100.0 * h).min(h1).min(h_max)
+}
+
+/// Per-event state between steps.
+#[derive(Clone, Copy)]
+struct Tracker {
+    /// g at the end of the last accepted step (or where it was last non-zero).
+    last: f64,
+    /// False while g has been exactly zero since the start.
+    armed: bool,
+}
+
+fn crosses(dir: Direction, a: f64, b: f64) -> bool {
+    match dir {
+        Direction::Rising => a < 0.0 && b >= 0.0,
+        Direction::Falling => a > 0.0 && b <= 0.0,
+        Direction::Either => (a < 0.0 && b >= 0.0) || (a > 0.0 && b <= 0.0),
+    }
+}
+
+/// The earliest crossing of `g` (on a step's dense output) in [t, t + h] in the given direction,
+/// from [`EVENT_SAMPLES`] samples: a sign change between samples is solved for directly; where
+/// |g| dips between samples without changing sign (a near-grazing approach), the dip's bottom is
+/// searched, and a crossing pair there is found too. Updates the tracker to the step's end.
+fn first_crossing(
+    g: &dyn Fn(f64) -> f64,
+    dir: Direction,
+    tr: &mut Tracker,
+    t: f64,
+    h: f64,
+    g_end: f64,
+) -> Option<f64> {
+    let mut ts = [0.0; EVENT_SAMPLES + 1];
+    let mut gs = [0.0; EVENT_SAMPLES + 1];
+    ts[0] = t;
+    gs[0] = tr.last;
+    for j in 1..=EVENT_SAMPLES {
+        ts[j] = if j == EVENT_SAMPLES {
+            t + h
+        } else {
+            t + h * (j as f64 / EVENT_SAMPLES as f64)
+        };
+        gs[j] = if j == EVENT_SAMPLES { g_end } else { g(ts[j]) };
+    }
+    // Until g has left zero (it started there), nothing counts.
+    let mut start = 0;
+    if !tr.armed {
+        match (1..=EVENT_SAMPLES).find(|&j| gs[j] != 0.0) {
+            Some(j) => {
+                tr.armed = true;
+                start = j;
+            }
+            None => return None,
+        }
+    }
+    tr.last = g_end;
+    for j in start + 1..=EVENT_SAMPLES {
+        let (ta, ga, tb, gb) = (ts[j - 1], gs[j - 1], ts[j], gs[j]);
+        if crosses(dir, ga, gb) {
+            return Some(locate(g, ta, ga, tb, gb));
+        }
+        // A dip of |g| around sample j that does not change sign at the samples.
+        if j < EVENT_SAMPLES && j > start {
+            let gc = gs[j + 1];
+            let same_sign = ga.signum() == gb.signum() && gb.signum() == gc.signum() && gb != 0.0;
+            if same_sign && gb.abs() < ga.abs() && gb.abs() <= gc.abs() {
+                let (tm, gm) = bottom_of_dip(g, ta, ts[j + 1], gb.signum());
+                if gm.signum() != gb.signum() || gm == 0.0 {
+                    if crosses(dir, ga, gm) {
+                        return Some(locate(g, ta, ga, tm, gm));
+                    }
+                    if crosses(dir, gm, gc) {
+                        return Some(locate(g, tm, gm, ts[j + 1], gc));
+                    }
+                }
+            }
+        }
+    }
+    None
+}
+
+/// Searches [a, b] for the bottom of a dip of |g| (golden section) and returns a point where g has
+/// crossed to the other sign than `side`, if the search meets one, else the bottom.
+fn bottom_of_dip(g: &dyn Fn(f64) -> f64, mut a: f64, mut b: f64, side: f64) -> (f64, f64) {
+    const R: f64 = 0.618_033_988_749_894_9;
+    let mut x1 = b - R * (b - a);
+    let mut x2 = a + R * (b - a);
+    let (mut g1, mut g2) = (g(x1), g(x2));
+    for _ in 0..60 {
+        if g1.abs() <= g2.abs() {
+            b = x2;
+            x2 = x1;
+            g2 = g1;
+            x1 = b - R * (b - a);
+            g1 = g(x1);
+        } else {
+            a = x1;
+            x1 = x2;
+            g1 = g2;
+            x2 = a + R * (b - a);
+            g2 = g(x2);
+        }
+        if g1.signum() != side || g1 == 0.0 {
+            return (x1, g1);
+        }
+        if g2.signum() != side || g2 == 0.0 {
+            return (x2, g2);
+        }
+        if (b - a) <= 4.0 * f64::EPSILON * b.abs() {
+            break;
+        }
+    }
+    if g1.abs() <= g2.abs() {
+        (x1, g1)
+    } else {
+        (x2, g2)
+    }
+}
+
+/// The root of g on [ta, tb] (g(ta), g(tb) of opposite signs or g(tb) = 0), by the Illinois
+/// variant of regula falsi, to a few ulps in t.
+fn locate<F: FnMut(f64) -> f64>(
+    mut g: F,
+    mut ta: f64,
+    mut ga: f64,
+    mut tb: f64,
+    mut gb: f64,
+) -> f64 {
+    let mut side = 0i8;
+    for _ in 0..200 {
+        if gb == 0.0 {
+            return tb;
+        }
+        let width = tb - ta;
+        if width.abs() <= 4.0 * f64::EPSILON * ta.abs().max(tb.abs()).max(f64::MIN_POSITIVE) {
+            return tb;
+        }
+        let mut t = tb - gb * width / (gb - ga);
+        if !(t > ta.min(tb) && t < ta.max(tb)) {
+            t = 0.5 * (ta + tb);
+        }
+        let gt = g(t);
+        if gt == 0.0 {
+            return t;
+        }
+        if (gt < 0.0) == (gb < 0.0) {
+            tb = t;
+            gb = gt;
+            if side == 1 {
+                ga *= 0.5;
+            }
+            side = 1;
+        } else {
+            ta = t;
+            ga = gt;
+            if side == -1 {
+                gb *= 0.5;
+            }
+            side = -1;
+        }
+    }
+    tb
+}
+
+/// Integrates y′ = f(t, y) from (t0, y0) to `t_end` (> t0), stopping at the first terminal event.
+///
+/// `h0` fixes the first step (else `hinit` chooses it). The observer sees every accepted step's
+/// dense output and every non-terminal event.
+#[allow(clippy::too_many_arguments)]
+pub fn solve<const N: usize, F>(
+    mut f: F,
+    t0: f64,
+    y0: State<N>,
+    t_end: f64,
+    tol: Tolerances,
+    limits: Limits,
+    h0: Option<f64>,
+    events: &[Event<'_, N>],
+    observer: &mut dyn FnMut(Observation<'_, N>),
+) -> Result<Solution<N>, OdeError>
+where
+    F: FnMut(f64, &State<N>) -> State<N>,
+{
+    const SAFE: f64 = 0.9;
+    const BETA: f64 = 0.04; // PI control (Gustafsson), as in DOPRI5
+    const EXPO1: f64 = 0.2 - BETA * 0.75;
+    const FAC_MIN: f64 = 0.2; // step may shrink to a fifth ...
+    const FAC_MAX: f64 = 10.0; // ... or grow tenfold
+
+    let mut stats = Stats::default();
+    let mut t = t0;
+    let mut y = y0;
+    let mut k1 = f(t, &y);
+    stats.evaluations += 1;
+    let mut h = match h0 {
+        Some(h) => h,
+        None => initial_step(&mut f, t, &y, &k1, tol, limits.h_max, &mut stats),
+    }
+    .min(limits.h_max);
+    let mut fac_old: f64 = 1e-4;
+    let mut rejected_last = false;
+
+    const NO_TRACK: Tracker = Tracker {
+        last: 0.0,
+        armed: false,
+    };
+    let mut trackers = [NO_TRACK; 8];
+    assert!(events.len() <= trackers.len(), "at most 8 events");
+    for (tr, ev) in trackers.iter_mut().zip(events) {
+        let g = (ev.g)(t, &y);
+        *tr = Tracker {
+            last: g,
+            armed: g != 0.0,
+        };
+    }
+
+    loop {
+        if stats.accepted + stats.rejected >= limits.max_steps {
+            return Err(OdeError::TooManySteps {
+                t,
+                max_steps: limits.max_steps,
+            });
+        }
+        let mut last = false;
+        if t + h >= t_end {
+            h = t_end - t;
+            last = true;
+        }
+        if h < limits.h_min && !last {
+            return Err(OdeError::StepTooSmall { t, h });
+        }
+        let k2 = f(t + C2 * h, &(y + k1 * (A21 * h)));
+        let k3 = f(t + C3 * h, &(y + (k1 * A31 + k2 * A32) * h));
+        let k4 = f(t + C4 * h, &(y + (k1 * A41 + k2 * A42 + k3 * A43) * h));
+        let k5 = f(
+            t + C5 * h,
+            &(y + (k1 * A51 + k2 * A52 + k3 * A53 + k4 * A54) * h),
+        );
+        let k6 = f(
+            t + h,
+            &(y + (k1 * A61 + k2 * A62 + k3 * A63 + k4 * A64 + k5 * A65) * h),
+        );
+        let y1 = y + (k1 * A71 + k3 * A73 + k4 * A74 + k5 * A75 + k6 * A76) * h;
+        let k7 = f(t + h, &y1);
+        stats.evaluations += 6;
+        let e = (k1 * E1 + k3 * E3 + k4 * E4 + k5 * E5 + k6 * E6 + k7 * E7) * h;
+        let err = weighted_rms(&e, &y, &y1, tol);
+        if !err.is_finite() {
+            // A stage left the domain of f (or overflowed): retry much shorter.
+            stats.rejected += 1;
+            rejected_last = true;
+            h *= FAC_MIN;
+            if h < limits.h_min {
+                return Err(OdeError::StepTooSmall { t, h });
+            }
+            continue;
+        }
+        let fac11 = err.powf(EXPO1);
+        if err > 1.0 {
+            stats.rejected += 1;
+            rejected_last = true;
+            h /= (fac11 / SAFE).min(1.0 / FAC_MIN);
+            continue;
+        }
+        stats.accepted += 1;
+        // Dense output (CONTD5).
+        let ydiff = y1 - y;
+        let bspl = k1 * h - ydiff;
+        let dense = DenseStep {
+            t0: t,
+            t1: t + h,
+            h,
+            r: [
+                y,
+                ydiff,
+                bspl,
+                ydiff - k7 * h - bspl,
+                (k1 * D1 + k3 * D3 + k4 * D4 + k5 * D5 + k6 * D6 + k7 * D7) * h,
+            ],
+        };
+        // Events: sample each function inside the step and take the earliest crossing.
+        let mut first: Option<(f64, usize)> = None;
+        for (i, ev) in events.iter().enumerate() {
+            let g = |s: f64| (ev.g)(s, &dense.eval(s));
+            let g_end = (ev.g)(t + h, &y1);
+            let hit = first_crossing(&g, ev.direction, &mut trackers[i], t, h, g_end);
+            if let Some(te) = hit
+                && first.is_none_or(|(tf, _)| te < tf)
+            {
+                first = Some((te, i));
+            }
+        }
+        if let Some((te, i)) = first {
+            let hit = EventHit {
+                index: i,
+                t: te,
+                y: dense.eval(te),
+            };
+            if events[i].terminal {
+                observer(Observation::Step(&DenseStep { t1: te, ..dense }));
+                return Ok(Solution {
+                    t: te,
+                    y: hit.y,
+                    event: Some(hit),
+                    stats,
+                });
+            }
+            observer(Observation::Event(&hit));
+        }
+        observer(Observation::Step(&dense));
+        t += h;
+        y = y1;
+        k1 = k7; // FSAL
+        if last {
+            return Ok(Solution {
+                t,
+                y,
+                event: None,
+                stats,
+            });
+        }
+        // PI step-size control.
+        let mut fac = fac11 / fac_old.powf(BETA);
+        fac = (fac / SAFE).clamp(1.0 / FAC_MAX, 1.0 / FAC_MIN);
+        let mut h_new = (h / fac).min(limits.h_max);
+        if rejected_last {
+            h_new = h_new.min(h);
+        }
+        fac_old = err.max(1e-4);
+        rejected_last = false;
+        h = h_new;
+    }
+}
