@@ -94,9 +94,11 @@ def test_wrong_types_raise_type_error(make):
         make()
 
 
-def test_unimplemented_gravity_stance_says_so():
+def test_unimplemented_gravity_derivatives_say_so():
     with pytest.raises(NotImplementedError, match="gravity"):
-        hopper().return_map(5.0, 0.3, stance="gravity")
+        hopper().return_map(5.0, 0.3, stance="gravity", derivative=True)
+    with pytest.raises(NotImplementedError, match="gravity"):
+        hopper().return_map([5.0], 0.3, stance="gravity", derivative=True)
 
 
 def test_integer_arrays_and_lists_are_converted():

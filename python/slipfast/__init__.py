@@ -16,7 +16,7 @@ Examples
 """
 
 from slipfast._core import __version__
-from slipfast.exceptions import InvalidParameterError, SlipError
+from slipfast.exceptions import IntegrationError, InvalidParameterError, SlipError
 from slipfast.hopper import Hopper
 from slipfast.results import MapResult, StanceResult
 from slipfast.springs import AirSpring, AirSpringLLS, LinearSpring, Spring
@@ -26,6 +26,7 @@ __all__ = [
     "AirSpring",
     "AirSpringLLS",
     "Hopper",
+    "IntegrationError",
     "InvalidParameterError",
     "LinearSpring",
     "MapResult",

@@ -1,7 +1,7 @@
 """The compiled core of slipfast (private; use the ``slipfast`` package)."""
 
 from collections.abc import Callable
-from typing import final
+from typing import Any, final
 
 import numpy as np
 import numpy.typing as npt
@@ -62,7 +62,7 @@ class Hopper:
         derivative: bool,
         n_threads: int | None = None,
         progress: Callable[[int], None] | None = None,
-    ) -> dict[str, npt.NDArray[np.float64] | npt.NDArray[np.int8]]: ...
+    ) -> dict[str, Any]: ...
     def sweep_angle_scalar(
         self, v: float, delta: float, derivative: bool
     ) -> tuple[float, float]: ...
@@ -70,3 +70,17 @@ class Hopper:
     def gravity_free_scalar(
         self, stage: str, v: float, delta: float, derivative: bool
     ) -> tuple[int, float, float, float, float, float, float, float]: ...
+    def gravity(
+        self,
+        stage: str,
+        v: _F64,
+        delta: _F64,
+        rtol: float,
+        atol: float,
+        max_steps: int,
+        n_threads: int | None = None,
+        progress: Callable[[int], None] | None = None,
+    ) -> dict[str, Any]: ...
+    def gravity_scalar(
+        self, stage: str, v: float, delta: float, rtol: float, atol: float, max_steps: int
+    ) -> tuple[int, float, float, float, float, float]: ...

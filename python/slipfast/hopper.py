@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import math
+import numbers
 from typing import Any, Literal, TypeGuard, overload
 
 import numpy as np
@@ -11,6 +12,7 @@ import numpy.typing as npt
 from slipfast import _core as _ext
 from slipfast._progress import progress_callback
 from slipfast._validate import broadcast_points, real_parameter, thread_count
+from slipfast.exceptions import InvalidParameterError
 from slipfast.results import MapResult, StanceResult
 from slipfast.springs import AirSpring, AirSpringLLS, LinearSpring, Spring
 from slipfast.status import Status
@@ -19,6 +21,13 @@ ArrayLike = float | npt.ArrayLike
 FloatOrArray = float | npt.NDArray[np.float64]
 Stance = Literal["gravity-free", "gravity"]
 _STANCES = ("gravity-free", "gravity")
+
+DEFAULT_RTOL = 1e-10
+"""Default relative tolerance of the stance integration (``stance="gravity"``)."""
+DEFAULT_ATOL = 1e-12
+"""Default absolute tolerance of the stance integration."""
+DEFAULT_MAX_STEPS = 100_000
+"""Default step bound of the stance integration."""
 
 
 class Hopper:
@@ -292,30 +301,20 @@ class Hopper:
         *,
         stance: Stance = "gravity-free",
         derivative: bool = False,
+        rtol: float = DEFAULT_RTOL,
+        atol: float = DEFAULT_ATOL,
+        max_steps: int = DEFAULT_MAX_STEPS,
         n_threads: int | None = None,
         progress: bool | None = None,
     ) -> StanceResult:
-        """The stance map P_st of (2.18): touchdown (v, δ) to liftoff (v_LO, δ_LO).
+        """The stance map: touchdown (v, δ) to liftoff (v_LO, δ_LO), (2.18) or (2.6).
 
         Arguments as for :meth:`return_map`.
         """
-        if _is_scalar(v) and _is_scalar(delta):
-            _check_stance(stance)
-            thread_count(n_threads)
-            st, _, _, vlo, dlo, sw, _, dsw = self._core.gravity_free_scalar(
-                "stance", float(v), float(delta), bool(derivative)
-            )
-            return StanceResult(vlo, dlo, sw, Status(st), dsw if derivative else None)
-        raw, shape, scalar = self._gravity_free(
-            "stance", v, delta, stance, derivative, n_threads, progress
+        r = self._evaluate(
+            "stance", v, delta, stance, derivative, rtol, atol, max_steps, n_threads, progress
         )
-        return StanceResult(
-            v_lo=_shape(raw["v_lo"], shape, scalar),
-            delta_lo=_shape(raw["delta_lo"], shape, scalar),
-            sweep=_shape(raw["sweep"], shape, scalar),
-            status=_status(raw["status"], shape, scalar),
-            dsweep=_shape(raw["dsweep"], shape, scalar) if derivative else None,
-        )
+        return StanceResult(r["v_lo"], r["delta_lo"], r["sweep"], r["status"], r.get("dsweep"))
 
     def return_map(
         self,
@@ -324,10 +323,13 @@ class Hopper:
         *,
         stance: Stance = "gravity-free",
         derivative: bool = False,
+        rtol: float = DEFAULT_RTOL,
+        atol: float = DEFAULT_ATOL,
+        max_steps: int = DEFAULT_MAX_STEPS,
         n_threads: int | None = None,
         progress: bool | None = None,
     ) -> MapResult:
-        """The touchdown-to-touchdown return map P of (2.20).
+        """The touchdown-to-touchdown return map P.
 
         Parameters
         ----------
@@ -336,12 +338,18 @@ class Hopper:
         delta : float or array_like
             Touchdown angle δ below the horizontal, finite (NaN gives ``Status.NAN_INPUT``;
             outside (β − π/2, β), ``Status.TOUCHDOWN_OUT_OF_RANGE``). Broadcasts against ``v``.
-        stance : {"gravity-free"}, default "gravity-free"
-            The stance model: "gravity-free" is the mixed approximation of section 2.1 (gravity
-            in the flight and the liftoff speed, not in the sweep). The exact stance with
-            gravity ("gravity") is not available yet.
+        stance : {"gravity-free", "gravity"}, default "gravity-free"
+            The stance model. "gravity-free" is the mixed approximation of section 2.1, the map
+            (2.20): gravity in the flight and the liftoff speed, not in the sweep. "gravity"
+            integrates the stance (2.6) with gravity (d = 0), adaptive Dormand–Prince 5(4) with
+            event location; the flight (2.5) is closed-form.
         derivative : bool, default False
-            Also return the exact dδ_{n+1}/dδ_n and ∂Δψ/∂δ_n.
+            Also return the exact dδ_{n+1}/dδ_n and ∂Δψ/∂δ_n (gravity-free stance only, for now).
+        rtol, atol : float, default 1e-10, 1e-12
+            Integrator tolerances for ``stance="gravity"``.
+        max_steps : int, default 100000
+            Integrator step bound for ``stance="gravity"``: a single point that hits it raises
+            ``IntegrationError``; inside a batch it gets ``Status.NO_LIFTOFF``.
         n_threads : int, optional
             Threads to use (default: all cores).
         progress : bool, optional
@@ -358,53 +366,77 @@ class Hopper:
         ------
         InvalidParameterError
             For a speed that is not finite and positive, an infinite angle, an unknown
-            ``stance``, or the gravity-free stance with d > 0.
+            ``stance``, bad tolerances, or d > 0 (the pitching map is not available yet).
+        IntegrationError
+            For a single point whose stance hits the integrator's bounds.
 
         """
-        if _is_scalar(v) and _is_scalar(delta):
-            _check_stance(stance)
-            thread_count(n_threads)
-            st, vn, dn, vlo, dlo, sw, dd, dsw = self._core.gravity_free_scalar(
-                "return", float(v), float(delta), bool(derivative)
-            )
-            if derivative:
-                return MapResult(vn, dn, Status(st), vlo, dlo, sw, dd, dsw)
-            return MapResult(vn, dn, Status(st), vlo, dlo, sw)
-        raw, shape, scalar = self._gravity_free(
-            "return", v, delta, stance, derivative, n_threads, progress
+        r = self._evaluate(
+            "return", v, delta, stance, derivative, rtol, atol, max_steps, n_threads, progress
         )
         return MapResult(
-            v=_shape(raw["v"], shape, scalar),
-            delta=_shape(raw["delta"], shape, scalar),
-            status=_status(raw["status"], shape, scalar),
-            v_lo=_shape(raw["v_lo"], shape, scalar),
-            delta_lo=_shape(raw["delta_lo"], shape, scalar),
-            sweep=_shape(raw["sweep"], shape, scalar),
-            ddelta=_shape(raw["ddelta"], shape, scalar) if derivative else None,
-            dsweep=_shape(raw["dsweep"], shape, scalar) if derivative else None,
+            r["v"],
+            r["delta"],
+            r["status"],
+            r["v_lo"],
+            r["delta_lo"],
+            r["sweep"],
+            r.get("ddelta"),
+            r.get("dsweep"),
         )
 
-    def _gravity_free(
+    def _evaluate(
         self,
         stage: str,
         v: ArrayLike,
         delta: ArrayLike,
         stance: str,
         derivative: bool,
+        rtol: float,
+        atol: float,
+        max_steps: int,
         n_threads: int | None,
         progress: bool | None,
-    ) -> tuple[dict[str, npt.NDArray[Any]], tuple[int, ...], bool]:
+    ) -> dict[str, Any]:
+        """Run one of the core's maps; scalars for scalar inputs, arrays otherwise."""
         _check_stance(stance)
+        threads = thread_count(n_threads)
+        gravity = stance == "gravity"
+        if gravity:
+            if derivative:
+                raise NotImplementedError(
+                    "exact derivatives of the map with gravity (variational equations) are not "
+                    "implemented yet; use stance='gravity-free' or finite differences"
+                )
+            rtol_f = real_parameter("rtol", rtol)
+            atol_f = real_parameter("atol", atol)
+            steps = _positive_int("max_steps", max_steps)
+        names = ("status", "v", "delta", "v_lo", "delta_lo", "sweep")
+        if _is_scalar(v) and _is_scalar(delta):
+            if gravity:
+                values = self._core.gravity_scalar(
+                    stage, float(v), float(delta), rtol_f, atol_f, steps
+                )
+                out: dict[str, Any] = dict(zip(names, values, strict=True))
+            else:
+                values8 = self._core.gravity_free_scalar(
+                    stage, float(v), float(delta), bool(derivative)
+                )
+                out = dict(zip((*names, "ddelta", "dsweep"), values8, strict=True))
+            out["status"] = Status(out["status"])
+            if not derivative:
+                out.pop("ddelta", None)
+                out.pop("dsweep", None)
+            return out
         shape, scalar, (vf, df) = broadcast_points(v=v, delta=delta)
-        raw = self._core.gravity_free(
-            stage,
-            vf,
-            df,
-            bool(derivative),
-            thread_count(n_threads),
-            progress_callback(progress, vf.size),
-        )
-        return raw, shape, scalar
+        callback = progress_callback(progress, vf.size)
+        if gravity:
+            raw = self._core.gravity(stage, vf, df, rtol_f, atol_f, steps, threads, callback)
+        else:
+            raw = self._core.gravity_free(stage, vf, df, bool(derivative), threads, callback)
+        out = {name: _shape(arr, shape, scalar) for name, arr in raw.items() if name != "status"}
+        out["status"] = _status(raw["status"], shape, scalar)
+        return out
 
 
 def _is_scalar(x: object) -> TypeGuard[float]:
@@ -418,16 +450,17 @@ def _rebuild_hopper(spring: Spring, kwargs: dict[str, Any]) -> Hopper:
 
 def _check_stance(stance: str) -> None:
     if stance not in _STANCES:
-        from slipfast.exceptions import InvalidParameterError
-
         raise InvalidParameterError(
             f"stance must be one of 'gravity-free', 'gravity'; got {stance!r}"
         )
-    if stance == "gravity":
-        raise NotImplementedError(
-            "stance='gravity' (the exact stance of (2.6)) is not implemented yet; "
-            "use stance='gravity-free'"
-        )
+
+
+def _positive_int(name: str, value: Any) -> int:
+    if isinstance(value, bool) or not isinstance(value, numbers.Integral):
+        raise TypeError(f"{name} must be an int; got {type(value).__name__}")
+    if value < 1:
+        raise InvalidParameterError(f"{name} must be a positive integer; got {value}")
+    return int(value)
 
 
 def _shape(values: npt.NDArray[np.float64], shape: tuple[int, ...], scalar: bool) -> FloatOrArray:

@@ -12,7 +12,8 @@ pub enum Status {
     TouchdownOutOfRange = 1,
     /// The liftoff point lies higher than the energy allows: v_LO² < 0 in (2.14) (SPEC §4.7).
     NoLiftoffEnergy = 2,
-    /// The body lifts off moving backwards (δ_LO ≥ π/2): locomotion reverses.
+    /// The body lifts off moving backwards (δ_LO ≥ π/2, horizontal velocity ≤ 0): locomotion
+    /// reverses.
     Reversal = 3,
     /// The flight never reaches the touchdown height on a descending branch: inequality (2.26) fails.
     Stumble = 4,
@@ -20,11 +21,15 @@ pub enum Status {
     NanInput = 5,
     /// The parameters are so extreme that the computation left floating-point range.
     NumericalFailure = 6,
+    /// The body falls in stance: the centre of mass (or the hip) reaches the ground.
+    Fall = 7,
+    /// The stance did not end within the integrator's bounds (time, steps, step size).
+    NoLiftoff = 8,
 }
 
 impl Status {
     /// Every status, in code order.
-    pub const ALL: [Status; 7] = [
+    pub const ALL: [Status; 9] = [
         Status::Ok,
         Status::TouchdownOutOfRange,
         Status::NoLiftoffEnergy,
@@ -32,6 +37,8 @@ impl Status {
         Status::Stumble,
         Status::NanInput,
         Status::NumericalFailure,
+        Status::Fall,
+        Status::NoLiftoff,
     ];
 
     /// The public name (Python's `slipfast.Status` member).
@@ -44,6 +51,8 @@ impl Status {
             Status::Stumble => "STUMBLE",
             Status::NanInput => "NAN_INPUT",
             Status::NumericalFailure => "NUMERICAL_FAILURE",
+            Status::Fall => "FALL",
+            Status::NoLiftoff => "NO_LIFTOFF",
         }
     }
 

@@ -8,6 +8,7 @@ use pyo3::exceptions::{PyKeyboardInterrupt, PyRuntimeError};
 use slip_core::Error;
 
 pyo3::import_exception!(slipfast.exceptions, InvalidParameterError);
+pyo3::import_exception!(slipfast.exceptions, IntegrationError);
 
 /// A core error as the matching Python exception.
 pub fn to_py(err: Error) -> PyErr {

@@ -1,12 +1,14 @@
 //! Spring laws and hoppers as immutable Python objects.
 
-use crate::errors::to_py;
+use crate::errors::{IntegrationError, to_py};
 use crate::run::run_detached;
 use numpy::{PyArray1, PyArrayMethods, PyReadonlyArray1};
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 use slip_core::evaluate::{self, Stage, StepColumns};
+use slip_core::gravity::StanceOptions;
+use slip_core::ode::{Limits, Tolerances};
 use slip_core::{AirSpring, AirSpringLls, Executor, Hopper, LinearSpring, Params, SpringLaw};
 
 /// A leg-spring law (built by `slipfast.LinearSpring`, `AirSpring`, `AirSpringLLS`).
@@ -91,6 +93,73 @@ fn one_point(
 
 /// One step as a tuple (status, v, delta, v_lo, delta_lo, sweep, ddelta, dsweep).
 type StepTuple = (i8, f64, f64, f64, f64, f64, f64, f64);
+
+fn stance_options(rtol: f64, atol: f64, max_steps: usize) -> StanceOptions {
+    let defaults = StanceOptions::default();
+    StanceOptions {
+        tol: Tolerances { rtol, atol },
+        limits: Limits {
+            max_steps,
+            ..defaults.limits
+        },
+        ..defaults
+    }
+}
+
+/// Allocates the output columns of a map batch of `n` points as numpy arrays, lets `fill` write
+/// them (with the GIL released by the caller's helper) and returns them by name.
+fn map_columns<'py>(
+    py: Python<'py>,
+    n: usize,
+    derivative: bool,
+    fill: impl FnOnce(&mut StepColumns<'_>) -> PyResult<()>,
+) -> PyResult<Bound<'py, PyDict>> {
+    let status = PyArray1::<i8>::zeros(py, n, false);
+    let names = ["v", "delta", "v_lo", "delta_lo", "sweep"];
+    let floats: Vec<_> = names.iter().map(|_| zeros(py, n)).collect();
+    let derivs: Vec<_> = if derivative {
+        vec![zeros(py, n), zeros(py, n)]
+    } else {
+        Vec::new()
+    };
+    {
+        let mut st = status.readwrite();
+        let mut fl: Vec<_> = floats.iter().map(|a| a.readwrite()).collect();
+        let mut de: Vec<_> = derivs.iter().map(|a| a.readwrite()).collect();
+        let fl: Vec<&mut [f64]> = fl
+            .iter_mut()
+            .map(|g| g.as_slice_mut())
+            .collect::<Result<_, _>>()?;
+        let [v_next, delta_next, v_lo, delta_lo, sweep]: [&mut [f64]; 5] = fl
+            .try_into()
+            .map_err(|_| PyValueError::new_err("internal: five output columns expected"))?;
+        let mut de = de
+            .iter_mut()
+            .map(|g| g.as_slice_mut())
+            .collect::<Result<Vec<_>, _>>()?
+            .into_iter();
+        let mut cols = StepColumns {
+            status: st.as_slice_mut()?,
+            v: v_next,
+            delta: delta_next,
+            v_lo,
+            delta_lo,
+            sweep,
+            ddelta: de.next(),
+            dsweep: de.next(),
+        };
+        fill(&mut cols)?;
+    }
+    let dict = PyDict::new(py);
+    dict.set_item("status", status)?;
+    for (name, arr) in names.iter().zip(floats) {
+        dict.set_item(*name, arr)?;
+    }
+    for (name, arr) in ["ddelta", "dsweep"].iter().zip(derivs) {
+        dict.set_item(*name, arr)?;
+    }
+    Ok(dict)
+}
 
 /// A fresh zeroed float64 array of length `n`.
 fn zeros<'py>(py: Python<'py>, n: usize) -> Bound<'py, PyArray1<f64>> {
@@ -195,62 +264,89 @@ impl PyHopper {
         let stage = parse_stage(stage)?;
         let (v, delta) = (v.as_slice()?, delta.as_slice()?);
         let exec = executor(n_threads)?;
-        let n = v.len();
-        let status = PyArray1::<i8>::zeros(py, n, false);
-        let names = ["v", "delta", "v_lo", "delta_lo", "sweep"];
-        let floats: Vec<_> = names.iter().map(|_| zeros(py, n)).collect();
-        let derivs: Vec<_> = if derivative {
-            vec![zeros(py, n), zeros(py, n)]
-        } else {
-            Vec::new()
-        };
-        {
-            let mut st = status.readwrite();
-            let mut fl: Vec<_> = floats.iter().map(|a| a.readwrite()).collect();
-            let mut de: Vec<_> = derivs.iter().map(|a| a.readwrite()).collect();
-            let fl: Vec<&mut [f64]> = fl
-                .iter_mut()
-                .map(|g| g.as_slice_mut())
-                .collect::<Result<_, _>>()?;
-            let [v_next, delta_next, v_lo, delta_lo, sweep]: [&mut [f64]; 5] = fl
-                .try_into()
-                .map_err(|_| PyValueError::new_err("internal: five output columns expected"))?;
-            let mut de = de
-                .iter_mut()
-                .map(|g| g.as_slice_mut())
-                .collect::<Result<Vec<_>, _>>()?
-                .into_iter();
-            let mut cols = StepColumns {
-                status: st.as_slice_mut()?,
-                v: v_next,
-                delta: delta_next,
-                v_lo,
-                delta_lo,
-                sweep,
-                ddelta: de.next(),
-                dsweep: de.next(),
-            };
+        map_columns(py, v.len(), derivative, |cols| {
             run_detached(py, progress.as_ref(), |between| {
-                evaluate::gravity_free_batch(
-                    &self.hopper,
-                    stage,
-                    v,
-                    delta,
-                    &exec,
-                    &mut cols,
-                    between,
-                )
-            })?;
+                evaluate::gravity_free_batch(&self.hopper, stage, v, delta, &exec, cols, between)
+            })
+        })
+    }
+
+    /// The exact stance or return map with gravity in stance (d = 0), as for `gravity_free`
+    /// (no derivatives yet). Integrator bounds give status NO_LIFTOFF.
+    #[pyo3(signature = (stage, v, delta, rtol, atol, max_steps, n_threads=None, progress=None))]
+    #[allow(clippy::too_many_arguments)]
+    fn gravity<'py>(
+        &self,
+        py: Python<'py>,
+        stage: &str,
+        v: PyReadonlyArray1<'py, f64>,
+        delta: PyReadonlyArray1<'py, f64>,
+        rtol: f64,
+        atol: f64,
+        max_steps: usize,
+        n_threads: Option<usize>,
+        progress: Option<Bound<'py, PyAny>>,
+    ) -> PyResult<Bound<'py, PyDict>> {
+        let stage = parse_stage(stage)?;
+        let opts = stance_options(rtol, atol, max_steps);
+        let (v, delta) = (v.as_slice()?, delta.as_slice()?);
+        let exec = executor(n_threads)?;
+        map_columns(py, v.len(), false, |cols| {
+            run_detached(py, progress.as_ref(), |between| {
+                evaluate::gravity_batch(&self.hopper, stage, v, delta, &opts, &exec, cols, between)
+            })
+        })
+    }
+
+    /// One exact step as (status, v, delta, v_lo, delta_lo, sweep); the integrator's bounds
+    /// raise `IntegrationError` instead of returning NO_LIFTOFF.
+    fn gravity_scalar(
+        &self,
+        stage: &str,
+        v: f64,
+        delta: f64,
+        rtol: f64,
+        atol: f64,
+        max_steps: usize,
+    ) -> PyResult<(i8, f64, f64, f64, f64, f64)> {
+        let stage = parse_stage(stage)?;
+        let opts = stance_options(rtol, atol, max_steps);
+        let mut status = [0i8];
+        let mut c = [[f64::NAN]; 5];
+        let [cv, cd, clo, cdlo, csw] = &mut c;
+        let mut cols = StepColumns {
+            status: &mut status,
+            v: cv,
+            delta: cd,
+            v_lo: clo,
+            delta_lo: cdlo,
+            sweep: csw,
+            ddelta: None,
+            dsweep: None,
+        };
+        one_point(|exec, between| {
+            evaluate::gravity_batch(
+                &self.hopper,
+                stage,
+                &[v],
+                &[delta],
+                &opts,
+                exec,
+                &mut cols,
+                between,
+            )
+        })?;
+        if status[0] == slip_core::Status::NoLiftoff.code() {
+            let lift = slip_core::gravity::stance_map(&self.hopper, v, delta, &opts);
+            let why = lift.error.map_or_else(
+                || "the stance did not end within its time bound".to_owned(),
+                |e| e.to_string(),
+            );
+            return Err(IntegrationError::new_err(format!(
+                "no liftoff from v = {v}, delta = {delta}: {why}"
+            )));
         }
-        let dict = PyDict::new(py);
-        dict.set_item("status", status)?;
-        for (name, arr) in names.iter().zip(floats) {
-            dict.set_item(*name, arr)?;
-        }
-        for (name, arr) in ["ddelta", "dsweep"].iter().zip(derivs) {
-            dict.set_item(*name, arr)?;
-        }
-        Ok(dict)
+        Ok((status[0], c[0][0], c[1][0], c[2][0], c[3][0], c[4][0]))
     }
 
     /// Δψ and ∂Δψ/∂δ (NaN unless `derivative`) at one point, without numpy.
