@@ -235,6 +235,10 @@ fn first_crossing(
     h: f64,
     g_end: f64,
 ) -> Option<f64> {
+    if tr.armed && far_from_zero(tr.last, g(t + 0.5 * h), g_end) {
+        tr.last = g_end;
+        return None;
+    }
     let mut ts = [0.0; EVENT_SAMPLES + 1];
     let mut gs = [0.0; EVENT_SAMPLES + 1];
     ts[0] = t;
@@ -282,6 +286,33 @@ fn first_crossing(
         }
     }
     None
+}
+
+/// Whether g keeps one sign across the step with a clear margin, judged from its values at the
+/// start, middle and end: the parabola through them (which follows the quartic dense output to
+/// O(h³)) stays on one side of zero by more than a tenth of g's size. Steps far from an event
+/// then cost one evaluation instead of the full sample scan.
+fn far_from_zero(g0: f64, gm: f64, g1: f64) -> bool {
+    let side = g0.signum();
+    if g0 == 0.0 || gm.signum() != side || g1.signum() != side || gm == 0.0 || g1 == 0.0 {
+        return false;
+    }
+    let scale = g0.abs().max(gm.abs()).max(g1.abs());
+    let mut nearest = g0.abs().min(gm.abs()).min(g1.abs());
+    // q(θ) = g0 + a1 θ + a2 θ², the parabola through θ = 0, 1/2, 1
+    let a2 = 2.0 * (g0 - 2.0 * gm + g1);
+    let a1 = -3.0 * g0 + 4.0 * gm - g1;
+    if a2 != 0.0 {
+        let th = -a1 / (2.0 * a2);
+        if th > 0.0 && th < 1.0 {
+            let q = g0 + th * (a1 + th * a2);
+            if q.signum() != side {
+                return false;
+            }
+            nearest = nearest.min(q.abs());
+        }
+    }
+    nearest > 0.1 * scale
 }
 
 /// Searches [a, b] for the bottom of a dip of |g| (golden section) and returns a point where g has
