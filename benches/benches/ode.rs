@@ -34,6 +34,7 @@ fn bench_dopri(c: &mut Criterion) {
         g: &crossing,
         direction: Direction::Falling,
         terminal: true,
+        start_zero: 0.0,
     }];
     c.bench_function("dopri5 Kepler half orbit to an event, rtol 1e-10", |b| {
         b.iter(|| {

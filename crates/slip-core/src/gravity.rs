@@ -133,11 +133,14 @@ pub fn stance_map<S: Spring>(
             g: &leg,
             direction: Direction::Rising,
             terminal: true,
+            // ρ − η0 at touchdown is zero up to the rounding of ρ.
+            start_zero: 8.0 * f64::EPSILON * eta0,
         },
         Event {
             g: &ground,
             direction: Direction::Falling,
             terminal: true,
+            start_zero: 0.0,
         },
     ];
     let start = touchdown_state(eta0, p.beta, v, delta);
@@ -264,6 +267,23 @@ mod tests {
         assert_eq!(steep.status, Status::Reversal);
         let out = return_map(&hopper(100.0, 1.0), 8.0, 1.2, &opts);
         assert_eq!(out.status, Status::TouchdownOutOfRange);
+    }
+
+    #[test]
+    fn a_stance_shorter_than_the_first_step_still_lifts_off() {
+        // A very stiff air spring touched almost at glancing contact: the whole stance is shorter
+        // than the integrator's first step (found against the SciPy reference).
+        let h = Hopper::new(
+            crate::spring::AirSpring { c: 2402.0 },
+            Params {
+                g: 1.62,
+                ..Params::new(0.5, 0.5, 1.0)
+            },
+        )
+        .unwrap();
+        let step = return_map(&h, 1.0, -0.533_980_787_885_641_2, &StanceOptions::default());
+        assert_eq!(step.status, Status::Ok);
+        assert!((step.v - 1.0).abs() < 1e-9);
     }
 
     #[test]

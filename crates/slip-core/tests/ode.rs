@@ -140,6 +140,7 @@ fn projectile_lands_at_the_closed_form_time() {
         g: &ground,
         direction: Direction::Falling,
         terminal: true,
+        start_zero: 0.0,
     }];
     let start = State::<4>::new(0.0, y0, 3.0, vy0);
     let sol = solve(
@@ -204,6 +205,7 @@ fn event_that_is_zero_at_the_start_is_skipped() {
         g: &g,
         direction: Direction::Either,
         terminal: true,
+        start_zero: 0.0,
     }];
     let sol = solve(
         rhs,
@@ -221,6 +223,33 @@ fn event_that_is_zero_at_the_start_is_skipped() {
 }
 
 #[test]
+fn a_crossing_hidden_between_a_zero_start_and_the_first_sample_is_found() {
+    // y = t (t − 0.05): zero at the start, negative until 0.05, then rising through zero, all
+    // before the first of the step's samples (t = 1/8).
+    let rhs = |t: f64, _s: &State<1>| State::<1>::new(2.0 * t - 0.05);
+    let g = |_t: f64, s: &State<1>| s[0];
+    let events = [Event {
+        g: &g,
+        direction: Direction::Rising,
+        terminal: true,
+        start_zero: 0.0,
+    }];
+    let sol = solve(
+        rhs,
+        0.0,
+        State::<1>::new(0.0),
+        1.0,
+        TIGHT,
+        Limits::default(),
+        Some(1.0),
+        &events,
+        &mut no_observer(),
+    )
+    .unwrap();
+    assert!((sol.t - 0.05).abs() < 1e-15, "{}", sol.t);
+}
+
+#[test]
 fn two_sign_changes_inside_one_step_give_the_earlier() {
     // y′ = 1 is integrated in one step over [0, 1]; g = (y − 0.3)(y − 0.7) is positive at both
     // ends of that step, so only sampling inside the step sees the crossings.
@@ -230,6 +259,7 @@ fn two_sign_changes_inside_one_step_give_the_earlier() {
         g: &g,
         direction: Direction::Either,
         terminal: true,
+        start_zero: 0.0,
     }];
     let mut steps = 0;
     let mut obs = |o: Observation<'_, 1>| {
@@ -256,6 +286,7 @@ fn two_sign_changes_inside_one_step_give_the_earlier() {
         g: &g,
         direction: Direction::Rising,
         terminal: true,
+        start_zero: 0.0,
     }];
     let sol = solve(
         rhs,
@@ -282,6 +313,7 @@ fn fly_once(y0: f64, vy: f64) -> Option<f64> {
         g: &g,
         direction: Direction::Rising,
         terminal: true,
+        start_zero: 0.0,
     }];
     let loose = Tolerances {
         rtol: 1e-3,
@@ -329,6 +361,7 @@ fn non_terminal_events_are_reported_and_integration_goes_on() {
         g: &g,
         direction: Direction::Either,
         terminal: false,
+        start_zero: 0.0,
     }];
     let mut times = Vec::new();
     let mut obs = |o: Observation<'_, 2>| {

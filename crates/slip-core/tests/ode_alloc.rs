@@ -38,6 +38,7 @@ fn integration_with_events_does_not_allocate() {
         g: &crossing,
         direction: Direction::Either,
         terminal: false,
+        start_zero: 0.0,
     }];
     let tol = Tolerances {
         rtol: 1e-12,

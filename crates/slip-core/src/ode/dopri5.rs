@@ -101,6 +101,10 @@ pub struct Event<'a, const N: usize> {
     pub direction: Direction,
     /// Whether the integration stops at the event.
     pub terminal: bool,
+    /// |g| up to this at the start counts as zero there (a function that starts on its root, like
+    /// the leg length at touchdown, computed with rounding). The root at the start never fires;
+    /// a crossing hidden between the start and the first sample away from zero is searched for.
+    pub start_zero: f64,
 }
 
 /// A located event.
@@ -211,8 +215,10 @@ fn initial_step<const N: usize, F: FnMut(f64, &State<N>) -> State<N>>(
 struct Tracker {
     /// g at the end of the last accepted step (or where it was last non-zero).
     last: f64,
-    /// False while g has been exactly zero since the start.
+    /// False while g has stayed within `zero` of zero since the start.
     armed: bool,
+    /// The event's `start_zero`.
+    zero: f64,
 }
 
 fn crosses(dir: Direction, a: f64, b: f64) -> bool {
@@ -251,13 +257,23 @@ fn first_crossing(
         };
         gs[j] = if j == EVENT_SAMPLES { g_end } else { g(ts[j]) };
     }
-    // Until g has left zero (it started there), nothing counts.
+    // Until g has left zero (it started there), nothing counts; but if it leaves zero on the side
+    // a crossing would end on, it may have been to the other side and back in between.
     let mut start = 0;
     if !tr.armed {
-        match (1..=EVENT_SAMPLES).find(|&j| gs[j] != 0.0) {
+        match (1..=EVENT_SAMPLES).find(|&j| gs[j].abs() > tr.zero) {
             Some(j) => {
                 tr.armed = true;
                 start = j;
+                let (tj, gj) = (ts[j], gs[j]);
+                let ends_a_crossing = crosses(dir, -gj, gj);
+                if ends_a_crossing {
+                    let (tm, gm) = bottom_of_dip(g, t, tj, gj.signum());
+                    if gm.signum() != gj.signum() && gm.abs() > tr.zero {
+                        tr.last = g_end;
+                        return Some(locate(g, tm, gm, tj, gj));
+                    }
+                }
             }
             None => return None,
         }
@@ -439,6 +455,7 @@ where
     const NO_TRACK: Tracker = Tracker {
         last: 0.0,
         armed: false,
+        zero: 0.0,
     };
     let mut trackers = [NO_TRACK; 8];
     assert!(events.len() <= trackers.len(), "at most 8 events");
@@ -446,7 +463,8 @@ where
         let g = (ev.g)(t, &y);
         *tr = Tracker {
             last: g,
-            armed: g != 0.0,
+            armed: g.abs() > ev.start_zero,
+            zero: ev.start_zero,
         };
     }
 
