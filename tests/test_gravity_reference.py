@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import math
 
-from hypothesis import given, settings
+from hypothesis import assume, given, settings
 from hypothesis import strategies as st
 
 from helpers import inside, make_hopper
@@ -45,6 +45,8 @@ def test_exact_map_matches_scipy_dop853(case):
     hopper = make_hopper(law, p, m, eta0, beta, g)
     ours = hopper.return_map(v, d, stance="gravity", **OURS)
     ref = scipy_gravity.return_map(law, p, m, eta0, beta, g, v, d)
+    # The reference declines compressions below 1e-10 η0 (near glancing contact).
+    assume(ref["status"] != scipy_gravity.STATUS["NUMERICAL_FAILURE"])
     if int(ours.status) != ref["status"]:
         assert _margin(ref, eta0, beta, g) < 1e-8, (ours, ref)
         return

@@ -42,26 +42,28 @@ Event handling
   inside (beta - pi/2, beta), so rho first decreases below eta0 and the first
   +1 crossing is liftoff.  SciPy tests a +1 crossing as g_old <= 0 <= g_new, so
   a zero (or rounding-level) value at t = 0 does not trigger as long as the
-  first step ends with rho < eta0.  If the radial velocity formed from the
-  rounded touchdown state is >= 0 (only possible within rounding of glancing
-  contact), the stance has zero length: liftoff state = touchdown state.
+  first step ends with rho < eta0.  A radial velocity >= 0 formed from the
+  rounded touchdown state (possible only within rounding of glancing contact,
+  which the resolution guard below already rejects) gives NUMERICAL_FAILURE.
 * SciPy only compares the event function at step ends, so two sign changes
-  inside one step are invisible (STYLE.md section 4, scipy #9228).  Therefore
-  ``max_step`` is a tenth of a lower estimate of the stance duration,
-  ``T_est = min(2 b / v, pi / w, 2 b / (v (1 + w^2 eta0^2 / (3 v^2))))``
-  (b = eta0 cos(beta - delta) is half the chord, 2 b / v the chord time of the
-  unloaded leg, w^2 = V''(eta0)/m; the third term is the exact gravity-free
-  stance time of the air spring), and every run is verified afterwards: (i) the
-  stance must span at least 8 accepted steps (rules out a spurious root at
-  t = 0, where brentq would be started on a bracket whose left end is the zero
-  at touchdown, and a stance hidden inside the first step); (ii) rho is
-  sampled on the dense output, 16 points per step; an excursion
-  rho - eta0 > 1e-12 eta0 before the end means a liftoff was stepped over;
-  (iii) a terminal event at rho = eta0 (1 + 1e-9) stops a run that has
+  inside one step are invisible (STYLE.md section 4, scipy #9228).  The stance
+  is therefore integrated in two segments.  Segment 1, [0, T_est], with
+  ``max_step = T_est / 10`` and ``T_est = min(2 b / v, pi / w)`` (b = eta0
+  cos(beta - delta) is half the chord, 2 b / v the chord time of an unloaded
+  leg, the scale of a near-glancing stance, which the error control alone
+  would cross in one step; w^2 = V''(eta0)/m, pi / w the half period of a
+  head-on bounce).  Segment 2, [T_est, t_max], starts with rho < eta0, so its
+  first +1 crossing is liftoff, and has no step cap.  Every run is verified:
+  (i) a liftoff in segment 1 must come after at least 8 accepted steps (rules
+  out a spurious root at t = 0, where brentq would be started on a bracket
+  whose left end is the zero at touchdown, and a stance hidden inside the
+  first step); (ii) rho is sampled on the dense output, 16 points per step; an
+  excursion rho - eta0 > 1e-12 eta0 before the end means a liftoff was stepped
+  over; (iii) a terminal event at rho = eta0 (1 + 1e-9) stops a run that has
   stepped over one (the stance ODE would otherwise run on outside the leg).
-  On failure the run is repeated with a 16 times smaller max_step, at most 6
-  times, then NUMERICAL_FAILURE.  A cap of 3e6 right-hand-side evaluations
-  per stance also gives NUMERICAL_FAILURE.
+  On failure the run is repeated with a 16 times smaller max_step in the
+  segment concerned, at most 6 times, then NUMERICAL_FAILURE.  A cap of 3e6
+  right-hand-side evaluations per stance also gives NUMERICAL_FAILURE.
 * FALL: terminal event y = 0 with direction -1 (y > 0 is psi in (-pi/2, pi/2)).
   With the spring compressed, y'' < 0 whenever y < 0, so y cannot dip below 0
   and come back inside one step.  Events found in the same step are taken in
@@ -81,8 +83,8 @@ compression is at most the sagitta eta0 (1 - sin(beta - delta)) ~ eta0
 cos^2(beta - delta) / 2, so: if sagitta + g T^2 / 2 (T = chord time) is
 below 1e-10 eta0 (cos(beta - delta) below ~1.4e-5), or if the integrated
 compression is below 1e-10 eta0, the status is NUMERICAL_FAILURE rather than
-a value with a relative error above ~1e-6.  (delta = beta - fl(pi/2) is inside
-the range by ~6e-17 and lands here.)
+a value with a relative error above ~1e-6.  (For beta = 1, delta = 1 - fl(pi/2)
+is inside the range by ~6e-17 and lands here.)
 
 Statuses (``STATUS``; the first failure in time order): NAN_INPUT (any input
 is NaN), TOUCHDOWN_OUT_OF_RANGE (delta not strictly inside (beta - pi/2,
@@ -248,13 +250,13 @@ def stance_time_bound(law, p, m, eta0, g, v):
 
 
 def _stance_time_estimate(law, p, m, eta0, v, ct):
-    """Lower-side estimate of the stance duration, used for max_step."""
+    """Time scale of a short stance, min(chord time 2 b / v, pi / w): segment 1."""
     b = eta0 * ct
     t_chord = 2.0 * b / v
     w2 = _omega2(law, p, m, eta0)
     est = t_chord
     if w2 > 0.0:
-        est = min(est, math.pi / math.sqrt(w2), t_chord / (1.0 + w2 * eta0 * eta0 / (3.0 * v * v)))
+        est = min(est, math.pi / math.sqrt(w2))
     return est
 
 
@@ -314,8 +316,9 @@ def stance(law, p, m, eta0, beta, g, v, delta, rtol=1e-13, atol=1e-13, t_max=Non
     ``m x'' = -V'(rho) x/rho``, ``m y'' = -V'(rho) y/rho - m g``, from the
     touchdown state of section 2.1.4, G = (-eta0 cos beta, eta0 sin beta),
     velocity v (cos delta, -sin delta), with ``solve_ivp(method="DOP853")`` and
-    terminal directional events: liftoff (rho - eta0, direction +1) and fall
-    (y, direction -1).  See the module docstring for max_step and the checks.
+    terminal directional events: liftoff (rho - eta0, direction +1), fall
+    (y, direction -1) and an overshoot guard (rho - eta0 (1 + 1e-9), +1).  See
+    the module docstring for the two segments, max_step and the checks.
 
     Parameters
     ----------
@@ -344,7 +347,7 @@ def stance(law, p, m, eta0, beta, g, v, delta, rtol=1e-13, atol=1e-13, t_max=Non
         the foot-centred state ``x_lo, y_lo, vx_lo, vy_lo`` and
         ``psi_lo = atan2(x_lo, y_lo)``, else NaN.  Extra keys: ``t_end`` (time
         the stance ended: liftoff, fall, or the bound), ``n_steps`` (accepted
-        steps of the final run), ``attempts`` (runs made).
+        steps of the final run, both segments), ``attempts`` (runs made).
 
     Raises
     ------
@@ -367,25 +370,17 @@ def stance(law, p, m, eta0, beta, g, v, delta, rtol=1e-13, atol=1e-13, t_max=Non
     vx0, vy0 = v * math.cos(delta), -v * math.sin(delta)
     s0 = np.array([x0, y0, vx0, vy0])
 
-    # Radial velocity of the rounded state; -v cos(beta - delta) < 0 in exact
-    # arithmetic.  >= 0 only within rounding of glancing contact: zero-length stance.
-    if x0 * vx0 + y0 * vy0 >= 0.0:
-        return _stance_result(
-            STATUS["OK"],
-            t_lo=0.0,
-            x_lo=x0,
-            y_lo=y0,
-            vx_lo=vx0,
-            vy_lo=vy0,
-            psi_lo=math.atan2(x0, y0),
-            t_end=0.0,
-        )
-
     # A priori resolution guard: the compression of a short (near-glancing)
     # stance is at most about the sagitta of its chord, eta0 (1 - sin theta),
     # plus the gravitational sag g T^2/2 over the chord time T = 2 b / v.
     t_chord = 2.0 * eta0 * ct / v
     if eta0 * ct * ct / (1.0 + st) + 0.5 * g * t_chord * t_chord < _MIN_COMPRESSION * eta0:
+        return _stance_result(STATUS["NUMERICAL_FAILURE"])
+
+    # Radial velocity of the rounded state; -v cos(beta - delta) < 0 in exact
+    # arithmetic, and past the guard above cos(beta - delta) > 1e-5, so a leg
+    # that would start by extending cannot occur.  Kept as a defensive check.
+    if x0 * vx0 + y0 * vy0 >= 0.0:
         return _stance_result(STATUS["NUMERICAL_FAILURE"])
 
     inv_m = 1.0 / m
@@ -422,51 +417,81 @@ def stance(law, p, m, eta0, beta, g, v, delta, rtol=1e-13, atol=1e-13, t_max=Non
     ev_overshoot.direction = 1.0
 
     t_bound = stance_time_bound(law, p, m, eta0, g, v) if t_max is None else float(t_max)
-    h = _stance_time_estimate(law, p, m, eta0, v, ct) / _STEP_FRACTION
+    t_est = _stance_time_estimate(law, p, m, eta0, v, ct)
+    # Segment 1, [0, t_1]: the liftoff function starts at zero here, so the
+    # step is capped.  Segment 2, [t_1, t_bound]: rho < eta0 at its start, so
+    # the first +1 crossing is liftoff; no cap unless a check fails.
+    t_1 = min(t_est, t_bound)
+    h1 = t_est / _STEP_FRACTION
+    h2 = math.inf
     tol_exc = _EXCURSION_TOL * eta0
     tt = np.linspace(0.0, 1.0, _SAMPLES_PER_STEP + 1)[1:-1]
+    events = [ev_liftoff, ev_fall, ev_overshoot]
 
-    for attempt in range(1, _MAX_ATTEMPTS + 1):
-        sol = solve_ivp(
+    def run(s_start, t_a, t_b, hmax):
+        return solve_ivp(
             rhs,
-            (0.0, t_bound),
-            s0,
+            (t_a, t_b),
+            s_start,
             method="DOP853",
             rtol=rtol,
             atol=atol,
-            events=[ev_liftoff, ev_fall, ev_overshoot],
+            events=events,
             dense_output=True,
-            max_step=h,
+            max_step=hmax,
         )
-        if sol.status == -1:
-            return _stance_result(
-                STATUS["NUMERICAL_FAILURE"], t_end=float(sol.t[-1]), attempts=attempt
-            )
-        n_steps = len(sol.t) - 1
-        t_end = float(sol.t[-1])
 
-        if len(sol.t_events[2]) > 0:  # overshoot: a liftoff was stepped over
-            h = min(h, float(sol.t_events[2][0])) / 16.0
+    for attempt in range(1, _MAX_ATTEMPTS + 1):
+        try:
+            segs = [run(s0, 0.0, t_1, h1)]
+            if segs[0].status == 0 and t_1 < t_bound:  # no terminal event in segment 1
+                segs.append(run(segs[0].y[:, -1], t_1, t_bound, h2))
+        except _TooMuchWork:
+            return _stance_result(STATUS["NUMERICAL_FAILURE"], attempts=attempt)
+        last = segs[-1]
+        in_first = len(segs) == 1
+        if last.status == -1:
+            return _stance_result(
+                STATUS["NUMERICAL_FAILURE"], t_end=float(last.t[-1]), attempts=attempt
+            )
+        n_steps = sum(len(sg.t) - 1 for sg in segs)
+
+        def shrink(t_bad, first):
+            # smaller cap for the segment in which a check failed
+            nonlocal h1, h2
+            if first:
+                h1 = min(h1, t_bad) / 16.0
+            else:
+                h2 = min(h2, t_bad - t_1) / 16.0
+
+        if len(last.t_events[2]) > 0:  # (iii) overshoot: a liftoff was stepped over
+            shrink(float(last.t_events[2][0]), in_first)
             continue
 
         # (ii) excursion above eta0 before the end: a liftoff was stepped over.
-        ts = (sol.t[:-1, None] + np.diff(sol.t)[:, None] * tt[None, :]).ravel()
-        rho_min = float(np.min(np.hypot(sol.y[0], sol.y[1])))
-        if ts.size:
-            yy = sol.sol(ts)
+        retry = False
+        rho_min = math.inf
+        for k, sg in enumerate(segs):
+            rho_min = min(rho_min, float(np.min(np.hypot(sg.y[0], sg.y[1]))))
+            ts = (sg.t[:-1, None] + np.diff(sg.t)[:, None] * tt[None, :]).ravel()
+            if ts.size == 0:
+                continue
+            yy = sg.sol(ts)
             rr = np.hypot(yy[0], yy[1])
             rho_min = min(rho_min, float(np.min(rr)))
             exc = rr - eta0 > tol_exc
             if np.any(exc):
-                t_x = float(ts[np.argmax(exc)])
-                h = min(h, t_x) / 16.0
-                continue
+                shrink(float(ts[np.argmax(exc)]), k == 0)
+                retry = True
+                break
+        if retry:
+            continue
 
-        if len(sol.t_events[0]) > 0:
-            t_lo = float(sol.t_events[0][0])
+        if len(last.t_events[0]) > 0:
+            t_lo = float(last.t_events[0][0])
             # (i) enough steps, no root at the start
-            if n_steps < _MIN_STEPS or t_lo <= 0.0:
-                h = min(h, t_lo if t_lo > 0.0 else h) / 16.0
+            if in_first and (n_steps < _MIN_STEPS or t_lo <= 0.0):
+                shrink(t_lo if t_lo > 0.0 else h1, True)
                 continue
             if eta0 - rho_min < _MIN_COMPRESSION * eta0:
                 # compression near the rounding level of the state: the
@@ -474,7 +499,7 @@ def stance(law, p, m, eta0, beta, g, v, delta, rtol=1e-13, atol=1e-13, t_max=Non
                 return _stance_result(
                     STATUS["NUMERICAL_FAILURE"], t_end=t_lo, n_steps=n_steps, attempts=attempt
                 )
-            s_lo = np.array(sol.y_events[0][0], dtype=float)
+            s_lo = np.array(last.y_events[0][0], dtype=float)
             # Newton polish in time: rho(t_lo + dt) = eta0
             rho = math.hypot(s_lo[0], s_lo[1])
             rdot = (s_lo[0] * s_lo[2] + s_lo[1] * s_lo[3]) / rho
@@ -495,12 +520,16 @@ def stance(law, p, m, eta0, beta, g, v, delta, rtol=1e-13, atol=1e-13, t_max=Non
                 n_steps=n_steps,
                 attempts=attempt,
             )
-        if len(sol.t_events[1]) > 0:
+        if len(last.t_events[1]) > 0:
             return _stance_result(
-                STATUS["FALL"], t_end=float(sol.t_events[1][0]), n_steps=n_steps, attempts=attempt
+                STATUS["FALL"],
+                t_end=float(last.t_events[1][0]),
+                n_steps=n_steps,
+                attempts=attempt,
             )
-        return _stance_result(STATUS["NO_LIFTOFF"], t_end=t_end, n_steps=n_steps, attempts=attempt)
-
+        return _stance_result(
+            STATUS["NO_LIFTOFF"], t_end=float(last.t[-1]), n_steps=n_steps, attempts=attempt
+        )
     return _stance_result(STATUS["NUMERICAL_FAILURE"], attempts=_MAX_ATTEMPTS)
 
 

@@ -4,7 +4,8 @@ Run from the repository root as ``python tests/reference/selfcheck_gravity.py``.
 Prints, and exits non-zero if a target is missed:
 
 0. the Cartesian stance against a direct integration of the polar equations
-   (2.6) (zeta, psi) with gravity;
+   (2.6) (zeta, psi) with gravity, which locates liftoff differently (first
+   the bottom zeta' = 0, then zeta = eta0);
 1. energy conservation: total energy at liftoff (``energy``) and v_next^2
    against v^2 at the next touchdown;
 2. the g -> 0 limit: with g = 1e-9 (and g = 0) the sweep against the
@@ -68,28 +69,34 @@ def check(label, err, target):
 
 
 def polar_stance(law, p, m, eta0, beta, g, v, delta, rtol=1e-13, atol=1e-13):
-    """Liftoff from the polar form (2.6): zeta'' = zeta psi'^2 - g cos psi - V'/m,
-    zeta psi'' = -2 zeta' psi' + g sin psi (d = 0)."""
+    """Liftoff from the polar form (2.6), d = 0:
+    zeta'' = zeta psi'^2 - g cos psi - V'(zeta)/m,  zeta psi'' = -2 zeta' psi' + g sin psi.
+
+    A different event strategy from ``scipy_gravity.stance``: integrate first to
+    the bottom (zeta' = 0, direction +1; zeta' < 0 at touchdown), then from there
+    to zeta = eta0 (direction +1), so no event function is zero at a start.
+    """
     th = beta - delta
 
     def rhs(t, s):
         z, ps, zd, psd = s
-        return [
-            zd,
-            psd,
-            z * psd * psd - g * math.cos(ps) - G.potential_derivative(law, p, z, eta0) / m,
-            (-2.0 * zd * psd + g * math.sin(ps)) / z,
-        ]
+        zdd = z * psd * psd - g * math.cos(ps) - G.potential_derivative(law, p, z, eta0) / m
+        return [zd, psd, zdd, (-2.0 * zd * psd + g * math.sin(ps)) / z]
 
-    def ev(t, s):
+    def ev_bottom(t, s):
+        return s[2]
+
+    def ev_lo(t, s):
         return s[0] - eta0
 
-    ev.terminal, ev.direction = True, 1.0
+    ev_bottom.terminal = ev_lo.terminal = True
+    ev_bottom.direction = ev_lo.direction = 1.0
     s0 = [eta0, beta - math.pi / 2, -v * math.cos(th), v * math.sin(th) / eta0]
     h = 2.0 * eta0 * math.cos(th) / v / 20.0
-    sol = solve_ivp(
-        rhs, (0.0, 100.0), s0, method="DOP853", rtol=rtol, atol=atol, events=[ev], max_step=h
-    )
+    kw = dict(method="DOP853", rtol=rtol, atol=atol)
+    a = solve_ivp(rhs, (0.0, 100.0), s0, events=[ev_bottom], max_step=h, **kw)
+    t_b, s_b = a.t_events[0][0], a.y_events[0][0]
+    sol = solve_ivp(rhs, (t_b, t_b + 100.0), s_b, events=[ev_lo], **kw)
     z, ps, zd, psd = sol.y_events[0][0]
     vx = zd * math.sin(ps) + z * psd * math.cos(ps)
     vy = zd * math.cos(ps) - z * psd * math.sin(ps)
