@@ -20,8 +20,8 @@ pub struct StanceOptions {
     pub tol: Tolerances,
     /// Step bounds.
     pub limits: Limits,
-    /// The stance may last at most this many touchdown crossing times η0 / v (plus
-    /// `max_stance_periods` periods √(m/k_eff) for slow hoppers; see [`stance_time_bound`]).
+    /// The stance may last at most this many times the longer of the crossing time η0 / v and
+    /// the free-fall time from rest length (see [`stance_time_bound`]).
     pub max_crossings: f64,
 }
 
