@@ -111,7 +111,8 @@ fn valid_speed(m: f64, v: f64) -> bool {
 
 const SPEED_RANGE: &str = "finite and > 0, with m v^2 in [1e-300, 1e300]";
 
-/// Speeds must be valid (see [`SPEED_RANGE`]); NaN is allowed and yields [`Status::NanInput`].
+/// Speeds must be finite and > 0 with m v² in [1e-300, 1e300]; NaN is allowed and yields
+/// [`Status::NanInput`].
 pub fn check_speeds(m: f64, v: &[f64]) -> Result<(), Error> {
     match v.iter().find(|&&x| !x.is_nan() && !valid_speed(m, x)) {
         Some(&bad) => Err(Error::InvalidParameter {
@@ -208,7 +209,7 @@ fn check_map_inputs<S: Spring>(
     check_angles(delta)
 }
 
-/// The exact stance or return map with gravity in stance (d = 0) at every (v[i], delta[i]).
+/// The exact stance or return map with gravity in stance (d = 0) at every `(v[i], delta[i])`.
 /// A stance that hits the integrator's bounds is [`Status::NoLiftoff`] here (the scalar
 /// entry point can report the error itself).
 #[allow(clippy::too_many_arguments)]
@@ -300,7 +301,7 @@ pub fn exact_record<S: Spring>(
     }
 }
 
-/// The gravity-free stance or return map at every (v[i], delta[i]), into `out` (with
+/// The gravity-free stance or return map at every `(v[i], delta[i])`, into `out` (with
 /// derivatives when its derivative columns are given).
 #[allow(clippy::too_many_arguments)]
 pub fn gravity_free_batch<S: Spring>(
