@@ -119,7 +119,7 @@ pub fn kronrod21<T: Scalar, F: FnMut(f64) -> T>(f: &mut F, a: f64, b: f64) -> (T
     (result, abserr)
 }
 
-/// ∫ f over [breaks[0], breaks[last]] with the given initial partition, refined adaptively by
+/// ∫ f over `[breaks[0], breaks[last]]` with the given initial partition, refined adaptively by
 /// bisecting the segment with the largest error until the total error meets `tol`.
 pub fn integrate<T: Scalar, F: FnMut(f64) -> T>(
     mut f: F,

@@ -217,7 +217,7 @@ impl Spring for AirSpring {
     }
 }
 
-/// The air spring of the lateral leg spring model, V(η) = c/2 (1/η − 1/η0)² (ref. [17]).
+/// The air spring of the lateral leg spring model, V(η) = c/2 (1/η − 1/η0)² (ref. \[17\] of the paper).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct AirSpringLls {
     /// Strength c > 0.
