@@ -8,9 +8,12 @@
 //! mass reaches the ground (y = 0: ψ leaves (−π/2, π/2)) or when the integrator's bounds are hit.
 
 use crate::hopper::Hopper;
-use crate::ode::{Direction, Event, Limits, Observation, OdeError, State, Tolerances, solve};
+use crate::hybrid::{StanceSystem, integrate, integrate_sensitivities};
+use crate::ode::{Limits, OdeError, State, Tolerances};
+use crate::scalar::{Scalar, c, gradient, seeded};
 use crate::spring::Spring;
 use crate::status::Status;
+use nalgebra::{Matrix2, Matrix3x2, Vector2};
 use std::f64::consts::FRAC_PI_2;
 
 /// Accuracy and bounds of the stance integration.
@@ -50,6 +53,57 @@ pub fn stance_time_bound(eta0: f64, g: f64, v: f64, max_crossings: f64) -> f64 {
     max_crossings * crossing.max(fall)
 }
 
+/// The point-mass stance (2.6) in foot-centred Cartesian coordinates, state (x, y, ẋ, ẏ):
+/// m ẍ = −V′(ρ) x/ρ, m ÿ = −V′(ρ) y/ρ − m g, ρ = √(x² + y²).
+#[derive(Debug, Clone, Copy)]
+pub struct PointMass<'a, S: Spring> {
+    spring: &'a S,
+    m: f64,
+    eta0: f64,
+    g: f64,
+}
+
+impl<'a, S: Spring> PointMass<'a, S> {
+    /// The stance system of a hopper (its d and inertia are ignored).
+    pub fn new(hopper: &'a Hopper<S>) -> Self {
+        let p = hopper.params();
+        Self {
+            spring: hopper.spring(),
+            m: p.m,
+            eta0: p.eta0,
+            g: p.g,
+        }
+    }
+}
+
+impl<S: Spring> StanceSystem<4> for PointMass<'_, S> {
+    #[inline]
+    fn rhs<T: Scalar>(&self, y: &[T; 4]) -> [T; 4] {
+        let [x, h, vx, vy] = *y;
+        let rho = (x * x + h * h).sqrt();
+        // −V′(ρ)/(m ρ): the radial spring force per unit mass and length
+        let f = -self
+            .spring
+            .dpotential(rho, c::<T>(self.eta0) - rho, self.eta0)
+            / (rho * self.m);
+        [vx, vy, f * x, f * h - self.g]
+    }
+
+    #[inline]
+    fn leg<T: Scalar>(&self, y: &[T; 4]) -> T {
+        (y[0] * y[0] + y[1] * y[1]).sqrt() - self.eta0
+    }
+
+    #[inline]
+    fn height(&self, y: &[f64; 4]) -> f64 {
+        y[1]
+    }
+
+    fn eta0(&self) -> f64 {
+        self.eta0
+    }
+}
+
 /// The liftoff state of an exact stance.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct ExactLiftoff {
@@ -87,12 +141,52 @@ pub struct ExactStep {
 /// The touchdown state relative to the foot: COM at ψ_TD = β − π/2, velocity v at δ below the
 /// horizontal.
 pub fn touchdown_state(eta0: f64, beta: f64, v: f64, delta: f64) -> State<4> {
-    State::<4>::new(
-        -eta0 * beta.cos(),
-        eta0 * beta.sin(),
-        v * delta.cos(),
-        -v * delta.sin(),
-    )
+    State::<4>::from(touchdown(eta0, beta, v, delta))
+}
+
+/// [`touchdown_state`] for any scalar (seeded inputs carry ∂y0/∂(v, δ)).
+pub fn touchdown<T: Scalar>(eta0: f64, beta: f64, v: T, delta: T) -> [T; 4] {
+    [
+        c(-eta0 * beta.cos()),
+        c(eta0 * beta.sin()),
+        delta.cos() * v,
+        -delta.sin() * v,
+    ]
+}
+
+/// Liftoff speed, angle above the horizontal and sweep ψ_LO − ψ_TD from the liftoff state.
+fn liftoff_fields<T: Scalar>(s: &[T; 4], beta: f64) -> [T; 3] {
+    [
+        (s[2] * s[2] + s[3] * s[3]).sqrt(),
+        s[3].atan2(s[2]),
+        s[0].atan2(s[1]) - (beta - FRAC_PI_2),
+    ]
+}
+
+/// The ballistic flight (2.5) from the liftoff state to the descending crossing of η0 sin β:
+/// (v, δ) there and the flight time, or `None` for a stumble.
+fn flight<T: Scalar>(s: &[T; 4], eta0: f64, beta: f64, g: f64) -> Option<[T; 3]> {
+    let (y_lo, vx, vy) = (s[1], s[2], s[3]);
+    let y_td = eta0 * beta.sin();
+    // Vertical speed at the touchdown height on the way down, and the flight time.
+    let (vy_td, t_flight) = if g > 0.0 {
+        let disc = vy * vy + (y_lo - y_td) * (2.0 * g);
+        if disc.value() < 0.0 || (y_lo.value() < y_td && vy.value() <= 0.0) {
+            return None;
+        }
+        let w = disc.sqrt();
+        (-w, (vy + w) / g)
+    } else {
+        if !(vy.value() < 0.0 && y_lo.value() >= y_td) {
+            return None;
+        }
+        (vy, (y_lo - y_td) / -vy)
+    };
+    Some([
+        (vx * vx + vy_td * vy_td).sqrt(),
+        (-vy_td).atan2(vx),
+        t_flight,
+    ])
 }
 
 /// The stance of (2.6) from touchdown (v, δ) to liftoff.
@@ -103,7 +197,6 @@ pub fn stance_map<S: Spring>(
     opts: &StanceOptions,
 ) -> ExactLiftoff {
     let p = *hopper.params();
-    let spring = hopper.spring();
     let undefined = |status, error| ExactLiftoff {
         status,
         t: f64::NAN,
@@ -119,67 +212,26 @@ pub fn stance_map<S: Spring>(
     if !(delta > p.beta - FRAC_PI_2 && delta < p.beta) {
         return undefined(Status::TouchdownOutOfRange, None);
     }
-    let (m, eta0, g) = (p.m, p.eta0, p.g);
-    let rhs = |_t: f64, s: &State<4>| {
-        let rho = (s[0] * s[0] + s[1] * s[1]).sqrt();
-        // −V′(ρ)/(m ρ): the radial spring force per unit mass and length
-        let f = -spring.dpotential(rho, eta0 - rho, eta0) / (m * rho);
-        State::<4>::new(s[2], s[3], f * s[0], f * s[1] - g)
+    let sys = PointMass::new(hopper);
+    let start = touchdown_state(p.eta0, p.beta, v, delta);
+    let t_end = stance_time_bound(p.eta0, p.g, v, opts.max_crossings);
+    let (t, s) = match integrate(&sys, &start, t_end, opts, &mut |_| {}) {
+        Ok(lo) => lo,
+        Err(f) => return undefined(f.status, f.error),
     };
-    let leg = |_t: f64, s: &State<4>| (s[0] * s[0] + s[1] * s[1]).sqrt() - eta0;
-    let ground = |_t: f64, s: &State<4>| s[1];
-    let events = [
-        Event {
-            g: &leg,
-            direction: Direction::Rising,
-            terminal: true,
-            // ρ − η0 at touchdown is zero up to the rounding of ρ.
-            start_zero: 8.0 * f64::EPSILON * eta0,
-        },
-        Event {
-            g: &ground,
-            direction: Direction::Falling,
-            terminal: true,
-            start_zero: 0.0,
-        },
-    ];
-    let start = touchdown_state(eta0, p.beta, v, delta);
-    let t_end = stance_time_bound(eta0, g, v, opts.max_crossings);
-    let sol = solve(
-        rhs,
-        0.0,
-        start,
-        t_end,
-        opts.tol,
-        opts.limits,
-        None,
-        &events,
-        &mut |_: Observation<'_, 4>| {},
-    );
-    let sol = match sol {
-        Ok(sol) => sol,
-        Err(e) => return undefined(Status::NoLiftoff, Some(e)),
-    };
-    let Some(hit) = sol.event else {
-        return undefined(Status::NoLiftoff, None);
-    };
-    if hit.index == 1 {
-        return undefined(Status::Fall, None);
-    }
-    let s = hit.y;
-    let psi_lo = s[0].atan2(s[1]);
-    let status = if s[2] <= 0.0 {
-        Status::Reversal
-    } else {
-        Status::Ok
-    };
+    let arr: [f64; 4] = s.into();
+    let [v_lo, delta_lo, sweep] = liftoff_fields(&arr, p.beta);
     ExactLiftoff {
-        status,
-        t: hit.t,
+        status: if s[2] <= 0.0 {
+            Status::Reversal
+        } else {
+            Status::Ok
+        },
+        t,
         state: s,
-        v_lo: s[2].hypot(s[3]),
-        delta_lo: s[3].atan2(s[2]),
-        sweep: psi_lo - (p.beta - FRAC_PI_2),
+        v_lo,
+        delta_lo,
+        sweep,
         error: None,
     }
 }
@@ -204,31 +256,108 @@ pub fn return_map<S: Spring>(
     if !liftoff.status.is_ok() {
         return undefined(liftoff.status, liftoff);
     }
-    let s = liftoff.state;
-    let (y_lo, vx, vy) = (s[1], s[2], s[3]);
-    let y_td = p.eta0 * p.beta.sin();
-    let g = p.g;
-    // Vertical speed at the touchdown height on the way down, and the flight time.
-    let (vy_td, t_flight) = if g > 0.0 {
-        let disc = vy * vy + 2.0 * g * (y_lo - y_td);
-        if disc < 0.0 || (y_lo < y_td && vy <= 0.0) {
-            return undefined(Status::Stumble, liftoff);
-        }
-        let w = disc.sqrt();
-        (-w, (vy + w) / g)
-    } else {
-        if !(vy < 0.0 && y_lo >= y_td) {
-            return undefined(Status::Stumble, liftoff);
-        }
-        (vy, (y_lo - y_td) / -vy)
-    };
-    ExactStep {
-        status: Status::Ok,
-        v: vx.hypot(vy_td),
-        delta: (-vy_td).atan2(vx),
-        t_flight,
-        liftoff,
+    let s: [f64; 4] = liftoff.state.into();
+    match flight(&s, p.eta0, p.beta, p.g) {
+        Some([v, delta, t_flight]) => ExactStep {
+            status: Status::Ok,
+            v,
+            delta,
+            t_flight,
+            liftoff,
+        },
+        None => undefined(Status::Stumble, liftoff),
     }
+}
+
+/// Exact derivatives of the stance and return maps with respect to the touchdown state.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ExactJacobian {
+    /// The step (values from the integration that carried the derivatives).
+    pub step: ExactStep,
+    /// ∂(v_{n+1}, δ_{n+1})/∂(v_n, δ_n), rows the outputs (NaN unless the step is defined).
+    pub map: Matrix2<f64>,
+    /// ∂(v_LO, δ_LO, Δψ)/∂(v_n, δ_n) (NaN unless the stance lifted off).
+    pub liftoff: Matrix3x2<f64>,
+}
+
+/// The return map with its exact Jacobian: the variational equations of (2.6) integrated with
+/// the state, the saltation term of the liftoff event, and the flight (2.5) differentiated in
+/// closed form.
+pub fn return_map_jacobian<S: Spring>(
+    hopper: &Hopper<S>,
+    v: f64,
+    delta: f64,
+    opts: &StanceOptions,
+) -> ExactJacobian {
+    let p = *hopper.params();
+    let plain = |status| ExactJacobian {
+        step: ExactStep {
+            status,
+            ..return_map(hopper, f64::NAN, f64::NAN, opts)
+        },
+        map: Matrix2::repeat(f64::NAN),
+        liftoff: Matrix3x2::repeat(f64::NAN),
+    };
+    if v.is_nan() || delta.is_nan() {
+        return plain(Status::NanInput);
+    }
+    if !(delta > p.beta - FRAC_PI_2 && delta < p.beta) {
+        return plain(Status::TouchdownOutOfRange);
+    }
+    let vd = seeded(v, Vector2::new(1.0, 0.0));
+    let dd = seeded(delta, Vector2::new(0.0, 1.0));
+    let start = touchdown(p.eta0, p.beta, vd, dd);
+    let t_end = stance_time_bound(p.eta0, p.g, v, opts.max_crossings);
+    let sys = PointMass::new(hopper);
+    let (t, s) = match integrate_sensitivities::<_, 4, 2, 12>(&sys, &start, t_end, opts) {
+        Ok(lo) => lo,
+        Err(f) => {
+            let mut out = plain(f.status);
+            out.step.liftoff.error = f.error;
+            return out;
+        }
+    };
+    let fields = liftoff_fields(&s, p.beta);
+    let values: [f64; 4] = std::array::from_fn(|i| s[i].re);
+    let liftoff = ExactLiftoff {
+        status: if values[2] <= 0.0 {
+            Status::Reversal
+        } else {
+            Status::Ok
+        },
+        t: t.re,
+        state: State::<4>::from(values),
+        v_lo: fields[0].re,
+        delta_lo: fields[1].re,
+        sweep: fields[2].re,
+        error: None,
+    };
+    let d_liftoff = Matrix3x2::from_rows(&fields.map(|f| gradient(&f).transpose()));
+    let mut out = ExactJacobian {
+        step: ExactStep {
+            status: liftoff.status,
+            v: f64::NAN,
+            delta: f64::NAN,
+            t_flight: f64::NAN,
+            liftoff,
+        },
+        map: Matrix2::repeat(f64::NAN),
+        liftoff: d_liftoff,
+    };
+    if !liftoff.status.is_ok() {
+        return out;
+    }
+    match flight(&s, p.eta0, p.beta, p.g) {
+        Some([vn, dn, tf]) => {
+            out.step.status = Status::Ok;
+            out.step.v = vn.re;
+            out.step.delta = dn.re;
+            out.step.t_flight = tf.re;
+            out.map = Matrix2::from_rows(&[gradient(&vn).transpose(), gradient(&dn).transpose()]);
+        }
+        None => out.step.status = Status::Stumble,
+    }
+    out
 }
 
 #[cfg(test)]
@@ -239,6 +368,64 @@ mod tests {
 
     fn hopper(k: f64, beta: f64) -> Hopper<LinearSpring> {
         Hopper::new(LinearSpring { k }, Params::new(1.0, 1.5, beta)).unwrap()
+    }
+
+    #[test]
+    fn the_jacobian_matches_finite_differences() {
+        let tight = StanceOptions {
+            tol: Tolerances {
+                rtol: 1e-13,
+                atol: 1e-14,
+            },
+            ..StanceOptions::default()
+        };
+        let air = Hopper::new(
+            crate::spring::SpringLaw::Air(crate::spring::AirSpring { c: 20.0 }),
+            Params::new(1.0, 1.0, 1.1),
+        )
+        .unwrap();
+        let linear = |k, beta| {
+            Hopper::new(
+                crate::spring::SpringLaw::Linear(LinearSpring { k }),
+                Params::new(1.0, 1.5, beta),
+            )
+            .unwrap()
+        };
+        for (h, v, delta) in [
+            (linear(100.0, 1.0), 8.0, 0.3),
+            (linear(100.0, 1.0), 7.0, -0.2),
+            (air, 4.0, 0.3),
+        ] {
+            let jac = return_map_jacobian(&h, v, delta, &tight);
+            assert_eq!(jac.step.status, Status::Ok);
+            let plain = return_map(&h, v, delta, &tight);
+            assert!((jac.step.delta - plain.delta).abs() < 1e-11);
+            let e = 1e-5;
+            for (j, (dv, dd)) in [(e, 0.0), (0.0, e)].into_iter().enumerate() {
+                let up = return_map(&h, v + dv, delta + dd, &tight);
+                let dn = return_map(&h, v - dv, delta - dd, &tight);
+                let fd_v = (up.v - dn.v) / (2.0 * e);
+                let fd_d = (up.delta - dn.delta) / (2.0 * e);
+                let fd_s = (up.liftoff.sweep - dn.liftoff.sweep) / (2.0 * e);
+                assert!(
+                    (jac.map[(0, j)] - fd_v).abs() < 1e-6,
+                    "{j} {} {fd_v}",
+                    jac.map
+                );
+                assert!(
+                    (jac.map[(1, j)] - fd_d).abs() < 1e-6,
+                    "{j} {} {fd_d}",
+                    jac.map
+                );
+                assert!(
+                    (jac.liftoff[(2, j)] - fd_s).abs() < 1e-6,
+                    "{j} {}",
+                    jac.liftoff
+                );
+            }
+            // Energy: v_{n+1} = v_n for every touchdown state.
+            assert!((jac.map[(0, 0)] - 1.0).abs() < 1e-8 && jac.map[(0, 1)].abs() < 1e-8);
+        }
     }
 
     #[test]

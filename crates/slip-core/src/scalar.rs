@@ -2,9 +2,12 @@
 //!
 //! Every map is written once, generic over [`Scalar`]: with `f64` it gives values, with
 //! [`Dual64`] the exact first derivative with respect to whichever input was seeded
-//! (forward-mode automatic differentiation through the root solve and the quadrature).
+//! (forward-mode automatic differentiation through the root solve and the quadrature), with
+//! [`DualSVec64`] the derivatives with respect to K inputs at once (the variational equations of
+//! an integrated stance are the right-hand side evaluated in it).
 
-use num_dual::{Dual64, DualNum};
+use nalgebra::SVector;
+use num_dual::{Derivative, Dual64, DualNum, DualSVec64};
 
 /// A real number or a dual number carrying derivatives.
 pub trait Scalar: DualNum<f64> + Copy + Send + Sync {
@@ -56,4 +59,34 @@ impl Scalar for Dual64 {
 #[inline(always)]
 pub fn c<T: Scalar>(x: f64) -> T {
     T::from(x)
+}
+
+impl<const K: usize> Scalar for DualSVec64<K> {
+    #[inline(always)]
+    fn nan() -> Self {
+        DualSVec64::new(f64::NAN, Derivative::some(SVector::repeat(f64::NAN)))
+    }
+
+    #[inline(always)]
+    fn value(self) -> f64 {
+        self.re
+    }
+
+    #[inline(always)]
+    fn lift(self, f0: f64, f1: f64, _f2: f64) -> Self {
+        DualSVec64::new(f0, self.eps * f1)
+    }
+}
+
+/// `x` as a variable of a [`DualSVec64`]: value `x`, derivative `d` (∂x/∂p for the K inputs p).
+#[inline(always)]
+pub fn seeded<const K: usize>(x: f64, d: SVector<f64, K>) -> DualSVec64<K> {
+    DualSVec64::new(x, Derivative::some(d))
+}
+
+/// The derivative part of a [`DualSVec64`] (zeros when it carries none).
+#[inline(always)]
+pub fn gradient<const K: usize>(x: &DualSVec64<K>) -> SVector<f64, K> {
+    x.eps
+        .unwrap_generic(nalgebra::Const::<K>, nalgebra::Const::<1>)
 }

@@ -1,0 +1,681 @@
+//! The pitching body, d > 0 (section 2.3): stance (2.4), flight (2.5), and the four-dimensional
+//! touchdown-to-touchdown map of (v, δ, θ, θ̇).
+//!
+//! Geometry (SPEC §1): the hip is at H = G + d (−sin θ, cos θ), the leg runs from the foot O to H
+//! and η = |H| (2.1). Stance is integrated in foot-centred Cartesian coordinates, state
+//! (x, y, θ, ẋ, ẏ, θ̇) of the centre of mass G and the pitch: the leg force F = −V′(η) H/η acts
+//! at the hip, so m G̈ = F − m g ŷ and I θ̈ = d (−sin θ F_y − cos θ F_x), which is (2.4) in these
+//! coordinates (its torque d ζ V′(η)/η sin(ψ + θ) is the same cross product).
+//!
+//! Leg placement (section 2): the leg touches down at β_e from the ground, β_e = β for the
+//! inertial protocol and β − θ for the body protocol; the hip is then at height η0 sin β_e and
+//! the foot ahead of it. The stance is entered when the leg is being compressed (η̇ < 0) and the
+//! centre of mass swings forward about the foot (ψ̇ > 0): for d = 0 that is δ ∈ (β − π/2, β).
+//! Liftoff is the return of η to η0 while extending. Flight: G ballistic, θ turning uniformly;
+//! the next touchdown is the first time the hip comes down through its placement height
+//! η0 sin β_e(t) (a zero of the difference at liftoff itself does not count), a stumble when the
+//! hip reaches the ground first.
+
+use crate::gravity::{StanceOptions, stance_time_bound};
+use crate::hopper::{Hopper, Protocol};
+use crate::hybrid::{StanceSystem, integrate, integrate_sensitivities};
+use crate::ode::{OdeError, State};
+use crate::roots::newton_bracketed;
+use crate::scalar::{Scalar, c, gradient, seeded};
+use crate::spring::Spring;
+use crate::status::Status;
+use nalgebra::{Matrix3x4, Matrix4, SVector};
+use num_dual::DualSVec64;
+
+/// A touchdown state of the pitching body.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Touchdown {
+    /// Speed of the centre of mass.
+    pub v: f64,
+    /// Angle of its velocity below the horizontal.
+    pub delta: f64,
+    /// Pitch angle (counter-clockwise).
+    pub theta: f64,
+    /// Pitch rate θ̇.
+    pub omega: f64,
+}
+
+impl Touchdown {
+    fn nan() -> Self {
+        Self {
+            v: f64::NAN,
+            delta: f64::NAN,
+            theta: f64::NAN,
+            omega: f64::NAN,
+        }
+    }
+}
+
+/// The liftoff of a pitching stance.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PitchLiftoff {
+    /// Whether the stance ended in a liftoff moving forwards.
+    pub status: Status,
+    /// Stance duration.
+    pub t: f64,
+    /// (x, y, θ, ẋ, ẏ, θ̇) at liftoff, the centre of mass relative to the foot.
+    pub state: State<6>,
+    /// Speed of the centre of mass.
+    pub v_lo: f64,
+    /// Angle of its velocity above the horizontal.
+    pub delta_lo: f64,
+    /// Clockwise sweep of the foot–centre-of-mass ray, ψ_LO − ψ_TD.
+    pub sweep: f64,
+    /// The integrator's error, when its bounds ended the stance ([`Status::NoLiftoff`]).
+    pub error: Option<OdeError>,
+}
+
+/// One touchdown-to-touchdown step of the pitching body.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PitchStep {
+    /// Whether the step is defined.
+    pub status: Status,
+    /// The next touchdown state.
+    pub next: Touchdown,
+    /// Flight duration.
+    pub t_flight: f64,
+    /// The stance that led there.
+    pub liftoff: PitchLiftoff,
+}
+
+/// The rigid-body stance (2.4) in foot-centred Cartesian coordinates, state (x, y, θ, ẋ, ẏ, θ̇).
+#[derive(Debug, Clone, Copy)]
+pub struct RigidBody<'a, S: Spring> {
+    spring: &'a S,
+    m: f64,
+    eta0: f64,
+    g: f64,
+    d: f64,
+    inertia: f64,
+}
+
+impl<'a, S: Spring> RigidBody<'a, S> {
+    /// The stance system of a hopper (without an inertia the body does not turn: only d = 0
+    /// hoppers may lack one).
+    pub fn new(hopper: &'a Hopper<S>) -> Self {
+        let p = hopper.params();
+        Self {
+            spring: hopper.spring(),
+            m: p.m,
+            eta0: p.eta0,
+            g: p.g,
+            d: p.d,
+            inertia: p.inertia.unwrap_or(f64::INFINITY),
+        }
+    }
+
+    #[inline]
+    fn hip<T: Scalar>(&self, x: T, y: T, th: T) -> (T, T) {
+        (x - th.sin() * self.d, y + th.cos() * self.d)
+    }
+}
+
+impl<S: Spring> StanceSystem<6> for RigidBody<'_, S> {
+    #[inline]
+    fn rhs<T: Scalar>(&self, s: &[T; 6]) -> [T; 6] {
+        let [x, y, th, vx, vy, om] = *s;
+        let (hx, hy) = self.hip(x, y, th);
+        let eta = (hx * hx + hy * hy).sqrt();
+        // −V′(η)/η: the leg force per unit length, along O→H
+        let phi = -self
+            .spring
+            .dpotential(eta, c::<T>(self.eta0) - eta, self.eta0)
+            / eta;
+        let (fx, fy) = (phi * hx, phi * hy);
+        let torque = -(th.sin() * fy + th.cos() * fx) * self.d;
+        [
+            vx,
+            vy,
+            om,
+            fx / self.m,
+            fy / self.m - self.g,
+            torque / self.inertia,
+        ]
+    }
+
+    #[inline]
+    fn leg<T: Scalar>(&self, s: &[T; 6]) -> T {
+        let (hx, hy) = self.hip(s[0], s[1], s[2]);
+        (hx * hx + hy * hy).sqrt() - self.eta0
+    }
+
+    #[inline]
+    fn height(&self, s: &[f64; 6]) -> f64 {
+        s[1].min(s[1] + self.d * s[2].cos())
+    }
+
+    fn eta0(&self) -> f64 {
+        self.eta0
+    }
+}
+
+/// The leg's angle from the ground at touchdown: β, or β − θ for the body protocol.
+#[inline]
+pub fn placement_angle<T: Scalar>(protocol: Protocol, beta: f64, theta: T) -> T {
+    match protocol {
+        Protocol::Inertial => c(beta),
+        Protocol::Body => -theta + beta,
+    }
+}
+
+/// The stance's initial state (x, y, θ, ẋ, ẏ, θ̇) from a touchdown state: hip at
+/// η0 (−cos β_e, sin β_e), centre of mass d below it along the body.
+pub fn touchdown_state<T: Scalar, S: Spring>(hopper: &Hopper<S>, td: [T; 4]) -> [T; 6] {
+    let p = hopper.params();
+    let [v, delta, theta, omega] = td;
+    let be = placement_angle(p.protocol, p.beta, theta);
+    let (hx, hy) = (-be.cos() * p.eta0, be.sin() * p.eta0);
+    [
+        hx + theta.sin() * p.d,
+        hy - theta.cos() * p.d,
+        theta,
+        delta.cos() * v,
+        -delta.sin() * v,
+        omega,
+    ]
+}
+
+/// Whether a stance is entered from this touchdown: the leg points down at its placement angle,
+/// the centre of mass is above the ground, the leg is being compressed and the centre of mass
+/// swings forward about the foot.
+pub fn enters_stance<S: Spring>(hopper: &Hopper<S>, theta: f64, s: &[f64; 6]) -> bool {
+    let p = hopper.params();
+    let be = placement_angle(p.protocol, p.beta, theta);
+    let [x, y, th, vx, vy, om] = *s;
+    let (hx, hy) = (x - p.d * th.sin(), y + p.d * th.cos());
+    let (hvx, hvy) = (vx - p.d * om * th.cos(), vy - p.d * om * th.sin());
+    be.sin() > 0.0 && y > 0.0 && hx * hvx + hy * hvy < 0.0 && y * vx - x * vy > 0.0
+}
+
+/// The stance of (2.4) from a touchdown state to liftoff.
+pub fn stance_map<S: Spring>(
+    hopper: &Hopper<S>,
+    td: &Touchdown,
+    opts: &StanceOptions,
+) -> PitchLiftoff {
+    let p = *hopper.params();
+    let undefined = |status, error| PitchLiftoff {
+        status,
+        t: f64::NAN,
+        state: State::<6>::repeat(f64::NAN),
+        v_lo: f64::NAN,
+        delta_lo: f64::NAN,
+        sweep: f64::NAN,
+        error,
+    };
+    let input = [td.v, td.delta, td.theta, td.omega];
+    if input.iter().any(|x| x.is_nan()) {
+        return undefined(Status::NanInput, None);
+    }
+    let s0 = touchdown_state(hopper, input);
+    if !enters_stance(hopper, td.theta, &s0) {
+        return undefined(Status::TouchdownOutOfRange, None);
+    }
+    let sys = RigidBody::new(hopper);
+    let t_end = stance_time_bound(p.eta0, p.g, td.v, opts.max_crossings);
+    let (t, s) = match integrate(&sys, &State::<6>::from(s0), t_end, opts, &mut |_| {}) {
+        Ok(lo) => lo,
+        Err(f) => return undefined(f.status, f.error),
+    };
+    let status = if s[3] <= 0.0 {
+        Status::Reversal
+    } else {
+        Status::Ok
+    };
+    let [v_lo, delta_lo, sweep] = liftoff_fields(&s0, &s.into());
+    PitchLiftoff {
+        status,
+        t,
+        state: s,
+        v_lo,
+        delta_lo,
+        sweep,
+        error: None,
+    }
+}
+
+/// Liftoff speed, angle above the horizontal, and the clockwise angle from the touchdown ray
+/// to the liftoff ray of the centre of mass (the sweep).
+fn liftoff_fields<T: Scalar>(s0: &[T; 6], s: &[T; 6]) -> [T; 3] {
+    [
+        (s[3] * s[3] + s[4] * s[4]).sqrt(),
+        s[4].atan2(s[3]),
+        (s0[1] * s[0] - s0[0] * s[1]).atan2(s0[0] * s[0] + s0[1] * s[1]),
+    ]
+}
+
+/// The flight from a liftoff state: f(t) = hip height − placement height, with its first two
+/// time derivatives, for the state (y, ẏ, θ, θ̇) at liftoff.
+struct Flight {
+    y: f64,
+    vy: f64,
+    theta: f64,
+    omega: f64,
+    g: f64,
+    d: f64,
+    eta0: f64,
+    beta: f64,
+    body: bool,
+}
+
+impl Flight {
+    /// (f, f′, f″) at time t.
+    fn eval(&self, t: f64) -> (f64, f64, f64) {
+        let th = self.theta + self.omega * t;
+        let (s, c) = th.sin_cos();
+        let mut f = self.y + t * (self.vy - 0.5 * self.g * t) + self.d * c;
+        let mut f1 = self.vy - self.g * t - self.d * self.omega * s;
+        let mut f2 = -self.g - self.d * self.omega * self.omega * c;
+        let (sb, cb) = if self.body {
+            (self.beta - th).sin_cos()
+        } else {
+            self.beta.sin_cos()
+        };
+        f -= self.eta0 * sb;
+        if self.body {
+            f1 += self.eta0 * self.omega * cb;
+            f2 -= self.eta0 * self.omega * self.omega * sb;
+        }
+        (f, f1, f2)
+    }
+
+    fn hip(&self, t: f64) -> f64 {
+        self.y + t * (self.vy - 0.5 * self.g * t) + self.d * (self.theta + self.omega * t).cos()
+    }
+
+    /// The first falling zero of f after t = 0, or `None` (a stumble) if the hip reaches the
+    /// ground first; `Err` when the flight is too long to search (more than `max_samples`).
+    fn touchdown(&self, t_cap: f64, max_samples: usize) -> Result<Option<f64>, ()> {
+        let zero = 8.0 * f64::EPSILON * self.eta0;
+        // After t_ground the hip is surely below the ground (y + d < 0).
+        let t_ground = if self.g > 0.0 {
+            let disc = self.vy * self.vy + 2.0 * self.g * (self.y + self.d);
+            (self.vy + disc.max(0.0).sqrt()) / self.g
+        } else if self.vy < 0.0 {
+            (self.y + self.d) / -self.vy
+        } else {
+            t_cap
+        };
+        let t_end = t_ground.min(t_cap);
+        if t_end.is_nan() || t_end <= 0.0 {
+            return Ok(None);
+        }
+        let mut dt = t_end / 64.0;
+        if self.omega != 0.0 {
+            dt = dt.min(std::f64::consts::PI / (8.0 * self.omega.abs()));
+        }
+        let n = (t_end / dt).ceil();
+        if n > max_samples as f64 {
+            return Err(());
+        }
+        let n = n as usize;
+        let root = |a: f64, b: f64| {
+            newton_bracketed(
+                |t| {
+                    let (f, f1, _) = self.eval(t);
+                    (f, f1)
+                },
+                a,
+                b,
+                a,
+            )
+        };
+        let (f0, _, _) = self.eval(0.0);
+        let mut a = 0.0;
+        // A zero at liftoff itself is skipped: count f(0) as neither above nor below.
+        let (mut fa, mut da) = (if f0.abs() <= zero { 0.0 } else { f0 }, self.eval(0.0).1);
+        for i in 1..=n {
+            let b = if i == n { t_end } else { i as f64 * dt };
+            let (fb, db, _) = self.eval(b);
+            if fa > 0.0 && fb <= 0.0 {
+                return Ok(Some(root(a, b)));
+            }
+            // f may dip below zero and come back between samples (a grazing descent).
+            if fa > 0.0 && fb > 0.0 && da < 0.0 && db > 0.0 {
+                let tm = newton_bracketed(
+                    |t| {
+                        let (_, f1, f2) = self.eval(t);
+                        (f1, f2)
+                    },
+                    a,
+                    b,
+                    a,
+                );
+                if self.eval(tm).0 <= 0.0 {
+                    return Ok(Some(root(a, tm)));
+                }
+            }
+            if self.hip(b) <= 0.0 {
+                return Ok(None);
+            }
+            (a, fa, da) = (b, fb, db);
+        }
+        Ok(None)
+    }
+}
+
+/// The ballistic flight (2.5) from a liftoff state to the next touchdown, generic so that the
+/// touchdown time's dependence on the liftoff state is carried (one Newton step at the root).
+fn land<T: Scalar>(s: &[T; 6], t_root: f64, df: f64, p: &crate::hopper::Params) -> ([T; 4], T) {
+    let [_, y, th, vx, vy, om] = *s;
+    let g = p.g;
+    let f = |t: T| {
+        let tht = th + om * t;
+        let be = placement_angle(p.protocol, p.beta, tht);
+        y + t * (vy - t * (0.5 * g)) + tht.cos() * p.d - be.sin() * p.eta0
+    };
+    let tr = c::<T>(t_root);
+    // f′ at the root, as a constant: the Newton step's derivative is then the implicit one.
+    let t = tr - f(tr) / df;
+    let vy_td = vy - t * g;
+    let next = [
+        (vx * vx + vy_td * vy_td).sqrt(),
+        (-vy_td).atan2(vx),
+        th + om * t,
+        om,
+    ];
+    (next, t)
+}
+
+/// The flight from a liftoff state to the next touchdown (v, δ, θ, θ̇) and the flight time, or
+/// the status that ends the step there.
+fn fly<T: Scalar>(
+    s: &[T; 6],
+    p: &crate::hopper::Params,
+    v: f64,
+    opts: &StanceOptions,
+) -> Result<([T; 4], T), Status> {
+    let flight = Flight {
+        y: s[1].value(),
+        vy: s[4].value(),
+        theta: s[2].value(),
+        omega: s[5].value(),
+        g: p.g,
+        d: p.d,
+        eta0: p.eta0,
+        beta: p.beta,
+        body: p.protocol == Protocol::Body,
+    };
+    let t_cap = stance_time_bound(p.eta0, p.g, v, opts.max_crossings);
+    match flight.touchdown(t_cap, opts.limits.max_steps.max(64)) {
+        Ok(Some(t)) => Ok(land(s, t, flight.eval(t).1, p)),
+        Ok(None) => Err(Status::Stumble),
+        Err(()) => Err(Status::NumericalFailure),
+    }
+}
+
+/// The exact return map of the pitching body: stance (2.4), then flight (2.5) to the next
+/// touchdown, from and to the touchdown state (v, δ, θ, θ̇).
+pub fn return_map<S: Spring>(
+    hopper: &Hopper<S>,
+    td: &Touchdown,
+    opts: &StanceOptions,
+) -> PitchStep {
+    let p = *hopper.params();
+    let liftoff = stance_map(hopper, td, opts);
+    let undefined = |status, liftoff| PitchStep {
+        status,
+        next: Touchdown::nan(),
+        t_flight: f64::NAN,
+        liftoff,
+    };
+    if !liftoff.status.is_ok() {
+        return undefined(liftoff.status, liftoff);
+    }
+    let arr: [f64; 6] = liftoff.state.into();
+    let (next, t) = match fly(&arr, &p, td.v, opts) {
+        Ok(landed) => landed,
+        Err(status) => return undefined(status, liftoff),
+    };
+    PitchStep {
+        status: Status::Ok,
+        next: Touchdown {
+            v: next[0],
+            delta: next[1],
+            theta: next[2],
+            omega: next[3],
+        },
+        t_flight: t,
+        liftoff,
+    }
+}
+
+/// Exact derivatives of the pitching maps with respect to the touchdown state (v, δ, θ, θ̇).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PitchJacobian {
+    /// The step (values from the integration that carried the derivatives).
+    pub step: PitchStep,
+    /// ∂(v, δ, θ, θ̇)_{n+1}/∂(v, δ, θ, θ̇)_n (NaN unless the step is defined).
+    pub map: Matrix4<f64>,
+    /// ∂(v_LO, δ_LO, Δψ)/∂(v, δ, θ, θ̇)_n (NaN unless the stance lifted off).
+    pub liftoff: Matrix3x4<f64>,
+}
+
+/// The return map with its exact Jacobian: the variational equations of (2.4) integrated with
+/// the state, the saltation terms of the liftoff and touchdown events, and the flight (2.5)
+/// differentiated in closed form.
+pub fn return_map_jacobian<S: Spring>(
+    hopper: &Hopper<S>,
+    td: &Touchdown,
+    opts: &StanceOptions,
+) -> PitchJacobian {
+    let p = *hopper.params();
+    let nan_step = |status, error| PitchStep {
+        status,
+        next: Touchdown::nan(),
+        t_flight: f64::NAN,
+        liftoff: PitchLiftoff {
+            status,
+            t: f64::NAN,
+            state: State::<6>::repeat(f64::NAN),
+            v_lo: f64::NAN,
+            delta_lo: f64::NAN,
+            sweep: f64::NAN,
+            error,
+        },
+    };
+    let mut out = PitchJacobian {
+        step: nan_step(Status::NanInput, None),
+        map: Matrix4::repeat(f64::NAN),
+        liftoff: Matrix3x4::repeat(f64::NAN),
+    };
+    let input = [td.v, td.delta, td.theta, td.omega];
+    if input.iter().any(|x| x.is_nan()) {
+        return out;
+    }
+    let seeds: [DualSVec64<4>; 4] =
+        std::array::from_fn(|i| seeded(input[i], SVector::<f64, 4>::ith(i, 1.0)));
+    let s0 = touchdown_state(hopper, seeds);
+    let start: [f64; 6] = std::array::from_fn(|i| s0[i].re);
+    if !enters_stance(hopper, td.theta, &start) {
+        out.step = nan_step(Status::TouchdownOutOfRange, None);
+        return out;
+    }
+    let sys = RigidBody::new(hopper);
+    let t_end = stance_time_bound(p.eta0, p.g, td.v, opts.max_crossings);
+    let (t, s) = match integrate_sensitivities::<_, 6, 4, 30>(&sys, &s0, t_end, opts) {
+        Ok(lo) => lo,
+        Err(f) => {
+            out.step = nan_step(f.status, f.error);
+            return out;
+        }
+    };
+    let fields = liftoff_fields(&s0, &s);
+    let values: [f64; 6] = std::array::from_fn(|i| s[i].re);
+    let status = if values[3] <= 0.0 {
+        Status::Reversal
+    } else {
+        Status::Ok
+    };
+    out.step.status = status;
+    out.step.liftoff = PitchLiftoff {
+        status,
+        t: t.re,
+        state: State::<6>::from(values),
+        v_lo: fields[0].re,
+        delta_lo: fields[1].re,
+        sweep: fields[2].re,
+        error: None,
+    };
+    out.liftoff = Matrix3x4::from_rows(&fields.map(|f| gradient(&f).transpose()));
+    if !status.is_ok() {
+        return out;
+    }
+    match fly(&s, &p, td.v, opts) {
+        Ok((next, tf)) => {
+            out.step.next = Touchdown {
+                v: next[0].re,
+                delta: next[1].re,
+                theta: next[2].re,
+                omega: next[3].re,
+            };
+            out.step.t_flight = tf.re;
+            out.map = Matrix4::from_rows(&next.map(|x| gradient(&x).transpose()));
+        }
+        Err(status) => out.step.status = status,
+    }
+    out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::gravity;
+    use crate::hopper::Params;
+    use crate::spring::{AirSpring, LinearSpring};
+
+    fn figure5(d: f64, inertia: f64, protocol: Protocol) -> Hopper<LinearSpring> {
+        let p = Params {
+            d,
+            inertia: Some(inertia),
+            protocol,
+            ..Params::new(1.0, 1.5, 1.0)
+        };
+        Hopper::new(LinearSpring { k: 100.0 }, p).unwrap()
+    }
+
+    fn energy<S: Spring>(h: &Hopper<S>, td: &Touchdown) -> f64 {
+        let p = h.params();
+        let s = touchdown_state(h, [td.v, td.delta, td.theta, td.omega]);
+        0.5 * p.m * td.v * td.v + 0.5 * p.inertia.unwrap() * td.omega * td.omega + p.m * p.g * s[1]
+    }
+
+    #[test]
+    fn a_tiny_offset_is_the_point_mass() {
+        let opts = StanceOptions::default();
+        let h0 = Hopper::new(LinearSpring { k: 100.0 }, Params::new(1.0, 1.5, 1.0)).unwrap();
+        let point = gravity::return_map(&h0, 8.0, 0.3, &opts);
+        for protocol in [Protocol::Inertial, Protocol::Body] {
+            let h = figure5(1e-9, 0.02, protocol);
+            let td = Touchdown {
+                v: 8.0,
+                delta: 0.3,
+                theta: 0.0,
+                omega: 0.0,
+            };
+            let step = return_map(&h, &td, &opts);
+            assert_eq!(step.status, Status::Ok);
+            assert!((step.next.v - point.v).abs() < 1e-8, "{step:?} {point:?}");
+            assert!((step.next.delta - point.delta).abs() < 1e-8);
+            assert!(step.next.theta.abs() < 1e-6);
+        }
+    }
+
+    #[test]
+    fn energy_is_conserved_over_strides_of_both_protocols() {
+        let opts = StanceOptions::default();
+        for (protocol, d, inertia, v) in [
+            (Protocol::Inertial, 0.015, 2.25e-2, 7.93),
+            (Protocol::Body, 0.015, 2.25e-2, 7.93),
+            (Protocol::Inertial, 0.15, 2.25e-4, 8.26),
+        ] {
+            let h = figure5(d, inertia, protocol);
+            let mut td = Touchdown {
+                v,
+                delta: 0.2,
+                theta: 0.0,
+                omega: 0.0,
+            };
+            let e0 = energy(&h, &td);
+            for _ in 0..5 {
+                let step = return_map(&h, &td, &opts);
+                assert_eq!(step.status, Status::Ok, "{protocol:?} {td:?}");
+                td = step.next;
+                assert!((energy(&h, &td) - e0).abs() < 1e-8 * e0, "{td:?}");
+            }
+        }
+    }
+
+    #[test]
+    fn the_jacobian_matches_finite_differences() {
+        let tight = StanceOptions {
+            tol: crate::ode::Tolerances {
+                rtol: 1e-13,
+                atol: 1e-14,
+            },
+            ..StanceOptions::default()
+        };
+        for protocol in [Protocol::Inertial, Protocol::Body] {
+            let h = figure5(0.05, 2e-2, protocol);
+            let td = Touchdown {
+                v: 8.0,
+                delta: 0.25,
+                theta: 0.05,
+                omega: -0.3,
+            };
+            let jac = return_map_jacobian(&h, &td, &tight);
+            assert_eq!(jac.step.status, Status::Ok);
+            let e = 1e-5;
+            for j in 0..4 {
+                let shift = |sign: f64| {
+                    let mut x = [td.v, td.delta, td.theta, td.omega];
+                    x[j] += sign * e;
+                    let t = Touchdown {
+                        v: x[0],
+                        delta: x[1],
+                        theta: x[2],
+                        omega: x[3],
+                    };
+                    let n = return_map(&h, &t, &tight).next;
+                    [n.v, n.delta, n.theta, n.omega]
+                };
+                let (up, dn) = (shift(1.0), shift(-1.0));
+                for i in 0..4 {
+                    let fd = (up[i] - dn[i]) / (2.0 * e);
+                    let tol = 1e-6 * (1.0 + fd.abs());
+                    assert!(
+                        (jac.map[(i, j)] - fd).abs() < tol,
+                        "{protocol:?} ({i},{j}) {} vs {fd}",
+                        jac.map[(i, j)]
+                    );
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn the_air_spring_lifts_off_at_rest_length() {
+        let p = Params {
+            d: 0.05,
+            inertia: Some(0.05),
+            ..Params::new(1.0, 1.0, 1.1)
+        };
+        let h = Hopper::new(AirSpring { c: 20.0 }, p).unwrap();
+        let td = Touchdown {
+            v: 4.0,
+            delta: 0.3,
+            theta: 0.1,
+            omega: -0.5,
+        };
+        let lo = stance_map(&h, &td, &StanceOptions::default());
+        assert_eq!(lo.status, Status::Ok);
+        let s = lo.state;
+        let (hx, hy) = (s[0] - 0.05 * s[2].sin(), s[1] + 0.05 * s[2].cos());
+        assert!((hx.hypot(hy) - 1.0).abs() < 1e-13);
+    }
+}
