@@ -114,10 +114,14 @@ def test_bad_tolerances_are_value_errors(kw, name):
         fig4().return_map([8.0], 0.3, stance="gravity", **kw)
 
 
-def test_pitching_body_is_not_yet_available():
+def test_the_pitch_state_belongs_to_pitching_hoppers():
     h = slipfast.Hopper(slipfast.LinearSpring(100.0), eta0=1.5, beta=1.0, d=0.1, inertia=0.02)
     with pytest.raises(slipfast.InvalidParameterError, match="d = 0"):
-        h.return_map(8.0, 0.3, stance="gravity")
+        h.return_map(8.0, 0.3, stance="gravity-free")
+    with pytest.raises(slipfast.InvalidParameterError, match="d > 0"):
+        fig4().return_map(8.0, 0.3, theta=0.1, stance="gravity")
+    with pytest.raises(slipfast.InvalidParameterError, match="d > 0"):
+        fig4().return_map([8.0], 0.3, omega=[0.1])
 
 
 def test_scalar_and_batch_paths_agree():

@@ -60,7 +60,11 @@ def hopper(**kw):
         (lambda: hopper().turning_point(5.0, -1.0), "delta", "[beta - pi/2, beta]"),
         (lambda: hopper().return_map(5.0, 0.3, n_threads=0), "n_threads", "positive"),
         (lambda: hopper().sweep_angle(5.0, 0.3, n_threads=-2), "n_threads", "positive"),
-        (lambda: hopper(d=0.1, inertia=0.01).return_map(5.0, 0.3), "d = 0", "gravity-free"),
+        (
+            lambda: hopper(d=0.1, inertia=0.01).return_map(5.0, 0.3, stance="gravity-free"),
+            "d = 0",
+            "gravity-free",
+        ),
     ],
 )
 def test_bad_input_raises_a_value_error_naming_the_parameter(make, name, range_text):
@@ -92,13 +96,6 @@ def test_bad_input_raises_a_value_error_naming_the_parameter(make, name, range_t
 def test_wrong_types_raise_type_error(make):
     with pytest.raises(TypeError):
         make()
-
-
-def test_unimplemented_gravity_derivatives_say_so():
-    with pytest.raises(NotImplementedError, match="gravity"):
-        hopper().return_map(5.0, 0.3, stance="gravity", derivative=True)
-    with pytest.raises(NotImplementedError, match="gravity"):
-        hopper().return_map([5.0], 0.3, stance="gravity", derivative=True)
 
 
 def test_integer_arrays_and_lists_are_converted():

@@ -70,17 +70,36 @@ class Hopper:
     def gravity_free_scalar(
         self, stage: str, v: float, delta: float, derivative: bool
     ) -> tuple[int, float, float, float, float, float, float, float]: ...
-    def gravity(
+    def exact(
         self,
         stage: str,
         v: _F64,
         delta: _F64,
+        theta: _F64 | None,
+        omega: _F64 | None,
+        derivative: bool,
         rtol: float,
         atol: float,
         max_steps: int,
         n_threads: int | None = None,
         progress: Callable[[int], None] | None = None,
     ) -> dict[str, Any]: ...
-    def gravity_scalar(
-        self, stage: str, v: float, delta: float, rtol: float, atol: float, max_steps: int
-    ) -> tuple[int, float, float, float, float, float]: ...
+    def exact_scalar(
+        self,
+        stage: str,
+        v: float,
+        delta: float,
+        theta: float | None,
+        omega: float | None,
+        derivative: bool,
+        rtol: float,
+        atol: float,
+        max_steps: int,
+    ) -> tuple[
+        int,
+        tuple[float, float, float, float],
+        tuple[float, float, float],
+        tuple[float, float],
+        list[float] | None,
+        list[float] | None,
+    ]: ...

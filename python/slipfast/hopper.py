@@ -294,12 +294,19 @@ class Hopper:
         )
         return _shape(values, shape, scalar)
 
+    @property
+    def pitching(self) -> bool:
+        """Whether the body pitches (d > 0): its maps act on (v, δ, θ, θ̇) (section 2.3)."""
+        return self.d > 0.0
+
     def stance_map(
         self,
         v: ArrayLike,
         delta: ArrayLike,
+        theta: ArrayLike | None = None,
+        omega: ArrayLike | None = None,
         *,
-        stance: Stance = "gravity-free",
+        stance: Stance | None = None,
         derivative: bool = False,
         rtol: float = DEFAULT_RTOL,
         atol: float = DEFAULT_ATOL,
@@ -312,16 +319,26 @@ class Hopper:
         Arguments as for :meth:`return_map`.
         """
         r = self._evaluate(
-            "stance", v, delta, stance, derivative, rtol, atol, max_steps, n_threads, progress
+            "stance",
+            (v, delta, theta, omega),
+            stance,
+            derivative,
+            (rtol, atol, max_steps),
+            n_threads,
+            progress,
         )
-        return StanceResult(r["v_lo"], r["delta_lo"], r["sweep"], r["status"], r.get("dsweep"))
+        return StanceResult(
+            r["v_lo"], r["delta_lo"], r["sweep"], r["status"], r.get("dsweep"), r.get("t_stance")
+        )
 
     def return_map(
         self,
         v: ArrayLike,
         delta: ArrayLike,
+        theta: ArrayLike | None = None,
+        omega: ArrayLike | None = None,
         *,
-        stance: Stance = "gravity-free",
+        stance: Stance | None = None,
         derivative: bool = False,
         rtol: float = DEFAULT_RTOL,
         atol: float = DEFAULT_ATOL,
@@ -334,17 +351,24 @@ class Hopper:
         Parameters
         ----------
         v : float or array_like
-            Touchdown speed, finite and > 0 (NaN gives ``Status.NAN_INPUT``).
+            Touchdown speed of the centre of mass, finite and > 0 (NaN gives
+            ``Status.NAN_INPUT``).
         delta : float or array_like
             Touchdown angle δ below the horizontal, finite (NaN gives ``Status.NAN_INPUT``;
             outside (β − π/2, β), ``Status.TOUCHDOWN_OUT_OF_RANGE``). Broadcasts against ``v``.
-        stance : {"gravity-free", "gravity"}, default "gravity-free"
-            The stance model. "gravity-free" is the mixed approximation of section 2.1, the map
-            (2.20): gravity in the flight and the liftoff speed, not in the sweep. "gravity"
-            integrates the stance (2.6) with gravity (d = 0), adaptive Dormand–Prince 5(4) with
-            event location; the flight (2.5) is closed-form.
+        theta, omega : float or array_like, optional
+            Pitch angle θ (counter-clockwise) and pitch rate θ̇ at touchdown, for a pitching
+            hopper (d > 0) only; default 0. Broadcast against ``v``.
+        stance : {"gravity-free", "gravity"}, optional
+            The stance model; default "gravity-free" for d = 0 and "gravity" for a pitching
+            hopper (the only model there). "gravity-free" is the mixed approximation of section
+            2.1, the map (2.20): gravity in the flight and the liftoff speed, not in the sweep.
+            "gravity" integrates the stance, (2.6) for d = 0 and (2.4) for d > 0, by adaptive
+            Dormand–Prince 5(4) with event location; the flight (2.5) is closed-form.
         derivative : bool, default False
-            Also return the exact dδ_{n+1}/dδ_n and ∂Δψ/∂δ_n (gravity-free stance only, for now).
+            Also return exact derivatives: dδ_{n+1}/dδ_n and ∂Δψ/∂δ_n, and for
+            ``stance="gravity"`` the whole Jacobian of the map (variational equations with
+            saltation terms at liftoff and touchdown).
         rtol, atol : float, default 1e-10, 1e-12
             Integrator tolerances for ``stance="gravity"``.
         max_steps : int, default 100000
@@ -366,13 +390,20 @@ class Hopper:
         ------
         InvalidParameterError
             For a speed that is not finite and positive, an infinite angle, an unknown
-            ``stance``, bad tolerances, or d > 0 (the pitching map is not available yet).
+            ``stance``, bad tolerances, the gravity-free stance for d > 0, or ``theta`` or
+            ``omega`` for d = 0.
         IntegrationError
             For a single point whose stance hits the integrator's bounds.
 
         """
         r = self._evaluate(
-            "return", v, delta, stance, derivative, rtol, atol, max_steps, n_threads, progress
+            "return",
+            (v, delta, theta, omega),
+            stance,
+            derivative,
+            (rtol, atol, max_steps),
+            n_threads,
+            progress,
         )
         return MapResult(
             r["v"],
@@ -383,59 +414,124 @@ class Hopper:
             r["sweep"],
             r.get("ddelta"),
             r.get("dsweep"),
+            theta=r.get("theta"),
+            omega=r.get("omega"),
+            t_stance=r.get("t_stance"),
+            t_flight=r.get("t_flight"),
+            jacobian=r.get("jacobian"),
         )
 
     def _evaluate(
         self,
         stage: str,
-        v: ArrayLike,
-        delta: ArrayLike,
-        stance: str,
+        state: tuple[ArrayLike, ArrayLike, ArrayLike | None, ArrayLike | None],
+        stance: str | None,
         derivative: bool,
-        rtol: float,
-        atol: float,
-        max_steps: int,
+        tolerances: tuple[float, int | float, int],
         n_threads: int | None,
         progress: bool | None,
     ) -> dict[str, Any]:
         """Run one of the core's maps; scalars for scalar inputs, arrays otherwise."""
+        if stance is None:
+            stance = "gravity" if self.pitching else "gravity-free"
         _check_stance(stance)
         threads = thread_count(n_threads)
-        gravity = stance == "gravity"
-        if gravity:
-            if derivative:
-                raise NotImplementedError(
-                    "exact derivatives of the map with gravity (variational equations) are not "
-                    "implemented yet; use stance='gravity-free' or finite differences"
-                )
-            rtol_f = real_parameter("rtol", rtol)
-            atol_f = real_parameter("atol", atol)
-            steps = _positive_int("max_steps", max_steps)
+        v, delta, theta, omega = state
+        if (theta is not None or omega is not None) and not self.pitching:
+            raise InvalidParameterError(
+                "theta and omega are the pitch state of a pitching hopper (d > 0); "
+                "this hopper has d = 0"
+            )
+        if stance == "gravity":
+            return self._exact(stage, state, derivative, tolerances, threads, progress)
+        if self.pitching:
+            raise InvalidParameterError(
+                "the gravity-free map of section 2.1 needs d = 0 (the hip at the centre of "
+                "mass); use stance='gravity' for a pitching hopper"
+            )
         names = ("status", "v", "delta", "v_lo", "delta_lo", "sweep")
         if _is_scalar(v) and _is_scalar(delta):
-            if gravity:
-                values = self._core.gravity_scalar(
-                    stage, float(v), float(delta), rtol_f, atol_f, steps
-                )
-                out: dict[str, Any] = dict(zip(names, values, strict=True))
-            else:
-                values8 = self._core.gravity_free_scalar(
-                    stage, float(v), float(delta), bool(derivative)
-                )
-                out = dict(zip((*names, "ddelta", "dsweep"), values8, strict=True))
-            out["status"] = Status(out["status"])
+            values8 = self._core.gravity_free_scalar(
+                stage, float(v), float(delta), bool(derivative)
+            )
+            out: dict[str, Any] = dict(zip((*names, "ddelta", "dsweep"), values8, strict=True))
+            out["status"] = Status(int(values8[0]))
             if not derivative:
                 out.pop("ddelta", None)
                 out.pop("dsweep", None)
             return out
         shape, scalar, (vf, df) = broadcast_points(v=v, delta=delta)
         callback = progress_callback(progress, vf.size)
-        if gravity:
-            raw = self._core.gravity(stage, vf, df, rtol_f, atol_f, steps, threads, callback)
-        else:
-            raw = self._core.gravity_free(stage, vf, df, bool(derivative), threads, callback)
+        raw = self._core.gravity_free(stage, vf, df, bool(derivative), threads, callback)
         out = {name: _shape(arr, shape, scalar) for name, arr in raw.items() if name != "status"}
         out["status"] = _status(raw["status"], shape, scalar)
+        return out
+
+    def _exact(
+        self,
+        stage: str,
+        state: tuple[ArrayLike, ArrayLike, ArrayLike | None, ArrayLike | None],
+        derivative: bool,
+        tolerances: tuple[float, int | float, int],
+        threads: int | None,
+        progress: bool | None,
+    ) -> dict[str, Any]:
+        """The exact maps (stance integrated with gravity) for d = 0 and d > 0."""
+        rtol, atol, max_steps = tolerances
+        rtol_f = real_parameter("rtol", rtol)
+        atol_f = real_parameter("atol", atol)
+        steps = _positive_int("max_steps", max_steps)
+        v, delta, theta, omega = state
+        pitching = self.pitching
+        dim = 4 if pitching else 2
+        if pitching:
+            theta = 0.0 if theta is None else theta
+            omega = 0.0 if omega is None else omega
+        given = [x for x in (theta, omega) if x is not None]
+        if _is_scalar(v) and _is_scalar(delta) and all(_is_scalar(x) for x in given):
+            th = float(theta) if _is_scalar(theta) else None
+            om = float(omega) if _is_scalar(omega) else None
+            status, nxt, lift, times, jac, dlift = self._core.exact_scalar(
+                stage, float(v), float(delta), th, om, bool(derivative), rtol_f, atol_f, steps
+            )
+            out: dict[str, Any] = {"status": Status(status)}
+            out.update(zip(("v", "delta"), nxt[:2], strict=True))
+            if pitching:
+                out.update(zip(("theta", "omega"), nxt[2:], strict=True))
+            out.update(zip(("v_lo", "delta_lo", "sweep"), lift, strict=True))
+            out.update(zip(("t_stance", "t_flight"), times, strict=True))
+            if derivative:
+                j = np.asarray(jac, dtype=np.float64).reshape(dim, dim)
+                dl = np.asarray(dlift, dtype=np.float64).reshape(3, dim)
+                out.update(jacobian=j, ddelta=float(j[1, 1]), dsweep=float(dl[2, 1]))
+            return out
+        named: dict[str, Any] = {"v": v, "delta": delta}
+        if pitching:
+            named.update(theta=theta, omega=omega)
+        shape, scalar, flat = broadcast_points(**named)
+        th_f, om_f = (flat[2], flat[3]) if pitching else (None, None)
+        raw = self._core.exact(
+            stage,
+            flat[0],
+            flat[1],
+            th_f,
+            om_f,
+            bool(derivative),
+            rtol_f,
+            atol_f,
+            steps,
+            threads,
+            progress_callback(progress, flat[0].size),
+        )
+        columns = ["v", "delta", "v_lo", "delta_lo", "sweep", "t_stance", "t_flight"]
+        if pitching:
+            columns += ["theta", "omega"]
+        out = {name: _shape(raw[name], shape, scalar) for name in columns}
+        out["status"] = _status(raw["status"], shape, scalar)
+        if derivative:
+            j = raw["jacobian"].reshape((*shape, dim, dim))
+            dl = raw["dliftoff"].reshape((*shape, 3, dim))
+            out.update(jacobian=j, ddelta=j[..., 1, 1], dsweep=dl[..., 2, 1])
         return out
 
 

@@ -32,6 +32,8 @@ class StanceResult:
         ``REVERSAL``).
     dsweep : float or ndarray or None
         ∂Δψ/∂δ, exact, when requested with ``derivative=True``.
+    t_stance : float or ndarray or None
+        Stance duration, for ``stance="gravity"``.
 
     """
 
@@ -40,6 +42,7 @@ class StanceResult:
     sweep: FloatOrArray
     status: StatusOrArray
     dsweep: FloatOrArray | None = None
+    t_stance: FloatOrArray | None = None
 
     @property
     def ok(self) -> bool | npt.NDArray[np.bool_]:
@@ -67,6 +70,15 @@ class MapResult:
         the stability eigenvalue λ₂ of (2.24).
     dsweep : float or ndarray or None
         ∂Δψ/∂δ_n, exact, when requested with ``derivative=True``.
+    theta, omega : float or ndarray or None
+        Next touchdown pitch angle θ_{n+1} and rate θ̇_{n+1} (pitching hoppers, d > 0).
+    t_stance, t_flight : float or ndarray or None
+        Stance and flight durations (``stance="gravity"``).
+    jacobian : ndarray or None
+        The exact Jacobian of the map (``stance="gravity"`` with ``derivative=True``), shape
+        ``(..., D, D)``: rows the next state, columns the current one, the state being (v, δ)
+        for d = 0 and (v, δ, θ, θ̇) for d > 0. Energy conservation makes one eigenvalue 1 at a
+        fixed point; see :attr:`eigenvalues`.
 
     """
 
@@ -78,6 +90,26 @@ class MapResult:
     sweep: FloatOrArray
     ddelta: FloatOrArray | None = None
     dsweep: FloatOrArray | None = None
+    theta: FloatOrArray | None = None
+    omega: FloatOrArray | None = None
+    t_stance: FloatOrArray | None = None
+    t_flight: FloatOrArray | None = None
+    jacobian: npt.NDArray[np.float64] | None = None
+
+    @property
+    def eigenvalues(self) -> npt.NDArray[np.complex128] | None:
+        """Eigenvalues of :attr:`jacobian` (NaN where the step is undefined), or None.
+
+        Meaningful as stability multipliers at a fixed point of the map.
+        """
+        if self.jacobian is None:
+            return None
+        j = np.asarray(self.jacobian)
+        out = np.full(j.shape[:-1], np.nan, dtype=np.complex128)
+        good = np.all(np.isfinite(j), axis=(-2, -1))
+        if np.any(good):
+            out[good] = np.linalg.eigvals(j[good])
+        return out
 
     @property
     def ok(self) -> bool | npt.NDArray[np.bool_]:
@@ -98,6 +130,7 @@ class MapResult:
             sweep=self.sweep,
             status=status,
             dsweep=self.dsweep,
+            t_stance=self.t_stance,
         )
 
 

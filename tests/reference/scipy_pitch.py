@@ -87,6 +87,11 @@ root is rounding-dominated: NUMERICAL_FAILURE.
 The liftoff state is polished by one Newton step in time,
 dt = -(eta - eta0)/eta', state += dt * rhs(state), so eta_lo = eta0 to rounding.
 
+Accuracy: with the default rtol = atol = 1e-12 the liftoff state agrees with
+a Cartesian integration at 1e-13 to ~1e-11 for ordinary stances; the liftoff
+time of a near-glancing stance (compression c << eta0) is ill-conditioned,
+error ~ atol eta0 / c relative (e.g. ~2e-9 at c = 3e-6 eta0).
+
 Time bound (NO_LIFTOFF): ``t_max = 1000 eta0/|v_H| + 100 sqrt(eta0/g) +
 100 pi/w`` (terms with g = 0 or w = 0 dropped); for d = 0 this is
 scipy_gravity's bound.  Callers may pass a smaller ``t_max``.
@@ -173,9 +178,7 @@ __all__ = [
 LAWS = ("linear", "air", "air_lls")
 PROTOCOLS = ("inertial", "body")
 
-T_MAX_DOC = (
-    "1000 eta0/|v_H| + 100 sqrt(eta0/g) + 100 pi/w,  w^2 = V''(eta0) (1/m + d^2/I)"
-)
+T_MAX_DOC = "1000 eta0/|v_H| + 100 sqrt(eta0/g) + 100 pi/w,  w^2 = V''(eta0) (1/m + d^2/I)"
 
 _MIN_STEPS = 8
 _STEP_FRACTION = 10.0
@@ -344,9 +347,7 @@ def energy(law, p, m, eta0, g, d, inertia, x, y, vx, vy, theta, omega, in_stance
     H = (x - d sin theta, y + d cos theta); without V in flight.  y is the COM
     height above the ground.  Scalars or arrays.
     """
-    x, y, vx, vy, theta, omega = (
-        np.asarray(a, dtype=float) for a in (x, y, vx, vy, theta, omega)
-    )
+    x, y, vx, vy, theta, omega = (np.asarray(a, dtype=float) for a in (x, y, vx, vy, theta, omega))
     e = 0.5 * m * (vx * vx + vy * vy) + 0.5 * inertia * omega * omega + m * g * y
     if in_stance:
         hx = x - d * np.sin(theta)
@@ -728,7 +729,11 @@ def _first_reach(fun, dfun, ts, fv, dfv, tol):
     Returns t or None."""
     fa, fb = fv[:-1], fv[1:]
     da, db = dfv[:-1], dfv[1:]
-    cand = ((fa > 0) & (fb <= 0)) | ((fa > 0) & (da < 0) & (db > 0)) | ((fa <= 0) & (da > 0) & (db < 0))
+    cand = (
+        ((fa > 0) & (fb <= 0))  # falling sign change
+        | ((fa > 0) & (da < 0) & (db > 0))  # interior local minimum
+        | ((fa <= 0) & (da > 0) & (db < 0))  # interior local maximum
+    )
     for i in np.nonzero(cand)[0]:
         a, b = float(ts[i]), float(ts[i + 1])
         if fa[i] > 0:
@@ -800,8 +805,12 @@ def flight(eta0, beta, g, d, protocol, x_lo, y_lo, vx_lo, vy_lo, theta_lo, omega
 
     def foot(t):
         th = th0 + om * t
-        return y0 + vy * t - 0.5 * g * t * t + d * math.cos(th) - eta0 * (
-            math.sin(beta - th) if body else sin_b
+        return (
+            y0
+            + vy * t
+            - 0.5 * g * t * t
+            + d * math.cos(th)
+            - eta0 * (math.sin(beta - th) if body else sin_b)
         )
 
     def dfoot(t):
@@ -830,7 +839,7 @@ def flight(eta0, beta, g, d, protocol, x_lo, y_lo, vx_lo, vy_lo, theta_lo, omega
     h = t_hi / _FLIGHT_MIN_STEPS
     if om != 0.0:
         h = min(h, math.pi / (_FLIGHT_OMEGA_DIV * abs(om)))
-    n = int(math.ceil(t_hi / h))
+    n = math.ceil(t_hi / h)
     if n > _FLIGHT_MAX_SAMPLES:
         out["status"] = STATUS["NUMERICAL_FAILURE"]
         return out

@@ -5,7 +5,7 @@
 
 use crate::batch::Executor;
 use crate::error::Error;
-use crate::gravity::{self, ExactLiftoff, StanceOptions};
+use crate::gravity::StanceOptions;
 use crate::gravity_free::{Step, return_map, stance_map};
 use crate::hopper::Hopper;
 use crate::scalar::Scalar;
@@ -209,42 +209,6 @@ fn check_map_inputs<S: Spring>(
     check_angles(delta)
 }
 
-/// The exact stance or return map with gravity in stance (d = 0) at every `(v[i], delta[i])`.
-/// A stance that hits the integrator's bounds is [`Status::NoLiftoff`] here (the scalar
-/// entry point can report the error itself).
-#[allow(clippy::too_many_arguments)]
-pub fn gravity_batch<S: Spring>(
-    hopper: &Hopper<S>,
-    stage: Stage,
-    v: &[f64],
-    delta: &[f64],
-    opts: &StanceOptions,
-    exec: &Executor,
-    out: &mut StepColumns<'_>,
-    between: Between<'_>,
-) -> Result<(), Error> {
-    check_map_inputs(hopper, v, delta, out)?;
-    check_stance_options(opts)?;
-    if out.ddelta.is_some() || out.dsweep.is_some() {
-        return Err(Error::InvalidInput(
-            "exact derivatives of the map with gravity are not available yet (stance='gravity')",
-        ));
-    }
-    if hopper.params().d != 0.0 {
-        return Err(Error::InvalidInput(
-            "the map with gravity in stance is available for d = 0 only (the pitching body is not yet)",
-        ));
-    }
-    let eval = |i: usize| -> StepRecord { exact_record(hopper, stage, v[i], delta[i], opts) };
-    exec.map_chunked(
-        v.len(),
-        CHUNK,
-        &eval,
-        |start, recs| out.write(start, recs),
-        between,
-    )
-}
-
 /// Tolerances must be positive and finite, bounds sensible.
 pub fn check_stance_options(opts: &StanceOptions) -> Result<(), Error> {
     let tol = |name, x: f64| {
@@ -268,37 +232,6 @@ pub fn check_stance_options(opts: &StanceOptions) -> Result<(), Error> {
         });
     }
     Ok(())
-}
-
-/// One exact step as a record.
-pub fn exact_record<S: Spring>(
-    hopper: &Hopper<S>,
-    stage: Stage,
-    v: f64,
-    delta: f64,
-    opts: &StanceOptions,
-) -> StepRecord {
-    let lift_fields = |l: &ExactLiftoff| (l.v_lo, l.delta_lo, l.sweep);
-    let (status, vn, dn, (v_lo, delta_lo, sweep)) = match stage {
-        Stage::Return => {
-            let step = gravity::return_map(hopper, v, delta, opts);
-            (step.status, step.v, step.delta, lift_fields(&step.liftoff))
-        }
-        Stage::Stance => {
-            let l = gravity::stance_map(hopper, v, delta, opts);
-            (l.status, f64::NAN, f64::NAN, lift_fields(&l))
-        }
-    };
-    StepRecord {
-        status: status.code(),
-        v: vn,
-        delta: dn,
-        v_lo,
-        delta_lo,
-        sweep,
-        ddelta: f64::NAN,
-        dsweep: f64::NAN,
-    }
 }
 
 /// The gravity-free stance or return map at every `(v[i], delta[i])`, into `out` (with

@@ -17,6 +17,7 @@ pub mod batch;
 pub mod eft;
 pub mod error;
 pub mod evaluate;
+pub mod exact;
 pub mod gravity;
 pub mod gravity_free;
 pub mod hopper;

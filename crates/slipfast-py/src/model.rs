@@ -7,6 +7,9 @@ use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 use slip_core::evaluate::{self, Stage, StepColumns};
+use slip_core::exact::{
+    ExactColumns, ExactInputs, check_exact, exact_batch, exact_point, state_dimension,
+};
 use slip_core::gravity::StanceOptions;
 use slip_core::ode::{Limits, Tolerances};
 use slip_core::{AirSpring, AirSpringLls, Executor, Hopper, LinearSpring, Params, SpringLaw};
@@ -93,6 +96,16 @@ fn one_point(
 
 /// One step as a tuple (status, v, delta, v_lo, delta_lo, sweep, ddelta, dsweep).
 type StepTuple = (i8, f64, f64, f64, f64, f64, f64, f64);
+
+/// One exact step: status, next state, liftoff fields, times, and optional derivatives.
+type ExactTuple = (
+    i8,
+    [f64; 4],
+    [f64; 3],
+    [f64; 2],
+    Option<Vec<f64>>,
+    Option<Vec<f64>>,
+);
 
 fn stance_options(rtol: f64, atol: f64, max_steps: usize) -> StanceOptions {
     let defaults = StanceOptions::default();
@@ -271,16 +284,21 @@ impl PyHopper {
         })
     }
 
-    /// The exact stance or return map with gravity in stance (d = 0), as for `gravity_free`
-    /// (no derivatives yet). Integrator bounds give status NO_LIFTOFF.
-    #[pyo3(signature = (stage, v, delta, rtol, atol, max_steps, n_threads=None, progress=None))]
+    /// The exact stance or return map (gravity in stance) as a dict of 1-D arrays: status, v,
+    /// delta, theta, omega (empty for d = 0), v_lo, delta_lo, sweep, t_stance, t_flight, and on
+    /// request jacobian (n·D·D, row-major) and dliftoff (n·3·D). Integrator bounds give status
+    /// NO_LIFTOFF.
+    #[pyo3(signature = (stage, v, delta, theta, omega, derivative, rtol, atol, max_steps, n_threads=None, progress=None))]
     #[allow(clippy::too_many_arguments)]
-    fn gravity<'py>(
+    fn exact<'py>(
         &self,
         py: Python<'py>,
         stage: &str,
         v: PyReadonlyArray1<'py, f64>,
         delta: PyReadonlyArray1<'py, f64>,
+        theta: Option<PyReadonlyArray1<'py, f64>>,
+        omega: Option<PyReadonlyArray1<'py, f64>>,
+        derivative: bool,
         rtol: f64,
         atol: f64,
         max_steps: usize,
@@ -289,56 +307,107 @@ impl PyHopper {
     ) -> PyResult<Bound<'py, PyDict>> {
         let stage = parse_stage(stage)?;
         let opts = stance_options(rtol, atol, max_steps);
-        let (v, delta) = (v.as_slice()?, delta.as_slice()?);
+        let inputs = ExactInputs {
+            v: v.as_slice()?,
+            delta: delta.as_slice()?,
+            theta: theta.as_ref().map(|a| a.as_slice()).transpose()?,
+            omega: omega.as_ref().map(|a| a.as_slice()).transpose()?,
+        };
         let exec = executor(n_threads)?;
-        map_columns(py, v.len(), false, |cols| {
+        let n = inputs.v.len();
+        let dim = state_dimension(&self.hopper);
+        let pitch_n = if dim == 4 { n } else { 0 };
+        let status = PyArray1::<i8>::zeros(py, n, false);
+        let sizes = [n, n, pitch_n, pitch_n, n, n, n, n, n];
+        let names = [
+            "v", "delta", "theta", "omega", "v_lo", "delta_lo", "sweep", "t_stance", "t_flight",
+        ];
+        let floats: Vec<_> = sizes.iter().map(|&k| zeros(py, k)).collect();
+        let derivs: Vec<_> = if derivative {
+            vec![zeros(py, n * dim * dim), zeros(py, n * 3 * dim)]
+        } else {
+            Vec::new()
+        };
+        {
+            let mut st = status.readwrite();
+            let mut fl: Vec<_> = floats.iter().map(|a| a.readwrite()).collect();
+            let mut de: Vec<_> = derivs.iter().map(|a| a.readwrite()).collect();
+            let fl: Vec<&mut [f64]> = fl
+                .iter_mut()
+                .map(|g| g.as_slice_mut())
+                .collect::<Result<_, _>>()?;
+            let [v1, d1, t1, o1, vlo, dlo, sw, ts, tf]: [&mut [f64]; 9] = fl
+                .try_into()
+                .map_err(|_| PyValueError::new_err("internal: nine output columns expected"))?;
+            let mut de = de
+                .iter_mut()
+                .map(|g| g.as_slice_mut())
+                .collect::<Result<Vec<_>, _>>()?
+                .into_iter();
+            let mut cols = ExactColumns {
+                status: st.as_slice_mut()?,
+                next: [v1, d1, t1, o1],
+                liftoff: [vlo, dlo, sw],
+                times: [ts, tf],
+                jacobian: de.next(),
+                dliftoff: de.next(),
+            };
             run_detached(py, progress.as_ref(), |between| {
-                evaluate::gravity_batch(&self.hopper, stage, v, delta, &opts, &exec, cols, between)
-            })
-        })
+                exact_batch(
+                    &self.hopper,
+                    stage,
+                    inputs,
+                    &opts,
+                    &exec,
+                    &mut cols,
+                    between,
+                )
+            })?;
+        }
+        let dict = PyDict::new(py);
+        dict.set_item("status", status)?;
+        for (name, arr) in names.iter().zip(floats) {
+            dict.set_item(*name, arr)?;
+        }
+        for (name, arr) in ["jacobian", "dliftoff"].iter().zip(derivs) {
+            dict.set_item(*name, arr)?;
+        }
+        dict.set_item("dim", dim)?;
+        Ok(dict)
     }
 
-    /// One exact step as (status, v, delta, v_lo, delta_lo, sweep); the integrator's bounds
-    /// raise `IntegrationError` instead of returning NO_LIFTOFF.
-    fn gravity_scalar(
+    /// One exact step, without numpy: (status, (v, delta, theta, omega), (v_lo, delta_lo, sweep),
+    /// (t_stance, t_flight), jacobian or None, dliftoff or None), flat row-major derivatives.
+    /// The integrator's bounds raise `IntegrationError` instead of returning NO_LIFTOFF.
+    #[pyo3(signature = (stage, v, delta, theta, omega, derivative, rtol, atol, max_steps))]
+    #[allow(clippy::too_many_arguments)]
+    fn exact_scalar(
         &self,
         stage: &str,
         v: f64,
         delta: f64,
+        theta: Option<f64>,
+        omega: Option<f64>,
+        derivative: bool,
         rtol: f64,
         atol: f64,
         max_steps: usize,
-    ) -> PyResult<(i8, f64, f64, f64, f64, f64)> {
+    ) -> PyResult<ExactTuple> {
         let stage = parse_stage(stage)?;
         let opts = stance_options(rtol, atol, max_steps);
-        let mut status = [0i8];
-        let mut c = [[f64::NAN]; 5];
-        let [cv, cd, clo, cdlo, csw] = &mut c;
-        let mut cols = StepColumns {
-            status: &mut status,
-            v: cv,
-            delta: cd,
-            v_lo: clo,
-            delta_lo: cdlo,
-            sweep: csw,
-            ddelta: None,
-            dsweep: None,
+        let (th, om) = (theta.map(|x| [x]), omega.map(|x| [x]));
+        let inputs = ExactInputs {
+            v: &[v],
+            delta: &[delta],
+            theta: th.as_ref().map(|a| &a[..]),
+            omega: om.as_ref().map(|a| &a[..]),
         };
-        one_point(|exec, between| {
-            evaluate::gravity_batch(
-                &self.hopper,
-                stage,
-                &[v],
-                &[delta],
-                &opts,
-                exec,
-                &mut cols,
-                between,
-            )
-        })?;
-        if status[0] == slip_core::Status::NoLiftoff.code() {
-            let lift = slip_core::gravity::stance_map(&self.hopper, v, delta, &opts);
-            let why = lift.error.map_or_else(
+        // The same checks as a batch, then the point itself (keeping the integrator's error).
+        check_exact(&self.hopper, &inputs, &opts).map_err(to_py)?;
+        let dim = state_dimension(&self.hopper);
+        let r = exact_point(&self.hopper, stage, &inputs, 0, derivative, &opts);
+        if r.status == slip_core::Status::NoLiftoff.code() {
+            let why = r.error.map_or_else(
                 || "the stance did not end within its time bound".to_owned(),
                 |e| e.to_string(),
             );
@@ -346,7 +415,9 @@ impl PyHopper {
                 "no liftoff from v = {v}, delta = {delta}: {why}"
             )));
         }
-        Ok((status[0], c[0][0], c[1][0], c[2][0], c[3][0], c[4][0]))
+        let jac = derivative.then(|| r.jacobian[..dim * dim].to_vec());
+        let dlift = derivative.then(|| r.dliftoff[..3 * dim].to_vec());
+        Ok((r.status, r.next, r.liftoff, r.times, jac, dlift))
     }
 
     /// Δψ and ∂Δψ/∂δ (NaN unless `derivative`) at one point, without numpy.
