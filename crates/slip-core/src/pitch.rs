@@ -181,15 +181,14 @@ pub fn touchdown_state<T: Scalar, S: Spring>(hopper: &Hopper<S>, td: [T; 4]) -> 
 }
 
 /// Whether a stance is entered from this touchdown: the leg points down at its placement angle,
-/// the centre of mass is above the ground, the leg is being compressed and the centre of mass
-/// swings forward about the foot.
+/// is being compressed, and the centre of mass swings forward about the foot.
 pub fn enters_stance<S: Spring>(hopper: &Hopper<S>, theta: f64, s: &[f64; 6]) -> bool {
     let p = hopper.params();
     let be = placement_angle(p.protocol, p.beta, theta);
     let [x, y, th, vx, vy, om] = *s;
     let (hx, hy) = (x - p.d * th.sin(), y + p.d * th.cos());
     let (hvx, hvy) = (vx - p.d * om * th.cos(), vy - p.d * om * th.sin());
-    be.sin() > 0.0 && y > 0.0 && hx * hvx + hy * hvy < 0.0 && y * vx - x * vy > 0.0
+    be.sin() > 0.0 && hx * hvx + hy * hvy < 0.0 && y * vx - x * vy > 0.0
 }
 
 /// The stance of (2.4) from a touchdown state to liftoff.
@@ -215,6 +214,10 @@ pub fn stance_map<S: Spring>(
     let s0 = touchdown_state(hopper, input);
     if !enters_stance(hopper, td.theta, &s0) {
         return undefined(Status::TouchdownOutOfRange, None);
+    }
+    if s0[1] <= 0.0 {
+        // The hip is placed so low (d cos θ ≥ η0 sin β_e) that the body is on the ground.
+        return undefined(Status::Fall, None);
     }
     let sys = RigidBody::new(hopper);
     let t_end = stance_time_bound(p.eta0, p.g, td.v, opts.max_crossings);
@@ -348,6 +351,22 @@ impl Flight {
                 );
                 if self.eval(tm).0 <= 0.0 {
                     return Ok(Some(root(a, tm)));
+                }
+            }
+            // A grazing apex: the hip just reaches its placement height (to rounding) and turns
+            // back; it touches down there, as the point mass does at a zero discriminant.
+            if fa <= 0.0 && fb <= 0.0 && da > 0.0 && db < 0.0 {
+                let tm = newton_bracketed(
+                    |t| {
+                        let (_, f1, f2) = self.eval(t);
+                        (f1, f2)
+                    },
+                    a,
+                    b,
+                    a,
+                );
+                if self.eval(tm).0 >= -zero {
+                    return Ok(Some(tm));
                 }
             }
             if self.hip(b) <= 0.0 {
@@ -494,6 +513,10 @@ pub fn return_map_jacobian<S: Spring>(
     let start: [f64; 6] = std::array::from_fn(|i| s0[i].re);
     if !enters_stance(hopper, td.theta, &start) {
         out.step = nan_step(Status::TouchdownOutOfRange, None);
+        return out;
+    }
+    if start[1] <= 0.0 {
+        out.step = nan_step(Status::Fall, None);
         return out;
     }
     let sys = RigidBody::new(hopper);
@@ -656,6 +679,65 @@ mod tests {
                 }
             }
         }
+    }
+
+    fn flight(y: f64, vy: f64, theta: f64, omega: f64, body: bool) -> Flight {
+        Flight {
+            y,
+            vy,
+            theta,
+            omega,
+            g: 4.0,
+            d: 0.1,
+            eta0: 1.0,
+            beta: 1.0,
+            body,
+        }
+    }
+
+    #[test]
+    fn a_flight_without_spin_lands_at_the_parabola_root() {
+        for (y, vy) in [(0.9, 1.0), (0.8, 0.5), (1.2, -0.3), (0.95, 3.0)] {
+            let f = flight(y, vy, 0.2, 0.0, false);
+            let f0 = f.eval(0.0).0;
+            let exact = (vy + (vy * vy + 2.0 * 4.0 * f0).sqrt()) / 4.0;
+            let t = f.touchdown(100.0, 100_000).unwrap().unwrap();
+            assert!((t - exact).abs() < 1e-14 * exact.max(1.0), "{t} {exact}");
+        }
+        // Below the placement height and sinking: a stumble.
+        assert_eq!(
+            flight(0.5, -0.1, 0.0, 0.0, false).touchdown(100.0, 1000),
+            Ok(None)
+        );
+    }
+
+    #[test]
+    fn a_grazing_apex_is_a_touchdown_at_the_apex() {
+        // f(t) = f0 + 2 t − 2 t² with f0 = −1/2: the apex at t = 1/2 is exactly on zero.
+        let probe = flight(0.0, 2.0, 0.0, 0.0, false);
+        let y = -0.5 - probe.eval(0.0).0;
+        let f = flight(y, 2.0, 0.0, 0.0, false);
+        let t = f.touchdown(100.0, 100_000).unwrap().unwrap();
+        assert!((t - 0.5).abs() < 1e-7, "{t}"); // f ~ (t − 1/2)²: √ε resolution
+        // Just below: a stumble.
+        let low = flight(y - 1e-9, 2.0, 0.0, 0.0, false);
+        assert_eq!(low.touchdown(100.0, 100_000), Ok(None));
+    }
+
+    #[test]
+    fn a_spinning_body_lands_at_the_first_descent_of_its_hip() {
+        // Body protocol with a fast spin: f oscillates and falls through zero many times.
+        let f = flight(0.95, 2.0, 0.0, 40.0, true);
+        let t = f.touchdown(100.0, 1_000_000).unwrap().unwrap();
+        let (ft, f1, _) = f.eval(t);
+        assert!(ft.abs() < 1e-14 && f1 < 0.0);
+        // No earlier falling crossing on a fine grid.
+        let n = 200_000;
+        let first = (1..n)
+            .map(|i| t * i as f64 / n as f64)
+            .find(|&s| f.eval(s).0 <= 0.0 && f.eval(s - t / n as f64).0 > 0.0);
+        assert!(first.is_none(), "{first:?} before {t}");
+        assert!(f.eval(0.0).0 > 0.0 || f.eval(t * 0.5).0 > 0.0);
     }
 
     #[test]
