@@ -21,6 +21,7 @@ from slipfast.hopper import Hopper
 from slipfast.results import MapResult, StanceResult
 from slipfast.springs import AirSpring, AirSpringLLS, LinearSpring, Spring
 from slipfast.status import Status
+from slipfast.trajectory import Phase, Samples, Trajectory
 
 __all__ = [
     "AirSpring",
@@ -30,9 +31,12 @@ __all__ = [
     "InvalidParameterError",
     "LinearSpring",
     "MapResult",
+    "Phase",
+    "Samples",
     "SlipError",
     "Spring",
     "StanceResult",
     "Status",
+    "Trajectory",
     "__version__",
 ]

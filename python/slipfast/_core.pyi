@@ -84,6 +84,19 @@ class Hopper:
         n_threads: int | None = None,
         progress: Callable[[int], None] | None = None,
     ) -> dict[str, Any]: ...
+    def simulate(
+        self,
+        stance: str,
+        v: float,
+        delta: float,
+        theta: float,
+        omega: float,
+        strides: int,
+        points: int,
+        rtol: float,
+        atol: float,
+        max_steps: int,
+    ) -> dict[str, Any]: ...
     def exact_scalar(
         self,
         stage: str,

@@ -16,6 +16,8 @@ from slipfast.exceptions import InvalidParameterError
 from slipfast.results import MapResult, StanceResult
 from slipfast.springs import AirSpring, AirSpringLLS, LinearSpring, Spring
 from slipfast.status import Status
+from slipfast.trajectory import Trajectory
+from slipfast.trajectory import from_core as trajectory_from_core
 
 ArrayLike = float | npt.ArrayLike
 FloatOrArray = float | npt.NDArray[np.float64]
@@ -420,6 +422,87 @@ class Hopper:
             t_flight=r.get("t_flight"),
             jacobian=r.get("jacobian"),
         )
+
+    def simulate(
+        self,
+        v: float,
+        delta: float,
+        theta: float | None = None,
+        omega: float | None = None,
+        *,
+        strides: int = 1,
+        stance: Stance | None = None,
+        points: int = 100,
+        rtol: float = DEFAULT_RTOL,
+        atol: float = DEFAULT_ATOL,
+        max_steps: int = DEFAULT_MAX_STEPS,
+    ) -> Trajectory:
+        """Simulate the hybrid motion from a touchdown state: dense samples and events.
+
+        Enough to draw the paper's trajectory figures: paths of the centre of mass and the
+        hip (Figures 4, 5), pitch angle and rate (Figure 5), stance phase portraits ζ vs ζ̇
+        with and without gravity (Figure 2), and the touchdown iterates (Figures 6, 10).
+
+        Parameters
+        ----------
+        v, delta : float
+            Touchdown speed (finite, > 0) and angle below the horizontal (finite).
+        theta, omega : float, optional
+            Touchdown pitch angle and rate, for a pitching hopper (d > 0); default 0.
+        strides : int, default 1
+            Strides to simulate (touchdown to touchdown), 1 to 1e6.
+        stance : {"gravity-free", "gravity"}, optional
+            Stance model, as for :meth:`return_map` (default "gravity-free" for d = 0,
+            "gravity" for d > 0). "gravity-free" integrates the integrable stance (g = 0 in
+            stance) and lifts off with the mixed approximation's (2.14)–(2.16), so its
+            touchdowns are the gravity-free map's iterates.
+        points : int, default 100
+            Samples per phase (at least 2), evenly spaced in time, ends included.
+        rtol, atol, max_steps
+            Integrator settings, as for :meth:`return_map`.
+
+        Returns
+        -------
+        Trajectory
+            Samples, events, touchdown states and a status: a run stops at the first undefined
+            step (the status says why) with the samples up to there.
+
+        Raises
+        ------
+        InvalidParameterError
+            For bad inputs, ``theta``/``omega`` with d = 0, or the gravity-free stance with
+            d > 0.
+
+        Examples
+        --------
+        >>> import slipfast
+        >>> hopper = slipfast.Hopper(slipfast.LinearSpring(100.0), eta0=1.5, beta=1.0)
+        >>> run = hopper.simulate(8.0, 0.3, strides=3, stance="gravity")
+        >>> run.status, run.strides
+        (<Status.OK: 0>, 3)
+
+        """
+        if stance is None:
+            stance = "gravity" if self.pitching else "gravity-free"
+        _check_stance(stance)
+        if (theta is not None or omega is not None) and not self.pitching:
+            raise InvalidParameterError(
+                "theta and omega are the pitch state of a pitching hopper (d > 0); "
+                "this hopper has d = 0"
+            )
+        raw = self._core.simulate(
+            stance,
+            real_parameter("v", v),
+            real_parameter("delta", delta),
+            0.0 if theta is None else real_parameter("theta", theta),
+            0.0 if omega is None else real_parameter("omega", omega),
+            _positive_int("strides", strides),
+            _positive_int("points", points),
+            real_parameter("rtol", rtol),
+            real_parameter("atol", atol),
+            _positive_int("max_steps", max_steps),
+        )
+        return trajectory_from_core(raw, self.d)
 
     def _evaluate(
         self,

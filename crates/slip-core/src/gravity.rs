@@ -76,6 +76,16 @@ impl<'a, S: Spring> PointMass<'a, S> {
     }
 }
 
+impl<'a, S: Spring> PointMass<'a, S> {
+    /// The integrable stance of section 2.1: the same hopper with no gravity in stance.
+    pub fn without_gravity(hopper: &'a Hopper<S>) -> Self {
+        Self {
+            g: 0.0,
+            ..Self::new(hopper)
+        }
+    }
+}
+
 impl<S: Spring> StanceSystem<4> for PointMass<'_, S> {
     #[inline]
     fn rhs<T: Scalar>(&self, y: &[T; 4]) -> [T; 4] {
@@ -267,6 +277,12 @@ pub fn return_map<S: Spring>(
         },
         None => undefined(Status::Stumble, liftoff),
     }
+}
+
+/// The ballistic flight (2.5) from a liftoff state (x, y, ẋ, ẏ) relative to the foot: (v, δ) at
+/// the next touchdown and the flight time, or `None` for a stumble.
+pub fn flight_from(s: &[f64; 4], eta0: f64, beta: f64, g: f64) -> Option<[f64; 3]> {
+    flight(s, eta0, beta, g)
 }
 
 /// Exact derivatives of the stance and return maps with respect to the touchdown state.

@@ -27,6 +27,7 @@ pub mod pitch;
 pub mod quadrature;
 pub mod roots;
 pub mod scalar;
+pub mod simulate;
 pub mod spring;
 pub mod status;
 pub mod sweep;

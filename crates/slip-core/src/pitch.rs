@@ -428,6 +428,27 @@ fn fly<T: Scalar>(
     }
 }
 
+/// The flight (2.5) from a liftoff state (x, y, θ, ẋ, ẏ, θ̇) relative to the foot to the next
+/// touchdown state and the flight time; the status (a stumble) when there is none. `v` is the
+/// touchdown speed of the stride (it scales the search's time bound).
+pub fn flight_from<S: Spring>(
+    hopper: &Hopper<S>,
+    liftoff: &[f64; 6],
+    v: f64,
+    opts: &StanceOptions,
+) -> Result<(Touchdown, f64), Status> {
+    let (n, t) = fly(liftoff, hopper.params(), v, opts)?;
+    Ok((
+        Touchdown {
+            v: n[0],
+            delta: n[1],
+            theta: n[2],
+            omega: n[3],
+        },
+        t,
+    ))
+}
+
 /// The exact return map of the pitching body: stance (2.4), then flight (2.5) to the next
 /// touchdown, from and to the touchdown state (v, δ, θ, θ̇).
 pub fn return_map<S: Spring>(

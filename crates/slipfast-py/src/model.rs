@@ -12,6 +12,8 @@ use slip_core::exact::{
 };
 use slip_core::gravity::StanceOptions;
 use slip_core::ode::{Limits, Tolerances};
+use slip_core::pitch::Touchdown;
+use slip_core::simulate::{self, Sample, StanceModel};
 use slip_core::{AirSpring, AirSpringLls, Executor, Hopper, LinearSpring, Params, SpringLaw};
 
 /// A leg-spring law (built by `slipfast.LinearSpring`, `AirSpring`, `AirSpringLLS`).
@@ -418,6 +420,79 @@ impl PyHopper {
         let jac = derivative.then(|| r.jacobian[..dim * dim].to_vec());
         let dlift = derivative.then(|| r.dliftoff[..3 * dim].to_vec());
         Ok((r.status, r.next, r.liftoff, r.times, jac, dlift))
+    }
+
+    /// A simulated run as a dict: status (int), samples and events (dicts of 1-D arrays: t,
+    /// stride, phase, x, y, theta, vx, vy, omega, foot) and touchdowns (v, delta, theta, omega).
+    #[pyo3(signature = (stance, v, delta, theta, omega, strides, points, rtol, atol, max_steps))]
+    #[allow(clippy::too_many_arguments)]
+    fn simulate<'py>(
+        &self,
+        py: Python<'py>,
+        stance: &str,
+        v: f64,
+        delta: f64,
+        theta: f64,
+        omega: f64,
+        strides: usize,
+        points: usize,
+        rtol: f64,
+        atol: f64,
+        max_steps: usize,
+    ) -> PyResult<Bound<'py, PyDict>> {
+        let model = match stance {
+            "gravity" => StanceModel::Gravity,
+            "gravity-free" => StanceModel::GravityFree,
+            other => {
+                return Err(to_py(slip_core::Error::InvalidOption {
+                    name: "stance",
+                    value: other.to_owned(),
+                    allowed: "'gravity-free', 'gravity'",
+                }));
+            }
+        };
+        let opts = stance_options(rtol, atol, max_steps);
+        let td = Touchdown {
+            v,
+            delta,
+            theta,
+            omega,
+        };
+        let run = py
+            .detach(|| simulate::run(&self.hopper, td, strides, model, &opts, points))
+            .map_err(to_py)?;
+        let columns = |xs: &[Sample]| -> PyResult<Bound<'py, PyDict>> {
+            let d = PyDict::new(py);
+            d.set_item("t", PyArray1::from_iter(py, xs.iter().map(|s| s.t)))?;
+            d.set_item(
+                "stride",
+                PyArray1::from_iter(py, xs.iter().map(|s| s.stride)),
+            )?;
+            d.set_item(
+                "phase",
+                PyArray1::from_iter(py, xs.iter().map(|s| s.phase as u8)),
+            )?;
+            for (k, name) in ["x", "y", "theta", "vx", "vy", "omega"].iter().enumerate() {
+                d.set_item(
+                    *name,
+                    PyArray1::from_iter(py, xs.iter().map(|s| s.state[k])),
+                )?;
+            }
+            d.set_item("foot", PyArray1::from_iter(py, xs.iter().map(|s| s.foot)))?;
+            Ok(d)
+        };
+        let out = PyDict::new(py);
+        out.set_item("status", run.status.code())?;
+        out.set_item("samples", columns(&run.samples)?)?;
+        out.set_item("events", columns(&run.events)?)?;
+        let tds = PyDict::new(py);
+        let t = &run.touchdowns;
+        tds.set_item("v", PyArray1::from_iter(py, t.iter().map(|x| x.v)))?;
+        tds.set_item("delta", PyArray1::from_iter(py, t.iter().map(|x| x.delta)))?;
+        tds.set_item("theta", PyArray1::from_iter(py, t.iter().map(|x| x.theta)))?;
+        tds.set_item("omega", PyArray1::from_iter(py, t.iter().map(|x| x.omega)))?;
+        out.set_item("touchdowns", tds)?;
+        Ok(out)
     }
 
     /// Δψ and ∂Δψ/∂δ (NaN unless `derivative`) at one point, without numpy.
