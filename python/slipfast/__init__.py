@@ -18,6 +18,7 @@ Examples
 from slipfast._core import __version__
 from slipfast.exceptions import IntegrationError, InvalidParameterError, SlipError
 from slipfast.hopper import Hopper
+from slipfast.nondimensional import Groups
 from slipfast.results import MapResult, StanceResult
 from slipfast.springs import AirSpring, AirSpringLLS, LinearSpring, Spring
 from slipfast.status import Status
@@ -26,6 +27,7 @@ from slipfast.trajectory import Phase, Samples, Trajectory
 __all__ = [
     "AirSpring",
     "AirSpringLLS",
+    "Groups",
     "Hopper",
     "IntegrationError",
     "InvalidParameterError",

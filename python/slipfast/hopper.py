@@ -13,6 +13,7 @@ from slipfast import _core as _ext
 from slipfast._progress import progress_callback
 from slipfast._validate import broadcast_points, real_parameter, thread_count
 from slipfast.exceptions import InvalidParameterError
+from slipfast.nondimensional import Groups, groups_of, unit_hopper
 from slipfast.results import MapResult, StanceResult
 from slipfast.springs import AirSpring, AirSpringLLS, LinearSpring, Spring
 from slipfast.status import Status
@@ -192,6 +193,56 @@ class Hopper:
             raise TypeError(f"unknown Hopper parameter(s): {', '.join(sorted(unknown))}")
         kwargs.update(changes)
         return Hopper(spring, **kwargs)
+
+    @classmethod
+    def from_groups(
+        cls,
+        *,
+        beta: float,
+        g_tilde: float,
+        k_tilde: float | None = None,
+        c_tilde: float | None = None,
+        air_lls: bool = False,
+        inertia_tilde: float | None = None,
+        d_tilde: float = 0.0,
+        protocol: str = "inertial",
+    ) -> Hopper:
+        """The nondimensional hopper of section 4 from its groups.
+
+        Give ``k_tilde`` = k̃ (linear spring, (4.2)) or ``c_tilde`` = c̃ (air spring, (4.5);
+        with ``air_lls=True`` the air spring of ref. [17]). The result has m = 1, η0 = 1,
+        g = g̃, I = Ĩ, d = d̃: its maps at touchdown speed 1 are the nondimensional maps, and
+        for a dimensional hopper ``h`` at speed v, ``h.groups(v).hopper()`` maps (1, δ) to
+        (v_{n+1}/v, δ_{n+1}) (and θ̇ in units of v/η0).
+
+        Examples
+        --------
+        >>> import slipfast
+        >>> unit = slipfast.Hopper.from_groups(k_tilde=2.0, g_tilde=0.2, beta=1.25)
+        >>> unit.groups(1.0).gamma
+        10.0
+
+        """
+        if (k_tilde is None) == (c_tilde is None):
+            raise InvalidParameterError("give exactly one of k_tilde (linear) or c_tilde (air)")
+        spring: Spring
+        if k_tilde is not None:
+            if air_lls:
+                raise InvalidParameterError("air_lls applies to c_tilde (an air spring)")
+            spring = LinearSpring(k_tilde)
+        else:
+            assert c_tilde is not None
+            spring = AirSpringLLS(c_tilde) if air_lls else AirSpring(c_tilde)
+        return unit_hopper(
+            spring, g=g_tilde, beta=beta, d=d_tilde, inertia=inertia_tilde, protocol=protocol
+        )
+
+    def groups(self, v0: float) -> Groups:
+        """The nondimensional groups (k̃ or c̃, g̃, β, Ĩ, d̃, γ) at characteristic speed ``v0``.
+
+        See :mod:`slipfast.nondimensional`; ``.hopper()`` on the result builds the unit hopper.
+        """
+        return groups_of(self, v0)
 
     @property
     def touchdown_range(self) -> tuple[float, float]:
