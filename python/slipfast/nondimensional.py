@@ -62,9 +62,15 @@ class Groups:
 
     def hopper(self) -> Hopper:
         """The nondimensional (unit) hopper with these groups."""
-        springs = {"linear": LinearSpring, "air": AirSpring, "air_lls": AirSpringLLS}
+        spring: Spring
+        if self.spring == "linear":
+            spring = LinearSpring(self.stiffness)
+        elif self.spring == "air":
+            spring = AirSpring(self.stiffness)
+        else:
+            spring = AirSpringLLS(self.stiffness)
         return unit_hopper(
-            springs[self.spring](self.stiffness),
+            spring,
             g=self.g,
             beta=self.beta,
             d=self.d,
@@ -107,10 +113,11 @@ def groups_of(hopper: Hopper, v0: float) -> Groups:
     kind = _kind(hopper.spring)
     m, eta0, g = hopper.m, hopper.eta0, hopper.g
     kinetic = m * v0 * v0
-    if kind == "linear":
-        stiffness = hopper.spring.k * eta0**2 / kinetic  # type: ignore[attr-defined]
+    law = hopper.spring
+    if isinstance(law, LinearSpring):
+        stiffness = law.k * eta0**2 / kinetic
     else:
-        stiffness = hopper.spring.c / (kinetic * eta0**2)  # type: ignore[attr-defined]
+        stiffness = law.c / (kinetic * eta0**2)
     g_tilde = g * eta0 / v0**2
     inertia = None if hopper.inertia is None else hopper.inertia / (m * eta0**2)
     gamma = stiffness / g_tilde if g_tilde > 0.0 else float("inf")
