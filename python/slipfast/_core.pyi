@@ -81,6 +81,7 @@ class Hopper:
         rtol: float,
         atol: float,
         max_steps: int,
+        method: str,
         n_threads: int | None = None,
         progress: Callable[[int], None] | None = None,
     ) -> dict[str, Any]: ...
@@ -96,6 +97,7 @@ class Hopper:
         rtol: float,
         atol: float,
         max_steps: int,
+        method: str,
     ) -> dict[str, Any]: ...
     def exact_scalar(
         self,
@@ -108,6 +110,7 @@ class Hopper:
         rtol: float,
         atol: float,
         max_steps: int,
+        method: str,
     ) -> tuple[
         int,
         tuple[float, float, float, float],

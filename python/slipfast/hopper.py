@@ -31,6 +31,9 @@ DEFAULT_ATOL = 1e-12
 """Default absolute tolerance of the stance integration."""
 DEFAULT_MAX_STEPS = 100_000
 """Default step bound of the stance integration."""
+Method = Literal["dop853", "dopri5"]
+DEFAULT_METHOD: Method = "dop853"
+"""Default integrator of the stance: Dormand–Prince 8(5,3)."""
 
 
 class Hopper:
@@ -364,6 +367,7 @@ class Hopper:
         rtol: float = DEFAULT_RTOL,
         atol: float = DEFAULT_ATOL,
         max_steps: int = DEFAULT_MAX_STEPS,
+        method: Method = DEFAULT_METHOD,
         n_threads: int | None = None,
         progress: bool | None = None,
     ) -> StanceResult:
@@ -376,7 +380,7 @@ class Hopper:
             (v, delta, theta, omega),
             stance,
             derivative,
-            (rtol, atol, max_steps),
+            (rtol, atol, max_steps, method),
             n_threads,
             progress,
         )
@@ -396,6 +400,7 @@ class Hopper:
         rtol: float = DEFAULT_RTOL,
         atol: float = DEFAULT_ATOL,
         max_steps: int = DEFAULT_MAX_STEPS,
+        method: Method = DEFAULT_METHOD,
         n_threads: int | None = None,
         progress: bool | None = None,
     ) -> MapResult:
@@ -427,6 +432,9 @@ class Hopper:
         max_steps : int, default 100000
             Integrator step bound for ``stance="gravity"``: a single point that hits it raises
             ``IntegrationError``; inside a batch it gets ``Status.NO_LIFTOFF``.
+        method : {"dop853", "dopri5"}, default "dop853"
+            Integrator for ``stance="gravity"``: Dormand–Prince 8(5,3) (fewest evaluations at
+            tight tolerances) or Dormand–Prince 5(4).
         n_threads : int, optional
             Threads to use (default: all cores).
         progress : bool, optional
@@ -454,7 +462,7 @@ class Hopper:
             (v, delta, theta, omega),
             stance,
             derivative,
-            (rtol, atol, max_steps),
+            (rtol, atol, max_steps, method),
             n_threads,
             progress,
         )
@@ -487,6 +495,7 @@ class Hopper:
         rtol: float = DEFAULT_RTOL,
         atol: float = DEFAULT_ATOL,
         max_steps: int = DEFAULT_MAX_STEPS,
+        method: Method = DEFAULT_METHOD,
     ) -> Trajectory:
         """Simulate the hybrid motion from a touchdown state: dense samples and events.
 
@@ -509,7 +518,7 @@ class Hopper:
             touchdowns are the gravity-free map's iterates.
         points : int, default 100
             Samples per phase (at least 2), evenly spaced in time, ends included.
-        rtol, atol, max_steps
+        rtol, atol, max_steps, method
             Integrator settings, as for :meth:`return_map`.
 
         Returns
@@ -552,6 +561,7 @@ class Hopper:
             real_parameter("rtol", rtol),
             real_parameter("atol", atol),
             _positive_int("max_steps", max_steps),
+            _check_method(method),
         )
         return trajectory_from_core(raw, self.d)
 
@@ -561,7 +571,7 @@ class Hopper:
         state: tuple[ArrayLike, ArrayLike, ArrayLike | None, ArrayLike | None],
         stance: str | None,
         derivative: bool,
-        tolerances: tuple[float, int | float, int],
+        tolerances: tuple[float, float, int, str],
         n_threads: int | None,
         progress: bool | None,
     ) -> dict[str, Any]:
@@ -606,12 +616,13 @@ class Hopper:
         stage: str,
         state: tuple[ArrayLike, ArrayLike, ArrayLike | None, ArrayLike | None],
         derivative: bool,
-        tolerances: tuple[float, int | float, int],
+        tolerances: tuple[float, float, int, str],
         threads: int | None,
         progress: bool | None,
     ) -> dict[str, Any]:
         """The exact maps (stance integrated with gravity) for d = 0 and d > 0."""
-        rtol, atol, max_steps = tolerances
+        rtol, atol, max_steps, method = tolerances
+        _check_method(method)
         rtol_f = real_parameter("rtol", rtol)
         atol_f = real_parameter("atol", atol)
         steps = _positive_int("max_steps", max_steps)
@@ -626,7 +637,16 @@ class Hopper:
             th = float(theta) if _is_scalar(theta) else None
             om = float(omega) if _is_scalar(omega) else None
             status, nxt, lift, times, jac, dlift = self._core.exact_scalar(
-                stage, float(v), float(delta), th, om, bool(derivative), rtol_f, atol_f, steps
+                stage,
+                float(v),
+                float(delta),
+                th,
+                om,
+                bool(derivative),
+                rtol_f,
+                atol_f,
+                steps,
+                method,
             )
             out: dict[str, Any] = {"status": Status(status)}
             out.update(zip(("v", "delta"), nxt[:2], strict=True))
@@ -654,6 +674,7 @@ class Hopper:
             rtol_f,
             atol_f,
             steps,
+            method,
             threads,
             progress_callback(progress, flat[0].size),
         )
@@ -683,6 +704,12 @@ def _check_stance(stance: str) -> None:
         raise InvalidParameterError(
             f"stance must be one of 'gravity-free', 'gravity'; got {stance!r}"
         )
+
+
+def _check_method(method: Any) -> str:
+    if method not in ("dop853", "dopri5"):
+        raise InvalidParameterError(f"method must be one of 'dop853', 'dopri5'; got {method!r}")
+    return str(method)
 
 
 def _positive_int(name: str, value: Any) -> int:

@@ -9,7 +9,7 @@
 
 use crate::hopper::Hopper;
 use crate::hybrid::{StanceSystem, integrate, integrate_sensitivities};
-use crate::ode::{Limits, OdeError, State, Tolerances};
+use crate::ode::{Limits, Method, OdeError, State, Tolerances};
 use crate::scalar::{Scalar, c, gradient, seeded};
 use crate::spring::Spring;
 use crate::status::Status;
@@ -26,6 +26,8 @@ pub struct StanceOptions {
     /// The stance may last at most this many times the longer of the crossing time η0 / v and
     /// the free-fall time from rest length (see [`stance_time_bound`]).
     pub max_crossings: f64,
+    /// The integration method.
+    pub method: Method,
 }
 
 impl Default for StanceOptions {
@@ -37,6 +39,7 @@ impl Default for StanceOptions {
             },
             limits: Limits::default(),
             max_crossings: 1000.0,
+            method: Method::Dop853,
         }
     }
 }
@@ -225,7 +228,7 @@ pub fn stance_map<S: Spring>(
     let sys = PointMass::new(hopper);
     let start = touchdown_state(p.eta0, p.beta, v, delta);
     let t_end = stance_time_bound(p.eta0, p.g, v, opts.max_crossings);
-    let (t, s) = match integrate(&sys, &start, t_end, opts, &mut |_| {}) {
+    let (t, s) = match integrate(&sys, &start, t_end, opts, None) {
         Ok(lo) => lo,
         Err(f) => return undefined(f.status, f.error),
     };

@@ -9,7 +9,7 @@
 //! dt*/dp = −(∇h·∂y/∂p) / (∇h·f) times the vector field there.
 
 use crate::gravity::StanceOptions;
-use crate::ode::{Direction, Event, Observation, OdeError, State, solve};
+use crate::ode::{Direction, Event, Observation, OdeError, State, solve_with};
 use crate::scalar::{Scalar, gradient, seeded};
 use crate::status::Status;
 use nalgebra::SVector;
@@ -41,14 +41,14 @@ fn head<const N: usize, const M: usize>(z: &State<M>) -> [f64; N] {
     std::array::from_fn(|i| z[i])
 }
 
-/// Integrates the stance from `y0` (at t = 0) to liftoff, showing every accepted step to
-/// `observer`. Returns the liftoff time and state.
+/// Integrates the stance from `y0` (at t = 0) to liftoff, showing every accepted step (its
+/// dense output) to `observer` if there is one. Returns the liftoff time and state.
 pub fn integrate<Sys: StanceSystem<N>, const N: usize>(
     sys: &Sys,
     y0: &State<N>,
     t_end: f64,
     opts: &StanceOptions,
-    observer: &mut dyn FnMut(Observation<'_, N>),
+    observer: Option<&mut dyn FnMut(Observation<'_, N>)>,
 ) -> Result<(f64, State<N>), StanceFailure> {
     let rhs = |_t: f64, s: &State<N>| State::<N>::from(sys.rhs(&head::<N, N>(s)));
     let leg = |_t: f64, s: &State<N>| sys.leg(&head::<N, N>(s));
@@ -65,7 +65,7 @@ fn run<const M: usize>(
     y0: &State<M>,
     t_end: f64,
     opts: &StanceOptions,
-    observer: &mut dyn FnMut(Observation<'_, M>),
+    observer: Option<&mut dyn FnMut(Observation<'_, M>)>,
 ) -> Result<(f64, State<M>), StanceFailure> {
     let events = [
         Event {
@@ -82,7 +82,11 @@ fn run<const M: usize>(
             start_zero: 0.0,
         },
     ];
-    let sol = solve(
+    let observe = observer.is_some();
+    let mut ignore = |_: Observation<'_, M>| {};
+    let sol = solve_with(
+        opts.method,
+        observe,
         rhs,
         0.0,
         *y0,
@@ -91,7 +95,7 @@ fn run<const M: usize>(
         opts.limits,
         None,
         &events,
-        observer,
+        observer.unwrap_or(&mut ignore),
     );
     let fail = |status, error| StanceFailure { status, error };
     let sol = sol.map_err(|e| fail(Status::NoLiftoff, Some(e)))?;
@@ -135,16 +139,7 @@ pub fn integrate_sensitivities<
     let rhs = |_t: f64, z: &State<M>| pack(&sys.rhs(&unpack(z)));
     let leg = |_t: f64, z: &State<M>| sys.leg(&head::<N, M>(z));
     let ground = |_t: f64, z: &State<M>| sys.height(&head::<N, M>(z));
-    let (t, z) = run(
-        sys.eta0(),
-        rhs,
-        &leg,
-        &ground,
-        &pack(y0),
-        t_end,
-        opts,
-        &mut |_| {},
-    )?;
+    let (t, z) = run(sys.eta0(), rhs, &leg, &ground, &pack(y0), t_end, opts, None)?;
     let y = unpack(&z);
     // Saltation: the liftoff time moves with the inputs, dt*/dp = −(∇h·∂y/∂p) / ḣ.
     let at: [f64; N] = head::<N, M>(&z);

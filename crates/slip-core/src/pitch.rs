@@ -221,7 +221,7 @@ pub fn stance_map<S: Spring>(
     }
     let sys = RigidBody::new(hopper);
     let t_end = stance_time_bound(p.eta0, p.g, td.v, opts.max_crossings);
-    let (t, s) = match integrate(&sys, &State::<6>::from(s0), t_end, opts, &mut |_| {}) {
+    let (t, s) = match integrate(&sys, &State::<6>::from(s0), t_end, opts, None) {
         Ok(lo) => lo,
         Err(f) => return undefined(f.status, f.error),
     };

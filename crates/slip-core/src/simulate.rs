@@ -136,11 +136,17 @@ impl<S: Spring> Run<'_, S> {
         let p = *self.hopper.params();
         let t_end = stance_time_bound(p.eta0, p.g, v, self.opts.max_crossings);
         let mut steps: Vec<DenseStep<N>> = Vec::new();
-        let result = integrate(sys, &s0, t_end, &self.opts, &mut |obs| {
-            if let Observation::Step(s) = obs {
-                steps.push(*s);
-            }
-        });
+        let result = integrate(
+            sys,
+            &s0,
+            t_end,
+            &self.opts,
+            Some(&mut |obs| {
+                if let Observation::Step(s) = obs {
+                    steps.push(*s);
+                }
+            }),
+        );
         let world = |s: [f64; 6]| {
             let mut w = s;
             w[0] += foot;

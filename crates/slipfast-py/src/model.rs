@@ -11,7 +11,7 @@ use slip_core::exact::{
     ExactColumns, ExactInputs, check_exact, exact_batch, exact_point, state_dimension,
 };
 use slip_core::gravity::StanceOptions;
-use slip_core::ode::{Limits, Tolerances};
+use slip_core::ode::{Limits, Method, Tolerances};
 use slip_core::pitch::Touchdown;
 use slip_core::simulate::{self, Sample, StanceModel};
 use slip_core::{AirSpring, AirSpringLls, Executor, Hopper, LinearSpring, Params, SpringLaw};
@@ -109,16 +109,28 @@ type ExactTuple = (
     Option<Vec<f64>>,
 );
 
-fn stance_options(rtol: f64, atol: f64, max_steps: usize) -> StanceOptions {
+fn stance_options(rtol: f64, atol: f64, max_steps: usize, method: &str) -> PyResult<StanceOptions> {
+    let method = match method {
+        "dop853" => Method::Dop853,
+        "dopri5" => Method::Dopri5,
+        other => {
+            return Err(to_py(slip_core::Error::InvalidOption {
+                name: "method",
+                value: other.to_owned(),
+                allowed: "'dop853', 'dopri5'",
+            }));
+        }
+    };
     let defaults = StanceOptions::default();
-    StanceOptions {
+    Ok(StanceOptions {
         tol: Tolerances { rtol, atol },
         limits: Limits {
             max_steps,
             ..defaults.limits
         },
+        method,
         ..defaults
-    }
+    })
 }
 
 /// Allocates the output columns of a map batch of `n` points as numpy arrays, lets `fill` write
@@ -290,7 +302,7 @@ impl PyHopper {
     /// delta, theta, omega (empty for d = 0), v_lo, delta_lo, sweep, t_stance, t_flight, and on
     /// request jacobian (n·D·D, row-major) and dliftoff (n·3·D). Integrator bounds give status
     /// NO_LIFTOFF.
-    #[pyo3(signature = (stage, v, delta, theta, omega, derivative, rtol, atol, max_steps, n_threads=None, progress=None))]
+    #[pyo3(signature = (stage, v, delta, theta, omega, derivative, rtol, atol, max_steps, method, n_threads=None, progress=None))]
     #[allow(clippy::too_many_arguments)]
     fn exact<'py>(
         &self,
@@ -304,11 +316,12 @@ impl PyHopper {
         rtol: f64,
         atol: f64,
         max_steps: usize,
+        method: &str,
         n_threads: Option<usize>,
         progress: Option<Bound<'py, PyAny>>,
     ) -> PyResult<Bound<'py, PyDict>> {
         let stage = parse_stage(stage)?;
-        let opts = stance_options(rtol, atol, max_steps);
+        let opts = stance_options(rtol, atol, max_steps, method)?;
         let inputs = ExactInputs {
             v: v.as_slice()?,
             delta: delta.as_slice()?,
@@ -381,7 +394,7 @@ impl PyHopper {
     /// One exact step, without numpy: (status, (v, delta, theta, omega), (v_lo, delta_lo, sweep),
     /// (t_stance, t_flight), jacobian or None, dliftoff or None), flat row-major derivatives.
     /// The integrator's bounds raise `IntegrationError` instead of returning NO_LIFTOFF.
-    #[pyo3(signature = (stage, v, delta, theta, omega, derivative, rtol, atol, max_steps))]
+    #[pyo3(signature = (stage, v, delta, theta, omega, derivative, rtol, atol, max_steps, method))]
     #[allow(clippy::too_many_arguments)]
     fn exact_scalar(
         &self,
@@ -394,9 +407,10 @@ impl PyHopper {
         rtol: f64,
         atol: f64,
         max_steps: usize,
+        method: &str,
     ) -> PyResult<ExactTuple> {
         let stage = parse_stage(stage)?;
-        let opts = stance_options(rtol, atol, max_steps);
+        let opts = stance_options(rtol, atol, max_steps, method)?;
         let (th, om) = (theta.map(|x| [x]), omega.map(|x| [x]));
         let inputs = ExactInputs {
             v: &[v],
@@ -424,7 +438,7 @@ impl PyHopper {
 
     /// A simulated run as a dict: status (int), samples and events (dicts of 1-D arrays: t,
     /// stride, phase, x, y, theta, vx, vy, omega, foot) and touchdowns (v, delta, theta, omega).
-    #[pyo3(signature = (stance, v, delta, theta, omega, strides, points, rtol, atol, max_steps))]
+    #[pyo3(signature = (stance, v, delta, theta, omega, strides, points, rtol, atol, max_steps, method))]
     #[allow(clippy::too_many_arguments)]
     fn simulate<'py>(
         &self,
@@ -439,6 +453,7 @@ impl PyHopper {
         rtol: f64,
         atol: f64,
         max_steps: usize,
+        method: &str,
     ) -> PyResult<Bound<'py, PyDict>> {
         let model = match stance {
             "gravity" => StanceModel::Gravity,
@@ -451,7 +466,7 @@ impl PyHopper {
                 }));
             }
         };
-        let opts = stance_options(rtol, atol, max_steps);
+        let opts = stance_options(rtol, atol, max_steps, method)?;
         let td = Touchdown {
             v,
             delta,

@@ -127,17 +127,34 @@ pub struct DenseStep<const N: usize> {
     pub t1: f64,
     /// Step size.
     pub h: f64,
-    r: [State<N>; 5],
+    /// Number of terms F_j in r[1..]: 4 for Dormand–Prince 5(4), 7 for DOP853.
+    pub(crate) terms: usize,
+    /// y(t0) and the terms: y = y(t0) + θ (F0 + (1 − θ) (F1 + θ (F2 + (1 − θ) (F3 + …)))).
+    pub(crate) r: [State<N>; DENSE_TERMS],
 }
 
+/// Storage for the terms of the largest continuous extension (DOP853's seven, plus y(t0)).
+pub(crate) const DENSE_TERMS: usize = 8;
+
 impl<const N: usize> DenseStep<N> {
-    /// y at time t (fourth-order accurate inside the step, exact at its ends).
+    /// y at time t (fourth-order accurate inside a Dormand–Prince 5(4) step, seventh-order in a
+    /// DOP853 step, exact at its ends).
     #[inline]
     pub fn eval(&self, t: f64) -> State<N> {
         let th = (t - self.t0) / self.h;
         let th1 = 1.0 - th;
-        let [r1, r2, r3, r4, r5] = &self.r;
-        r1 + (r2 + (r3 + (r4 + r5 * th1) * th) * th1) * th
+        let r = &self.r;
+        if self.terms == 4 {
+            return r[0] + (r[1] + (r[2] + (r[3] + r[4] * th1) * th) * th1) * th;
+        }
+        let n = self.terms;
+        let mut b = self.r[n];
+        for j in (1..n).rev() {
+            // F_{j-1} + m (…): m is 1 − θ before odd-indexed terms, θ before even ones.
+            let m = if j % 2 == 1 { th1 } else { th };
+            b = self.r[j] + b * m;
+        }
+        self.r[0] + b * th
     }
 }
 
@@ -163,7 +180,7 @@ pub struct Solution<const N: usize> {
 }
 
 #[inline]
-fn weighted_rms<const N: usize>(
+pub(crate) fn weighted_rms<const N: usize>(
     e: &State<N>,
     y0: &State<N>,
     y1: &State<N>,
@@ -178,7 +195,34 @@ fn weighted_rms<const N: usize>(
     (acc / N as f64).sqrt()
 }
 
-/// Hairer's `hinit`: a first step from the size of y, f(y) and an estimate of y″.
+/// x^a for x > 0 to about 1e-5 relative: enough for a step-size factor (which is clamped and
+/// multiplied by a safety factor anyway), at a fraction of the cost of `powf`.
+#[inline]
+fn pow_approx(x: f64, a: f64) -> f64 {
+    // log2 x = e + log2 m, m in [1, 2): log2 m = (2/ln 2) atanh((m − 1)/(m + 1)), three terms.
+    let bits = x.to_bits();
+    let e = ((bits >> 52) & 0x7ff) as i64 - 1023;
+    let m = f64::from_bits((bits & 0x000f_ffff_ffff_ffff) | 0x3ff0_0000_0000_0000);
+    let u = (m - 1.0) / (m + 1.0);
+    let u2 = u * u;
+    let log2m =
+        u * (2.0 / std::f64::consts::LN_2) * (1.0 + u2 * (1.0 / 3.0 + u2 * (1.0 / 5.0 + u2 / 7.0)));
+    let y = a * (e as f64 + log2m);
+    // 2^y = 2^n 2^f, f in [0, 1): 2^f by its Taylor series in f ln 2 to the seventh power.
+    let n = y.floor();
+    let z = (y - n) * std::f64::consts::LN_2;
+    let p = 1.0
+        + z * (1.0
+            + z * (0.5
+                + z * (1.0 / 6.0
+                    + z * (1.0 / 24.0 + z * (1.0 / 120.0 + z * (1.0 / 720.0 + z / 5040.0))))));
+    let n = n.clamp(-1000.0, 1000.0) as i64;
+    p * f64::from_bits(((n + 1023) as u64) << 52)
+}
+
+/// Hairer's `hinit`: a first step from the size of y, f(y) and an estimate of y″, for a method
+/// of the given order.
+#[allow(clippy::too_many_arguments)]
 fn initial_step<const N: usize, F: FnMut(f64, &State<N>) -> State<N>>(
     f: &mut F,
     t0: f64,
@@ -186,6 +230,7 @@ fn initial_step<const N: usize, F: FnMut(f64, &State<N>) -> State<N>>(
     f0: &State<N>,
     tol: Tolerances,
     h_max: f64,
+    order: f64,
     stats: &mut Stats,
 ) -> f64 {
     let sk = y0.map(|y| tol.atol + tol.rtol * y.abs());
@@ -205,7 +250,7 @@ fn initial_step<const N: usize, F: FnMut(f64, &State<N>) -> State<N>>(
     let h1 = if der12 <= 1e-15 {
         (h * 1e-3).max(1e-6)
     } else {
-        (0.01 / der12).powf(1.0 / 5.0)
+        (0.01 / der12).powf(1.0 / order)
     };
     (100.0 * h).min(h1).min(h_max)
 }
@@ -230,7 +275,8 @@ fn crosses(dir: Direction, a: f64, b: f64) -> bool {
 }
 
 /// The earliest crossing of `g` (on a step's dense output) in [t, t + h] in the given direction,
-/// from [`EVENT_SAMPLES`] samples: a sign change between samples is solved for directly; where
+/// from [`EVENT_SAMPLES`] samples (the caller has ruled out the common case of a step far from
+/// any zero with [`far_from_zero`]): a sign change between samples is solved for directly; where
 /// |g| dips between samples without changing sign (a near-grazing approach), the dip's bottom is
 /// searched, and a crossing pair there is found too. Updates the tracker to the step's end.
 fn first_crossing(
@@ -241,10 +287,6 @@ fn first_crossing(
     h: f64,
     g_end: f64,
 ) -> Option<f64> {
-    if tr.armed && far_from_zero(tr.last, g(t + 0.5 * h), g_end) {
-        tr.last = g_end;
-        return None;
-    }
     let mut ts = [0.0; EVENT_SAMPLES + 1];
     let mut gs = [0.0; EVENT_SAMPLES + 1];
     ts[0] = t;
@@ -414,12 +456,230 @@ fn locate<F: FnMut(f64) -> f64>(
     tb
 }
 
-/// Integrates y′ = f(t, y) from (t0, y0) to `t_end` (> t0), stopping at the first terminal event.
+/// The method of an integration.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default)]
+pub enum Method {
+    /// Dormand–Prince 5(4) (`DOPRI5`): 6 evaluations per step, quartic dense output.
+    #[default]
+    Dopri5,
+    /// Dormand–Prince 8(5,3) (`DOP853`): 12 evaluations per step, 7th-order dense output (3 more
+    /// evaluations, made only where an event may lie or the steps are observed). Far fewer steps
+    /// at tight tolerances.
+    Dop853,
+}
+
+/// One trial step of a Runge–Kutta scheme and its continuous extension.
+pub(crate) trait Scheme<const N: usize> {
+    /// Order of the propagated solution (for the first-step guess).
+    const ORDER: f64;
+    /// Step-size control: exponent of the error, PI weight, bounds of the step ratio.
+    const EXPO1: f64;
+    const BETA: f64;
+    const FAC_MIN: f64;
+    const FAC_MAX: f64;
+
+    /// The step from (t, y), k1 = f(t, y), of size h: the new state, f there, and the weighted
+    /// error norm (≤ 1 to accept).
+    fn attempt<F: FnMut(f64, &State<N>) -> State<N>>(
+        &mut self,
+        f: &mut F,
+        t: f64,
+        y: &State<N>,
+        k1: &State<N>,
+        h: f64,
+        tol: Tolerances,
+    ) -> (State<N>, State<N>, f64);
+
+    /// Evaluations made by [`Scheme::attempt`].
+    const EVALUATIONS: usize;
+
+    /// The continuous extension of the step just attempted (and accepted), with the number of
+    /// extra evaluations it took.
+    #[allow(clippy::too_many_arguments)]
+    fn dense<F: FnMut(f64, &State<N>) -> State<N>>(
+        &mut self,
+        f: &mut F,
+        t: f64,
+        y: &State<N>,
+        y1: &State<N>,
+        k1: &State<N>,
+        k_end: &State<N>,
+        h: f64,
+    ) -> (DenseStep<N>, usize);
+
+    /// Whether [`Scheme::dense`] costs evaluations (then it is built only when needed).
+    const COSTLY_DENSE: bool;
+}
+
+/// Integrates y′ = f(t, y) from (t0, y0) to `t_end` (> t0) with Dormand–Prince 5(4), stopping
+/// at the first terminal event.
 ///
 /// `h0` fixes the first step (else `hinit` chooses it). The observer sees every accepted step's
 /// dense output and every non-terminal event.
 #[allow(clippy::too_many_arguments)]
 pub fn solve<const N: usize, F>(
+    f: F,
+    t0: f64,
+    y0: State<N>,
+    t_end: f64,
+    tol: Tolerances,
+    limits: Limits,
+    h0: Option<f64>,
+    events: &[Event<'_, N>],
+    observer: &mut dyn FnMut(Observation<'_, N>),
+) -> Result<Solution<N>, OdeError>
+where
+    F: FnMut(f64, &State<N>) -> State<N>,
+{
+    solve_with(
+        Method::Dopri5,
+        true,
+        f,
+        t0,
+        y0,
+        t_end,
+        tol,
+        limits,
+        h0,
+        events,
+        observer,
+    )
+}
+
+/// [`solve`] with a choice of [`Method`]; `observe_steps` false spares the dense output of
+/// steps no event needs (the observer then sees events only, for [`Method::Dop853`]).
+#[allow(clippy::too_many_arguments)]
+pub fn solve_with<const N: usize, F>(
+    method: Method,
+    observe_steps: bool,
+    f: F,
+    t0: f64,
+    y0: State<N>,
+    t_end: f64,
+    tol: Tolerances,
+    limits: Limits,
+    h0: Option<f64>,
+    events: &[Event<'_, N>],
+    observer: &mut dyn FnMut(Observation<'_, N>),
+) -> Result<Solution<N>, OdeError>
+where
+    F: FnMut(f64, &State<N>) -> State<N>,
+{
+    match method {
+        Method::Dopri5 => run(
+            Dopri5Scheme {
+                stages: [State::<N>::zeros(); 6],
+            },
+            observe_steps,
+            f,
+            t0,
+            y0,
+            t_end,
+            tol,
+            limits,
+            h0,
+            events,
+            observer,
+        ),
+        Method::Dop853 => run(
+            super::dop853::Dop853Scheme::<N>::new(),
+            observe_steps,
+            f,
+            t0,
+            y0,
+            t_end,
+            tol,
+            limits,
+            h0,
+            events,
+            observer,
+        ),
+    }
+}
+
+/// Dormand–Prince 5(4) with Shampine's continuous extension (`DOPRI5`/`CONTD5`).
+struct Dopri5Scheme<const N: usize> {
+    /// k1, k3, k4, k5, k6, k7 of the last attempt (the continuous extension's ingredients).
+    stages: [State<N>; 6],
+}
+
+impl<const N: usize> Scheme<N> for Dopri5Scheme<N> {
+    const ORDER: f64 = 5.0;
+    const BETA: f64 = 0.04; // PI control (Gustafsson), as in DOPRI5
+    const EXPO1: f64 = 0.2 - 0.04 * 0.75;
+    const FAC_MIN: f64 = 0.2; // step may shrink to a fifth ...
+    const FAC_MAX: f64 = 10.0; // ... or grow tenfold
+    const EVALUATIONS: usize = 6;
+    const COSTLY_DENSE: bool = false;
+
+    #[inline(always)]
+    fn attempt<F: FnMut(f64, &State<N>) -> State<N>>(
+        &mut self,
+        f: &mut F,
+        t: f64,
+        y: &State<N>,
+        k1: &State<N>,
+        h: f64,
+        tol: Tolerances,
+    ) -> (State<N>, State<N>, f64) {
+        let k1 = *k1;
+        let k2 = f(t + C2 * h, &(y + k1 * (A21 * h)));
+        let k3 = f(t + C3 * h, &(y + (k1 * A31 + k2 * A32) * h));
+        let k4 = f(t + C4 * h, &(y + (k1 * A41 + k2 * A42 + k3 * A43) * h));
+        let k5 = f(
+            t + C5 * h,
+            &(y + (k1 * A51 + k2 * A52 + k3 * A53 + k4 * A54) * h),
+        );
+        let k6 = f(
+            t + h,
+            &(y + (k1 * A61 + k2 * A62 + k3 * A63 + k4 * A64 + k5 * A65) * h),
+        );
+        let y1 = y + (k1 * A71 + k3 * A73 + k4 * A74 + k5 * A75 + k6 * A76) * h;
+        let k7 = f(t + h, &y1);
+        let e = (k1 * E1 + k3 * E3 + k4 * E4 + k5 * E5 + k6 * E6 + k7 * E7) * h;
+        self.stages = [k1, k3, k4, k5, k6, k7];
+        (y1, k7, weighted_rms(&e, y, &y1, tol))
+    }
+
+    #[inline(always)]
+    #[allow(clippy::too_many_arguments)]
+    fn dense<F: FnMut(f64, &State<N>) -> State<N>>(
+        &mut self,
+        _f: &mut F,
+        t: f64,
+        y: &State<N>,
+        y1: &State<N>,
+        k1: &State<N>,
+        k_end: &State<N>,
+        h: f64,
+    ) -> (DenseStep<N>, usize) {
+        let [_, k3, k4, k5, k6, _] = self.stages;
+        let ydiff = y1 - y;
+        let bspl = k1 * h - ydiff;
+        let mut r = [State::<N>::zeros(); DENSE_TERMS];
+        r[0] = *y;
+        r[1] = ydiff;
+        r[2] = bspl;
+        r[3] = ydiff - k_end * h - bspl;
+        r[4] = (k1 * D1 + k3 * D3 + k4 * D4 + k5 * D5 + k6 * D6 + k_end * D7) * h;
+        (
+            DenseStep {
+                t0: t,
+                t1: t + h,
+                h,
+                terms: 4,
+                r,
+            },
+            0,
+        )
+    }
+}
+
+/// The integration loop shared by the schemes: step-size control, bounds, events, observer.
+#[allow(clippy::too_many_arguments)]
+fn run<const N: usize, F, S: Scheme<N>>(
+    mut scheme: S,
+    observe_steps: bool,
     mut f: F,
     t0: f64,
     y0: State<N>,
@@ -434,10 +694,6 @@ where
     F: FnMut(f64, &State<N>) -> State<N>,
 {
     const SAFE: f64 = 0.9;
-    const BETA: f64 = 0.04; // PI control (Gustafsson), as in DOPRI5
-    const EXPO1: f64 = 0.2 - BETA * 0.75;
-    const FAC_MIN: f64 = 0.2; // step may shrink to a fifth ...
-    const FAC_MAX: f64 = 10.0; // ... or grow tenfold
 
     let mut stats = Stats::default();
     let mut t = t0;
@@ -446,7 +702,7 @@ where
     stats.evaluations += 1;
     let mut h = match h0 {
         Some(h) => h,
-        None => initial_step(&mut f, t, &y, &k1, tol, limits.h_max, &mut stats),
+        None => initial_step(&mut f, t, &y, &k1, tol, limits.h_max, S::ORDER, &mut stats),
     }
     .min(limits.h_max);
     let mut fac_old: f64 = 1e-4;
@@ -483,75 +739,85 @@ where
         if h < limits.h_min && !last {
             return Err(OdeError::StepTooSmall { t, h });
         }
-        let k2 = f(t + C2 * h, &(y + k1 * (A21 * h)));
-        let k3 = f(t + C3 * h, &(y + (k1 * A31 + k2 * A32) * h));
-        let k4 = f(t + C4 * h, &(y + (k1 * A41 + k2 * A42 + k3 * A43) * h));
-        let k5 = f(
-            t + C5 * h,
-            &(y + (k1 * A51 + k2 * A52 + k3 * A53 + k4 * A54) * h),
-        );
-        let k6 = f(
-            t + h,
-            &(y + (k1 * A61 + k2 * A62 + k3 * A63 + k4 * A64 + k5 * A65) * h),
-        );
-        let y1 = y + (k1 * A71 + k3 * A73 + k4 * A74 + k5 * A75 + k6 * A76) * h;
-        let k7 = f(t + h, &y1);
-        stats.evaluations += 6;
-        let e = (k1 * E1 + k3 * E3 + k4 * E4 + k5 * E5 + k6 * E6 + k7 * E7) * h;
-        let err = weighted_rms(&e, &y, &y1, tol);
+        let (y1, k_end, err) = scheme.attempt(&mut f, t, &y, &k1, h, tol);
+        stats.evaluations += S::EVALUATIONS;
         if !err.is_finite() {
             // A stage left the domain of f (or overflowed): retry much shorter.
             stats.rejected += 1;
             rejected_last = true;
-            h *= FAC_MIN;
+            h *= S::FAC_MIN;
             if h < limits.h_min {
                 return Err(OdeError::StepTooSmall { t, h });
             }
             continue;
         }
-        let fac11 = err.powf(EXPO1);
+        let fac11 = pow_approx(err, S::EXPO1);
         if err > 1.0 {
             stats.rejected += 1;
             rejected_last = true;
-            h /= (fac11 / SAFE).min(1.0 / FAC_MIN);
+            h /= (fac11 / SAFE).min(1.0 / S::FAC_MIN);
             continue;
         }
         stats.accepted += 1;
-        // Dense output (CONTD5).
-        let ydiff = y1 - y;
-        let bspl = k1 * h - ydiff;
-        let dense = DenseStep {
-            t0: t,
-            t1: t + h,
-            h,
-            r: [
-                y,
-                ydiff,
-                bspl,
-                ydiff - k7 * h - bspl,
-                (k1 * D1 + k3 * D3 + k4 * D4 + k5 * D5 + k6 * D6 + k7 * D7) * h,
-            ],
+        // Events: screen each function across the step (cheaply when the continuous extension
+        // costs evaluations), then sample it on the dense output and take the earliest crossing.
+        let mut dense: Option<DenseStep<N>> = None;
+        let mut build = |f: &mut F, stats: &mut Stats| {
+            let (d, extra) = scheme.dense(f, t, &y, &y1, &k1, &k_end, h);
+            stats.evaluations += extra;
+            d
         };
-        // Events: sample each function inside the step and take the earliest crossing.
+        if !S::COSTLY_DENSE || observe_steps {
+            dense = Some(build(&mut f, &mut stats));
+        }
         let mut first: Option<(f64, usize)> = None;
-        for (i, ev) in events.iter().enumerate() {
-            let g = |s: f64| (ev.g)(s, &dense.eval(s));
-            let g_end = (ev.g)(t + h, &y1);
-            let hit = first_crossing(&g, ev.direction, &mut trackers[i], t, h, g_end);
-            if let Some(te) = hit
-                && first.is_none_or(|(tf, _)| te < tf)
-            {
-                first = Some((te, i));
+        if !events.is_empty() {
+            let screen: [State<N>; 3] = match &dense {
+                Some(d) if !S::COSTLY_DENSE => [d.eval(t + 0.5 * h); 3],
+                _ => [0.25, 0.5, 0.75].map(|th| hermite(&y, &y1, &k1, &k_end, h, th)),
+            };
+            for (i, ev) in events.iter().enumerate() {
+                let g_end = (ev.g)(t + h, &y1);
+                let tr = &mut trackers[i];
+                if tr.armed {
+                    let far = if S::COSTLY_DENSE {
+                        let gs = [0.25, 0.5, 0.75]
+                            .iter()
+                            .zip(&screen)
+                            .map(|(th, s)| (ev.g)(t + th * h, s));
+                        clear_of_zero(tr.last, gs, g_end)
+                    } else {
+                        far_from_zero(tr.last, (ev.g)(t + 0.5 * h, &screen[0]), g_end)
+                    };
+                    if far {
+                        tr.last = g_end;
+                        continue;
+                    }
+                }
+                let d = match dense {
+                    Some(d) => d,
+                    None => *dense.insert(build(&mut f, &mut stats)),
+                };
+                let g = |s: f64| (ev.g)(s, &d.eval(s));
+                let hit = first_crossing(&g, ev.direction, tr, t, h, g_end);
+                if let Some(te) = hit
+                    && first.is_none_or(|(tf, _)| te < tf)
+                {
+                    first = Some((te, i));
+                }
             }
         }
         if let Some((te, i)) = first {
+            let d = dense.expect("an event was located on the dense output");
             let hit = EventHit {
                 index: i,
                 t: te,
-                y: dense.eval(te),
+                y: d.eval(te),
             };
             if events[i].terminal {
-                observer(Observation::Step(&DenseStep { t1: te, ..dense }));
+                if observe_steps {
+                    observer(Observation::Step(&DenseStep { t1: te, ..d }));
+                }
                 return Ok(Solution {
                     t: te,
                     y: hit.y,
@@ -561,10 +827,12 @@ where
             }
             observer(Observation::Event(&hit));
         }
-        observer(Observation::Step(&dense));
+        if observe_steps && let Some(d) = &dense {
+            observer(Observation::Step(d));
+        }
         t += h;
         y = y1;
-        k1 = k7; // FSAL
+        k1 = k_end; // FSAL
         if last {
             return Ok(Solution {
                 t,
@@ -574,8 +842,12 @@ where
             });
         }
         // PI step-size control.
-        let mut fac = fac11 / fac_old.powf(BETA);
-        fac = (fac / SAFE).clamp(1.0 / FAC_MAX, 1.0 / FAC_MIN);
+        let mut fac = if S::BETA == 0.0 {
+            fac11
+        } else {
+            fac11 / pow_approx(fac_old, S::BETA)
+        };
+        fac = (fac / SAFE).clamp(1.0 / S::FAC_MAX, 1.0 / S::FAC_MIN);
         let mut h_new = (h / fac).min(limits.h_max);
         if rejected_last {
             h_new = h_new.min(h);
@@ -584,4 +856,37 @@ where
         rejected_last = false;
         h = h_new;
     }
+}
+
+/// The cubic Hermite interpolant of a step at t + θh from its ends and slopes: accurate to
+/// O(h⁴), enough to screen an event function before paying for the continuous extension.
+#[inline]
+fn hermite<const N: usize>(
+    y0: &State<N>,
+    y1: &State<N>,
+    f0: &State<N>,
+    f1: &State<N>,
+    h: f64,
+    th: f64,
+) -> State<N> {
+    let d = y1 - y0;
+    y0 + d * th + (d * (1.0 - 2.0 * th) + f0 * ((th - 1.0) * h) + f1 * (th * h)) * (th * (th - 1.0))
+}
+
+/// Whether g keeps one sign across a step with a clear margin, from its values at the ends and
+/// at three inner points: all on one side, none below a quarter of the largest.
+fn clear_of_zero(g0: f64, inner: impl Iterator<Item = f64>, g1: f64) -> bool {
+    let side = g0.signum();
+    if g0 == 0.0 || g1.signum() != side || g1 == 0.0 {
+        return false;
+    }
+    let (mut lo, mut hi) = (g0.abs().min(g1.abs()), g0.abs().max(g1.abs()));
+    for g in inner {
+        if g.signum() != side || g == 0.0 {
+            return false;
+        }
+        lo = lo.min(g.abs());
+        hi = hi.max(g.abs());
+    }
+    lo > 0.25 * hi
 }

@@ -1,0 +1,129 @@
+//! Dormand–Prince 8(5,3), Hairer's `DOP853`: an eighth-order step with the combined fifth- and
+//! third-order error estimate, and the seventh-order continuous extension (three more stages).
+//! The step-size control is Hairer's with a PI term (β = 0.04: without it the steps
+//! oscillate and a quarter of them are rejected on a stance), step ratio in [1/6, 3].
+
+#![allow(clippy::needless_range_loop)] // the loops follow the tableau's indices
+
+use super::dop853_tableau::{A, B, C, D, E3, E5, STAGES};
+use super::dopri5::{DENSE_TERMS, DenseStep, Scheme, State, Tolerances};
+
+/// The scheme's stage storage: the 12 stages, the end point and the 3 dense-output stages.
+pub(crate) struct Dop853Scheme<const N: usize> {
+    k: [State<N>; 16],
+}
+
+impl<const N: usize> Dop853Scheme<N> {
+    pub(crate) fn new() -> Self {
+        Self {
+            k: [State::<N>::zeros(); 16],
+        }
+    }
+
+    /// h Σ_j<i a_ij k_j for stage i.
+    #[inline(always)]
+    fn increment(&self, i: usize, h: f64) -> State<N> {
+        let mut acc = self.k[0] * A[i][0];
+        for j in 1..i {
+            if A[i][j] != 0.0 {
+                acc += self.k[j] * A[i][j];
+            }
+        }
+        acc * h
+    }
+}
+
+impl<const N: usize> Scheme<N> for Dop853Scheme<N> {
+    const ORDER: f64 = 8.0;
+    const EXPO1: f64 = 1.0 / 8.0 - 0.04 * 0.2;
+    const BETA: f64 = 0.04; // PI control: without it the steps oscillate and get rejected
+    const FAC_MIN: f64 = 1.0 / 3.0; // Hairer's fac1 = 0.333: shrink at most threefold ...
+    const FAC_MAX: f64 = 6.0; // ... and grow at most sixfold (fac2)
+    const EVALUATIONS: usize = STAGES;
+    const COSTLY_DENSE: bool = true;
+
+    #[inline(always)]
+    fn attempt<F: FnMut(f64, &State<N>) -> State<N>>(
+        &mut self,
+        f: &mut F,
+        t: f64,
+        y: &State<N>,
+        k1: &State<N>,
+        h: f64,
+        tol: Tolerances,
+    ) -> (State<N>, State<N>, f64) {
+        self.k[0] = *k1;
+        for i in 1..STAGES {
+            self.k[i] = f(t + C[i] * h, &(y + self.increment(i, h)));
+        }
+        let mut sum = self.k[0] * B[0];
+        for (i, b) in B.iter().enumerate().skip(1) {
+            if *b != 0.0 {
+                sum += self.k[i] * *b;
+            }
+        }
+        let y1 = y + sum * h;
+        let k_end = f(t + h, &y1);
+        self.k[STAGES] = k_end;
+        // The error: the fifth-order estimate, damped where the third-order one is larger (as
+        // in dop853.f): err = h ‖e5‖² / √(‖e5‖² + 0.01 ‖e3‖²), norms weighted and averaged.
+        let (mut n5, mut n3) = (0.0, 0.0);
+        for c in 0..N {
+            let sc = tol.atol + tol.rtol * y[c].abs().max(y1[c].abs());
+            let (mut e5, mut e3) = (0.0, 0.0);
+            for i in 0..=STAGES {
+                e5 += E5[i] * self.k[i][c];
+                e3 += E3[i] * self.k[i][c];
+            }
+            n5 += (e5 / sc).powi(2);
+            n3 += (e3 / sc).powi(2);
+        }
+        let err = if n5 == 0.0 && n3 == 0.0 {
+            0.0
+        } else {
+            h.abs() * n5 / ((n5 + 0.01 * n3) * N as f64).sqrt()
+        };
+        (y1, k_end, err)
+    }
+
+    #[allow(clippy::too_many_arguments)]
+    fn dense<F: FnMut(f64, &State<N>) -> State<N>>(
+        &mut self,
+        f: &mut F,
+        t: f64,
+        y: &State<N>,
+        y1: &State<N>,
+        k1: &State<N>,
+        k_end: &State<N>,
+        h: f64,
+    ) -> (DenseStep<N>, usize) {
+        for s in STAGES + 1..16 {
+            self.k[s] = f(t + C[s] * h, &(y + self.increment(s, h)));
+        }
+        let dy = y1 - y;
+        let mut r = [State::<N>::zeros(); DENSE_TERMS];
+        r[0] = *y;
+        r[1] = dy;
+        r[2] = k1 * h - dy;
+        r[3] = dy * 2.0 - (k_end + k1) * h;
+        for (row, d) in D.iter().enumerate() {
+            let mut acc = State::<N>::zeros();
+            for (j, c) in d.iter().enumerate() {
+                if *c != 0.0 {
+                    acc += self.k[j] * *c;
+                }
+            }
+            r[4 + row] = acc * h;
+        }
+        (
+            DenseStep {
+                t0: t,
+                t1: t + h,
+                h,
+                terms: 7,
+                r,
+            },
+            16 - STAGES - 1,
+        )
+    }
+}
