@@ -116,6 +116,7 @@ class Hopper:
         tuple[float, float, float, float],
         tuple[float, float, float],
         tuple[float, float],
+        int,
         list[float] | None,
         list[float] | None,
     ]: ...

@@ -480,6 +480,7 @@ class Hopper:
             t_stance=r.get("t_stance"),
             t_flight=r.get("t_flight"),
             jacobian=r.get("jacobian"),
+            evaluations=r.get("evaluations"),
         )
 
     def simulate(
@@ -636,7 +637,7 @@ class Hopper:
         if _is_scalar(v) and _is_scalar(delta) and all(_is_scalar(x) for x in given):
             th = float(theta) if _is_scalar(theta) else None
             om = float(omega) if _is_scalar(omega) else None
-            status, nxt, lift, times, jac, dlift = self._core.exact_scalar(
+            status, nxt, lift, times, evals, jac, dlift = self._core.exact_scalar(
                 stage,
                 float(v),
                 float(delta),
@@ -654,6 +655,7 @@ class Hopper:
                 out.update(zip(("theta", "omega"), nxt[2:], strict=True))
             out.update(zip(("v_lo", "delta_lo", "sweep"), lift, strict=True))
             out.update(zip(("t_stance", "t_flight"), times, strict=True))
+            out["evaluations"] = evals
             if derivative:
                 j = np.asarray(jac, dtype=np.float64).reshape(dim, dim)
                 dl = np.asarray(dlift, dtype=np.float64).reshape(3, dim)
@@ -683,6 +685,8 @@ class Hopper:
             columns += ["theta", "omega"]
         out = {name: _shape(raw[name], shape, scalar) for name in columns}
         out["status"] = _status(raw["status"], shape, scalar)
+        evals = raw["evaluations"]
+        out["evaluations"] = int(evals[0]) if scalar else evals.reshape(shape)
         if derivative:
             j = raw["jacobian"].reshape((*shape, dim, dim))
             dl = raw["dliftoff"].reshape((*shape, 3, dim))

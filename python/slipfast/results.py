@@ -79,6 +79,9 @@ class MapResult:
         ``(..., D, D)``: rows the next state, columns the current one, the state being (v, δ)
         for d = 0 and (v, δ, θ, θ̇) for d > 0. Energy conservation makes one eigenvalue 1 at a
         fixed point; see :attr:`eigenvalues`.
+    evaluations : int or ndarray of uint64 or None
+        Right-hand-side evaluations of the stance integration (``stance="gravity"``), the
+        cost measure of the benchmarks.
 
     """
 
@@ -95,6 +98,7 @@ class MapResult:
     t_stance: FloatOrArray | None = None
     t_flight: FloatOrArray | None = None
     jacobian: npt.NDArray[np.float64] | None = None
+    evaluations: int | npt.NDArray[np.uint64] | None = None
 
     @property
     def eigenvalues(self) -> npt.NDArray[np.complex128] | None:

@@ -50,6 +50,8 @@ pub struct ExactRecord {
     pub dliftoff: [f64; 12],
     /// The integrator's error, when its bounds ended the stance.
     pub error: Option<OdeError>,
+    /// Right-hand-side evaluations of the stance.
+    pub evaluations: u64,
 }
 
 impl Default for ExactRecord {
@@ -62,6 +64,7 @@ impl Default for ExactRecord {
             jacobian: [f64::NAN; 16],
             dliftoff: [f64::NAN; 12],
             error: None,
+            evaluations: 0,
         }
     }
 }
@@ -78,6 +81,8 @@ pub struct ExactColumns<'a> {
     pub liftoff: [&'a mut [f64]; 3],
     /// Stance and flight durations.
     pub times: [&'a mut [f64]; 2],
+    /// Right-hand-side evaluations of each stance.
+    pub evaluations: &'a mut [u64],
     /// Jacobians of the next state, row-major.
     pub jacobian: Option<&'a mut [f64]>,
     /// Jacobians of the liftoff fields, row-major.
@@ -94,6 +99,7 @@ impl ExactColumns<'_> {
             && next_ok
             && self.liftoff.iter().all(|c| c.len() == n)
             && self.times.iter().all(|c| c.len() == n)
+            && self.evaluations.len() == n
             && self
                 .jacobian
                 .as_ref()
@@ -126,6 +132,7 @@ impl ExactColumns<'_> {
             for (col, x) in self.times.iter_mut().zip(r.times) {
                 col[j] = x;
             }
+            self.evaluations[j] = r.evaluations;
             if let Some(c) = self.jacobian.as_deref_mut() {
                 let k = dim * dim;
                 c[j * k..(j + 1) * k].copy_from_slice(&r.jacobian[..k]);
@@ -224,6 +231,7 @@ pub fn exact_point<S: Spring>(
         r.liftoff = [l.v_lo, l.delta_lo, l.sweep];
         r.times = [l.t, step.t_flight];
         r.error = l.error;
+        r.evaluations = l.evaluations as u64;
         if let Some((map, lift)) = jac {
             for (k, x) in map.transpose().iter().enumerate() {
                 r.jacobian[k] = *x;
@@ -251,6 +259,7 @@ pub fn exact_point<S: Spring>(
         r.liftoff = [l.v_lo, l.delta_lo, l.sweep];
         r.times = [l.t, step.t_flight];
         r.error = l.error;
+        r.evaluations = l.evaluations as u64;
         if let Some((map, lift)) = jac {
             // nalgebra iterates column-major: transpose for row-major records.
             for (k, x) in map.transpose().iter().enumerate() {

@@ -134,6 +134,8 @@ pub struct ExactLiftoff {
     pub sweep: f64,
     /// The integrator's error, when its bounds ended the stance ([`Status::NoLiftoff`]).
     pub error: Option<OdeError>,
+    /// Right-hand-side evaluations of the stance integration.
+    pub evaluations: usize,
 }
 
 /// One exact touchdown-to-touchdown step.
@@ -210,7 +212,7 @@ pub fn stance_map<S: Spring>(
     opts: &StanceOptions,
 ) -> ExactLiftoff {
     let p = *hopper.params();
-    let undefined = |status, error| ExactLiftoff {
+    let undefined = |status, error, evaluations| ExactLiftoff {
         status,
         t: f64::NAN,
         state: State::<4>::repeat(f64::NAN),
@@ -218,19 +220,20 @@ pub fn stance_map<S: Spring>(
         delta_lo: f64::NAN,
         sweep: f64::NAN,
         error,
+        evaluations,
     };
     if v.is_nan() || delta.is_nan() {
-        return undefined(Status::NanInput, None);
+        return undefined(Status::NanInput, None, 0);
     }
     if !(delta > p.beta - FRAC_PI_2 && delta < p.beta) {
-        return undefined(Status::TouchdownOutOfRange, None);
+        return undefined(Status::TouchdownOutOfRange, None, 0);
     }
     let sys = PointMass::new(hopper);
     let start = touchdown_state(p.eta0, p.beta, v, delta);
     let t_end = stance_time_bound(p.eta0, p.g, v, opts.max_crossings);
-    let (t, s) = match integrate(&sys, &start, t_end, opts, None) {
-        Ok(lo) => lo,
-        Err(f) => return undefined(f.status, f.error),
+    let (t, s, evaluations) = match integrate(&sys, &start, t_end, opts, None) {
+        Ok(lo) => (lo.t, lo.y, lo.evaluations),
+        Err(f) => return undefined(f.status, f.error, f.evaluations),
     };
     let arr: [f64; 4] = s.into();
     let [v_lo, delta_lo, sweep] = liftoff_fields(&arr, p.beta);
@@ -246,6 +249,7 @@ pub fn stance_map<S: Spring>(
         delta_lo,
         sweep,
         error: None,
+        evaluations,
     }
 }
 
@@ -328,14 +332,16 @@ pub fn return_map_jacobian<S: Spring>(
     let start = touchdown(p.eta0, p.beta, vd, dd);
     let t_end = stance_time_bound(p.eta0, p.g, v, opts.max_crossings);
     let sys = PointMass::new(hopper);
-    let (t, s) = match integrate_sensitivities::<_, 4, 2, 12>(&sys, &start, t_end, opts) {
-        Ok(lo) => lo,
-        Err(f) => {
-            let mut out = plain(f.status);
-            out.step.liftoff.error = f.error;
-            return out;
-        }
-    };
+    let (t, s, evaluations) =
+        match integrate_sensitivities::<_, 4, 2, 12>(&sys, &start, t_end, opts) {
+            Ok(lo) => lo,
+            Err(f) => {
+                let mut out = plain(f.status);
+                out.step.liftoff.error = f.error;
+                out.step.liftoff.evaluations = f.evaluations;
+                return out;
+            }
+        };
     let fields = liftoff_fields(&s, p.beta);
     let values: [f64; 4] = std::array::from_fn(|i| s[i].re);
     let liftoff = ExactLiftoff {
@@ -350,6 +356,7 @@ pub fn return_map_jacobian<S: Spring>(
         delta_lo: fields[1].re,
         sweep: fields[2].re,
         error: None,
+        evaluations,
     };
     let d_liftoff = Matrix3x2::from_rows(&fields.map(|f| gradient(&f).transpose()));
     let mut out = ExactJacobian {

@@ -114,4 +114,36 @@ impl<S: Spring> Hopper<S> {
     pub fn params(&self) -> &Params {
         &self.params
     }
+
+    /// The same parameters with another spring law (already validated: no check).
+    #[inline]
+    pub fn with_spring<T: Spring>(&self, spring: T) -> Hopper<T> {
+        Hopper {
+            spring,
+            params: self.params,
+        }
+    }
+}
+
+/// Evaluates `$body` with `$h` bound to `$hopper` (a `Hopper<SpringLaw>`) as a hopper of its
+/// law's concrete type: the law is matched once, and the maps compile for that law, instead of
+/// matching it at every evaluation of the potential (a third of an integrated map's time).
+#[macro_export]
+macro_rules! for_law {
+    ($hopper:expr, $h:ident => $body:expr) => {
+        match $hopper.spring() {
+            $crate::SpringLaw::Linear(s) => {
+                let $h = &$hopper.with_spring(*s);
+                $body
+            }
+            $crate::SpringLaw::Air(s) => {
+                let $h = &$hopper.with_spring(*s);
+                $body
+            }
+            $crate::SpringLaw::AirLls(s) => {
+                let $h = &$hopper.with_spring(*s);
+                $body
+            }
+        }
+    };
 }

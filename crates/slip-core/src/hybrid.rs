@@ -16,7 +16,7 @@ use nalgebra::SVector;
 use num_dual::{Dual64, DualSVec64};
 
 /// The stance equations of a hopper with N state components (positions, then velocities).
-pub trait StanceSystem<const N: usize>: Sync {
+pub trait StanceSystem<const N: usize> {
     /// The vector field ẏ = f(y) (autonomous).
     fn rhs<T: Scalar>(&self, y: &[T; N]) -> [T; N];
     /// η − η0: zero at touchdown, rising through zero at liftoff.
@@ -34,6 +34,20 @@ pub struct StanceFailure {
     pub status: Status,
     /// The integrator's error, when its bounds ended the stance.
     pub error: Option<OdeError>,
+    /// Right-hand-side evaluations spent.
+    pub evaluations: usize,
+}
+
+/// The end of a stance that lifted off.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Lifted<const N: usize> {
+    /// Liftoff time.
+    pub t: f64,
+    /// State at liftoff.
+    pub y: State<N>,
+    /// Right-hand-side evaluations spent (counting those of the variational equations as one
+    /// per evaluation of the state's field).
+    pub evaluations: usize,
 }
 
 #[inline(always)]
@@ -42,14 +56,14 @@ fn head<const N: usize, const M: usize>(z: &State<M>) -> [f64; N] {
 }
 
 /// Integrates the stance from `y0` (at t = 0) to liftoff, showing every accepted step (its
-/// dense output) to `observer` if there is one. Returns the liftoff time and state.
+/// dense output) to `observer` if there is one.
 pub fn integrate<Sys: StanceSystem<N>, const N: usize>(
     sys: &Sys,
     y0: &State<N>,
     t_end: f64,
     opts: &StanceOptions,
     observer: Option<&mut dyn FnMut(Observation<'_, N>)>,
-) -> Result<(f64, State<N>), StanceFailure> {
+) -> Result<Lifted<N>, StanceFailure> {
     let rhs = |_t: f64, s: &State<N>| State::<N>::from(sys.rhs(&head::<N, N>(s)));
     let leg = |_t: f64, s: &State<N>| sys.leg(&head::<N, N>(s));
     let ground = |_t: f64, s: &State<N>| sys.height(&head::<N, N>(s));
@@ -66,7 +80,7 @@ fn run<const M: usize>(
     t_end: f64,
     opts: &StanceOptions,
     observer: Option<&mut dyn FnMut(Observation<'_, M>)>,
-) -> Result<(f64, State<M>), StanceFailure> {
+) -> Result<Lifted<M>, StanceFailure> {
     let events = [
         Event {
             g: leg,
@@ -97,19 +111,28 @@ fn run<const M: usize>(
         &events,
         observer.unwrap_or(&mut ignore),
     );
-    let fail = |status, error| StanceFailure { status, error };
-    let sol = sol.map_err(|e| fail(Status::NoLiftoff, Some(e)))?;
+    let fail = |status, error: Option<OdeError>, evaluations| StanceFailure {
+        status,
+        error,
+        evaluations,
+    };
+    let sol = sol.map_err(|e| fail(Status::NoLiftoff, Some(e), e.evaluations()))?;
+    let evaluations = sol.stats.evaluations;
     match sol.event {
-        Some(hit) if hit.index == 0 => Ok((hit.t, hit.y)),
-        Some(_) => Err(fail(Status::Fall, None)),
-        None => Err(fail(Status::NoLiftoff, None)),
+        Some(hit) if hit.index == 0 => Ok(Lifted {
+            t: hit.t,
+            y: hit.y,
+            evaluations,
+        }),
+        Some(_) => Err(fail(Status::Fall, None, evaluations)),
+        None => Err(fail(Status::NoLiftoff, None, evaluations)),
     }
 }
 
 /// [`integrate`] carrying the derivatives of the state with respect to K inputs: `y0` holds the
 /// touchdown state with ∂y0/∂p. `M` must be N (K + 1): the state followed by ∂y/∂p row by row.
 /// Returns the liftoff time and state as dual numbers (with the saltation term of the liftoff
-/// event in their derivatives).
+/// event in their derivatives), and the evaluations spent.
 pub fn integrate_sensitivities<
     Sys: StanceSystem<N>,
     const N: usize,
@@ -120,7 +143,7 @@ pub fn integrate_sensitivities<
     y0: &[DualSVec64<K>; N],
     t_end: f64,
     opts: &StanceOptions,
-) -> Result<(DualSVec64<K>, [DualSVec64<K>; N]), StanceFailure> {
+) -> Result<(DualSVec64<K>, [DualSVec64<K>; N], usize), StanceFailure> {
     assert_eq!(M, N * (K + 1), "M = N (K + 1)");
     let pack = |y: &[DualSVec64<K>; N]| {
         let mut z = State::<M>::zeros();
@@ -139,7 +162,11 @@ pub fn integrate_sensitivities<
     let rhs = |_t: f64, z: &State<M>| pack(&sys.rhs(&unpack(z)));
     let leg = |_t: f64, z: &State<M>| sys.leg(&head::<N, M>(z));
     let ground = |_t: f64, z: &State<M>| sys.height(&head::<N, M>(z));
-    let (t, z) = run(sys.eta0(), rhs, &leg, &ground, &pack(y0), t_end, opts, None)?;
+    let Lifted {
+        t,
+        y: z,
+        evaluations,
+    } = run(sys.eta0(), rhs, &leg, &ground, &pack(y0), t_end, opts, None)?;
     let y = unpack(&z);
     // Saltation: the liftoff time moves with the inputs, dt*/dp = −(∇h·∂y/∂p) / ḣ.
     let at: [f64; N] = head::<N, M>(&z);
@@ -149,5 +176,5 @@ pub fn integrate_sensitivities<
         .eps;
     let dt = -gradient(&sys.leg(&y)) / h_dot;
     let y_lo = std::array::from_fn(|i| seeded(at[i], gradient(&y[i]) + dt * f[i]));
-    Ok((seeded(t, dt), y_lo))
+    Ok((seeded(t, dt), y_lo, evaluations))
 }

@@ -68,6 +68,8 @@ pub struct PitchLiftoff {
     pub sweep: f64,
     /// The integrator's error, when its bounds ended the stance ([`Status::NoLiftoff`]).
     pub error: Option<OdeError>,
+    /// Right-hand-side evaluations of the stance integration.
+    pub evaluations: usize,
 }
 
 /// One touchdown-to-touchdown step of the pitching body.
@@ -84,7 +86,7 @@ pub struct PitchStep {
 }
 
 /// The rigid-body stance (2.4) in foot-centred Cartesian coordinates, state (x, y, θ, ẋ, ẏ, θ̇).
-#[derive(Debug, Clone, Copy)]
+#[derive(Debug, Clone)]
 pub struct RigidBody<'a, S: Spring> {
     spring: &'a S,
     m: f64,
@@ -92,6 +94,58 @@ pub struct RigidBody<'a, S: Spring> {
     g: f64,
     d: f64,
     inertia: f64,
+    trig: NearbyAngle,
+}
+
+/// sin and cos of angles near the last one computed: the stages of a step (and the event
+/// checks) see nearby pitch angles, so sin(θ_ref + δ) and cos(θ_ref + δ) follow from the cached
+/// sin θ_ref, cos θ_ref and short series in δ, at a fraction of the library's cost (it was a
+/// third of the pitching map's time). The series to δ⁹ and δ¹⁰ for |δ| ≤ 1/16 leave < 1e-20.
+#[derive(Debug, Clone)]
+struct NearbyAngle {
+    reference: std::cell::Cell<[f64; 3]>,
+}
+
+impl NearbyAngle {
+    const REACH: f64 = 0.0625;
+
+    fn new() -> Self {
+        Self {
+            reference: std::cell::Cell::new([f64::NAN; 3]),
+        }
+    }
+
+    #[inline]
+    fn sin_cos(&self, x: f64) -> (f64, f64) {
+        let [x0, s0, c0] = self.reference.get();
+        let d = x - x0;
+        if d.is_nan() || d.abs() > Self::REACH {
+            let (s, c) = x.sin_cos();
+            self.reference.set([x, s, c]);
+            return (s, c);
+        }
+        let z = d * d;
+        // Taylor coefficients as constants (multiplications, not divisions, on the chain).
+        const S3: f64 = -1.0 / 6.0;
+        const S5: f64 = 1.0 / 120.0;
+        const S7: f64 = -1.0 / 5040.0;
+        const S9: f64 = 1.0 / 362_880.0;
+        const C2: f64 = -0.5;
+        const C4: f64 = 1.0 / 24.0;
+        const C6: f64 = -1.0 / 720.0;
+        const C8: f64 = 1.0 / 40_320.0;
+        const C10: f64 = -1.0 / 3_628_800.0;
+        let sd = d * (1.0 + z * (S3 + z * (S5 + z * (S7 + z * S9))));
+        let cd = 1.0 + z * (C2 + z * (C4 + z * (C6 + z * (C8 + z * C10))));
+        (s0 * cd + c0 * sd, c0 * cd - s0 * sd)
+    }
+
+    /// sin and cos of a scalar (its derivatives carried).
+    #[inline]
+    fn of<T: Scalar>(&self, x: T) -> (T, T) {
+        let (s, c) = self.sin_cos(x.value());
+        (x.lift(s, c, -s), x.lift(c, -s, -c))
+    }
 }
 
 impl<'a, S: Spring> RigidBody<'a, S> {
@@ -106,12 +160,14 @@ impl<'a, S: Spring> RigidBody<'a, S> {
             g: p.g,
             d: p.d,
             inertia: p.inertia.unwrap_or(f64::INFINITY),
+            trig: NearbyAngle::new(),
         }
     }
 
+    /// The hip from the centre of mass and sin θ, cos θ.
     #[inline]
-    fn hip<T: Scalar>(&self, x: T, y: T, th: T) -> (T, T) {
-        (x - th.sin() * self.d, y + th.cos() * self.d)
+    fn hip<T: Scalar>(&self, x: T, y: T, sin: T, cos: T) -> (T, T) {
+        (x - sin * self.d, y + cos * self.d)
     }
 }
 
@@ -119,7 +175,8 @@ impl<S: Spring> StanceSystem<6> for RigidBody<'_, S> {
     #[inline]
     fn rhs<T: Scalar>(&self, s: &[T; 6]) -> [T; 6] {
         let [x, y, th, vx, vy, om] = *s;
-        let (hx, hy) = self.hip(x, y, th);
+        let (sin, cos) = self.trig.of(th);
+        let (hx, hy) = self.hip(x, y, sin, cos);
         let eta = (hx * hx + hy * hy).sqrt();
         // −V′(η)/η: the leg force per unit length, along O→H
         let phi = -self
@@ -127,7 +184,7 @@ impl<S: Spring> StanceSystem<6> for RigidBody<'_, S> {
             .dpotential(eta, c::<T>(self.eta0) - eta, self.eta0)
             / eta;
         let (fx, fy) = (phi * hx, phi * hy);
-        let torque = -(th.sin() * fy + th.cos() * fx) * self.d;
+        let torque = -(sin * fy + cos * fx) * self.d;
         [
             vx,
             vy,
@@ -140,13 +197,21 @@ impl<S: Spring> StanceSystem<6> for RigidBody<'_, S> {
 
     #[inline]
     fn leg<T: Scalar>(&self, s: &[T; 6]) -> T {
-        let (hx, hy) = self.hip(s[0], s[1], s[2]);
+        let (sin, cos) = self.trig.of(s[2]);
+        let (hx, hy) = self.hip(s[0], s[1], sin, cos);
         (hx * hx + hy * hy).sqrt() - self.eta0
     }
 
     #[inline]
     fn height(&self, s: &[f64; 6]) -> f64 {
-        s[1].min(s[1] + self.d * s[2].cos())
+        // The hip is at least y − d high: while that is well above the ground, y − d stands in
+        // for the exact lowest height (only its sign and its zero matter, and those it keeps),
+        // which spares a cosine per event check.
+        if s[1] > 2.0 * self.d {
+            s[1] - self.d
+        } else {
+            s[1].min(s[1] + self.d * self.trig.sin_cos(s[2]).1)
+        }
     }
 
     fn eta0(&self) -> f64 {
@@ -198,7 +263,7 @@ pub fn stance_map<S: Spring>(
     opts: &StanceOptions,
 ) -> PitchLiftoff {
     let p = *hopper.params();
-    let undefined = |status, error| PitchLiftoff {
+    let undefined = |status, error, evaluations| PitchLiftoff {
         status,
         t: f64::NAN,
         state: State::<6>::repeat(f64::NAN),
@@ -206,24 +271,25 @@ pub fn stance_map<S: Spring>(
         delta_lo: f64::NAN,
         sweep: f64::NAN,
         error,
+        evaluations,
     };
     let input = [td.v, td.delta, td.theta, td.omega];
     if input.iter().any(|x| x.is_nan()) {
-        return undefined(Status::NanInput, None);
+        return undefined(Status::NanInput, None, 0);
     }
     let s0 = touchdown_state(hopper, input);
     if !enters_stance(hopper, td.theta, &s0) {
-        return undefined(Status::TouchdownOutOfRange, None);
+        return undefined(Status::TouchdownOutOfRange, None, 0);
     }
     if s0[1] <= 0.0 {
         // The hip is placed so low (d cos θ ≥ η0 sin β_e) that the body is on the ground.
-        return undefined(Status::Fall, None);
+        return undefined(Status::Fall, None, 0);
     }
     let sys = RigidBody::new(hopper);
     let t_end = stance_time_bound(p.eta0, p.g, td.v, opts.max_crossings);
-    let (t, s) = match integrate(&sys, &State::<6>::from(s0), t_end, opts, None) {
-        Ok(lo) => lo,
-        Err(f) => return undefined(f.status, f.error),
+    let (t, s, evaluations) = match integrate(&sys, &State::<6>::from(s0), t_end, opts, None) {
+        Ok(lo) => (lo.t, lo.y, lo.evaluations),
+        Err(f) => return undefined(f.status, f.error, f.evaluations),
     };
     let status = if s[3] <= 0.0 {
         Status::Reversal
@@ -239,6 +305,7 @@ pub fn stance_map<S: Spring>(
         delta_lo,
         sweep,
         error: None,
+        evaluations,
     }
 }
 
@@ -296,27 +363,42 @@ impl Flight {
     fn touchdown(&self, t_cap: f64, max_samples: usize) -> Result<Option<f64>, ()> {
         let zero = 8.0 * f64::EPSILON * self.eta0;
         // After t_ground the hip is surely below the ground (y + d < 0).
-        let t_ground = if self.g > 0.0 {
-            let disc = self.vy * self.vy + 2.0 * self.g * (self.y + self.d);
-            (self.vy + disc.max(0.0).sqrt()) / self.g
-        } else if self.vy < 0.0 {
-            (self.y + self.d) / -self.vy
-        } else {
-            t_cap
-        };
+        let t_ground = self.level_times(-self.d).map_or(0.0, |(_, fall)| fall);
         let t_end = t_ground.min(t_cap);
         if t_end.is_nan() || t_end <= 0.0 {
             return Ok(None);
         }
-        let mut dt = t_end / 64.0;
-        if self.omega != 0.0 {
-            dt = dt.min(std::f64::consts::PI / (8.0 * self.omega.abs()));
+        // f = P + q with P the centre of mass's height (a parabola) and q = d cos θ − η0 sin β_e
+        // bounded: f can vanish only where P lies in [−q_hi, −q_lo], which is at most two short
+        // windows of the flight (rising and falling through the placement height); elsewhere
+        // f > 0 (P above) or f < 0 (P below, after which it never returns).
+        let (q_lo, q_hi) = self.offset_bounds(t_end);
+        // Widened so that f has a clear sign at the windows' ends despite rounding.
+        let margin = 1e-12 * (self.y.abs() + self.eta0 + self.d);
+        let (q_lo, q_hi) = (q_lo - margin, q_hi + margin);
+        let Some((w0, w1)) = self.level_times(-q_hi) else {
+            return Ok(None);
+        };
+        let (w0, w1) = (w0.max(0.0), w1.min(t_end));
+        if w1 <= w0 {
+            return Ok(None);
         }
-        let n = (t_end / dt).ceil();
-        if n > max_samples as f64 {
+        let windows = match self.level_times(-q_lo) {
+            Some((r2, f2)) if r2 < w1 && f2 > w0 => [(w0, r2.max(w0)), (f2.min(w1), w1)],
+            _ => [(w0, w1), (w1, w1)],
+        };
+        let max_dt = if self.omega != 0.0 {
+            std::f64::consts::PI / (8.0 * self.omega.abs())
+        } else {
+            f64::INFINITY
+        };
+        let samples: f64 = windows
+            .iter()
+            .map(|(a, b)| ((b - a) / max_dt).ceil().max(8.0))
+            .sum();
+        if samples > max_samples as f64 {
             return Err(());
         }
-        let n = n as usize;
         let root = |a: f64, b: f64| {
             newton_bracketed(
                 |t| {
@@ -328,54 +410,122 @@ impl Flight {
                 a,
             )
         };
-        let (f0, _, _) = self.eval(0.0);
-        let mut a = 0.0;
-        // A zero at liftoff itself is skipped: count f(0) as neither above nor below.
-        let (mut fa, mut da) = (if f0.abs() <= zero { 0.0 } else { f0 }, self.eval(0.0).1);
-        for i in 1..=n {
-            let b = if i == n { t_end } else { i as f64 * dt };
-            let (fb, db, _) = self.eval(b);
-            if fa > 0.0 && fb <= 0.0 {
-                return Ok(Some(root(a, b)));
+        let turning = |a: f64, b: f64| {
+            newton_bracketed(
+                |t| {
+                    let (_, f1, f2) = self.eval(t);
+                    (f1, f2)
+                },
+                a,
+                b,
+                a,
+            )
+        };
+        for (k, &(lo, hi)) in windows.iter().enumerate() {
+            if hi <= lo && k > 0 {
+                continue;
             }
-            // f may dip below zero and come back between samples (a grazing descent).
-            if fa > 0.0 && fb > 0.0 && da < 0.0 && db > 0.0 {
-                let tm = newton_bracketed(
-                    |t| {
-                        let (_, f1, f2) = self.eval(t);
-                        (f1, f2)
-                    },
-                    a,
-                    b,
-                    a,
-                );
-                if self.eval(tm).0 <= 0.0 {
-                    return Ok(Some(root(a, tm)));
+            let n = ((hi - lo) / max_dt).ceil().max(8.0) as usize;
+            let (f_lo, d_lo, _) = self.eval(lo);
+            // A zero at liftoff itself is skipped: count f(0) as neither above nor below.
+            let f_lo = if lo == 0.0 && f_lo.abs() <= zero {
+                0.0
+            } else {
+                f_lo
+            };
+            let (mut a, mut fa, mut da) = (lo, f_lo, d_lo);
+            for i in 1..=n {
+                let b = if i == n {
+                    hi
+                } else {
+                    lo + (hi - lo) * (i as f64 / n as f64)
+                };
+                let (fb, db, _) = self.eval(b);
+                if fa > 0.0 && fb <= 0.0 {
+                    return Ok(Some(root(a, b)));
                 }
-            }
-            // A grazing apex: the hip just reaches its placement height (to rounding) and turns
-            // back; it touches down there, as the point mass does at a zero discriminant.
-            if fa <= 0.0 && fb <= 0.0 && da > 0.0 && db < 0.0 {
-                let tm = newton_bracketed(
-                    |t| {
-                        let (_, f1, f2) = self.eval(t);
-                        (f1, f2)
-                    },
-                    a,
-                    b,
-                    a,
-                );
-                if self.eval(tm).0 >= -zero {
-                    return Ok(Some(tm));
+                // f may dip below zero and come back between samples (a grazing descent).
+                if fa > 0.0 && fb > 0.0 && da < 0.0 && db > 0.0 {
+                    let tm = turning(a, b);
+                    if self.eval(tm).0 <= 0.0 {
+                        return Ok(Some(root(a, tm)));
+                    }
                 }
+                // A grazing apex: the hip just reaches its placement height (to rounding) and
+                // turns back; it touches down there, as the point mass does at a zero
+                // discriminant.
+                if fa <= 0.0 && fb <= 0.0 && da > 0.0 && db <= 0.0 {
+                    let tm = turning(a, b);
+                    if self.eval(tm).0 >= -zero {
+                        return Ok(Some(tm));
+                    }
+                }
+                if self.hip(b) <= 0.0 {
+                    return Ok(None);
+                }
+                (a, fa, da) = (b, fb, db);
             }
-            if self.hip(b) <= 0.0 {
-                return Ok(None);
-            }
-            (a, fa, da) = (b, fb, db);
         }
         Ok(None)
     }
+
+    /// The times at which the centre of mass's height P(t) = y + ẏ t − g t²/2 passes `level`
+    /// going up and coming down (infinite for a flight without gravity), if it reaches it.
+    fn level_times(&self, level: f64) -> Option<(f64, f64)> {
+        let dy = self.y - level;
+        if self.g > 0.0 {
+            let disc = self.vy * self.vy + 2.0 * self.g * dy;
+            if disc < 0.0 {
+                return None;
+            }
+            let w = disc.sqrt();
+            Some(((self.vy - w) / self.g, (self.vy + w) / self.g))
+        } else if self.vy > 0.0 {
+            Some((-dy / self.vy, f64::INFINITY))
+        } else if self.vy < 0.0 {
+            Some((f64::NEG_INFINITY, -dy / self.vy))
+        } else if dy >= 0.0 {
+            Some((f64::NEG_INFINITY, f64::INFINITY))
+        } else {
+            None
+        }
+    }
+
+    /// Bounds of q = d cos θ − η0 sin β_e over the first `t_end` of the flight.
+    fn offset_bounds(&self, t_end: f64) -> (f64, f64) {
+        let sweep = self.omega * t_end;
+        let (a, b) = if sweep >= 0.0 {
+            (self.theta, self.theta + sweep)
+        } else {
+            (self.theta + sweep, self.theta)
+        };
+        let (c_lo, c_hi) = cos_range(a, b);
+        // sin(β − θ) = cos(θ − β + π/2)
+        let (s_lo, s_hi) = if self.body {
+            let shift = std::f64::consts::FRAC_PI_2 - self.beta;
+            cos_range(a + shift, b + shift)
+        } else {
+            let s = self.beta.sin();
+            (s, s)
+        };
+        (
+            self.d * c_lo - self.eta0 * s_hi,
+            self.d * c_hi - self.eta0 * s_lo,
+        )
+    }
+}
+
+/// The range of cos over [a, b].
+fn cos_range(a: f64, b: f64) -> (f64, f64) {
+    use std::f64::consts::{PI, TAU};
+    if (b - a).is_nan() || b - a >= TAU {
+        return (-1.0, 1.0);
+    }
+    let (ca, cb) = (a.cos(), b.cos());
+    let contains = |x0: f64| ((a - x0) / TAU).ceil() <= ((b - x0) / TAU).floor();
+    let hi = if contains(0.0) { 1.0 } else { ca.max(cb) };
+    let lo = if contains(PI) { -1.0 } else { ca.min(cb) };
+    (lo, hi)
 }
 
 /// The ballistic flight (2.5) from a liftoff state to the next touchdown, generic so that the
@@ -505,7 +655,7 @@ pub fn return_map_jacobian<S: Spring>(
     opts: &StanceOptions,
 ) -> PitchJacobian {
     let p = *hopper.params();
-    let nan_step = |status, error| PitchStep {
+    let nan_step = |status, error, evaluations| PitchStep {
         status,
         next: Touchdown::nan(),
         t_flight: f64::NAN,
@@ -517,10 +667,11 @@ pub fn return_map_jacobian<S: Spring>(
             delta_lo: f64::NAN,
             sweep: f64::NAN,
             error,
+            evaluations,
         },
     };
     let mut out = PitchJacobian {
-        step: nan_step(Status::NanInput, None),
+        step: nan_step(Status::NanInput, None, 0),
         map: Matrix4::repeat(f64::NAN),
         liftoff: Matrix3x4::repeat(f64::NAN),
     };
@@ -533,19 +684,19 @@ pub fn return_map_jacobian<S: Spring>(
     let s0 = touchdown_state(hopper, seeds);
     let start: [f64; 6] = std::array::from_fn(|i| s0[i].re);
     if !enters_stance(hopper, td.theta, &start) {
-        out.step = nan_step(Status::TouchdownOutOfRange, None);
+        out.step = nan_step(Status::TouchdownOutOfRange, None, 0);
         return out;
     }
     if start[1] <= 0.0 {
-        out.step = nan_step(Status::Fall, None);
+        out.step = nan_step(Status::Fall, None, 0);
         return out;
     }
     let sys = RigidBody::new(hopper);
     let t_end = stance_time_bound(p.eta0, p.g, td.v, opts.max_crossings);
-    let (t, s) = match integrate_sensitivities::<_, 6, 4, 30>(&sys, &s0, t_end, opts) {
+    let (t, s, evaluations) = match integrate_sensitivities::<_, 6, 4, 30>(&sys, &s0, t_end, opts) {
         Ok(lo) => lo,
         Err(f) => {
-            out.step = nan_step(f.status, f.error);
+            out.step = nan_step(f.status, f.error, f.evaluations);
             return out;
         }
     };
@@ -565,6 +716,7 @@ pub fn return_map_jacobian<S: Spring>(
         delta_lo: fields[1].re,
         sweep: fields[2].re,
         error: None,
+        evaluations,
     };
     out.liftoff = Matrix3x4::from_rows(&fields.map(|f| gradient(&f).transpose()));
     if !status.is_ok() {
@@ -759,6 +911,25 @@ mod tests {
             .find(|&s| f.eval(s).0 <= 0.0 && f.eval(s - t / n as f64).0 > 0.0);
         assert!(first.is_none(), "{first:?} before {t}");
         assert!(f.eval(0.0).0 > 0.0 || f.eval(t * 0.5).0 > 0.0);
+    }
+
+    #[test]
+    fn nearby_angles_give_the_library_sin_and_cos() {
+        let trig = NearbyAngle::new();
+        let mut x = 0.3_f64;
+        let mut worst: f64 = 0.0;
+        for i in 0..20_000 {
+            // Small wandering steps, and now and then a jump.
+            x += if i % 997 == 0 {
+                2.5
+            } else {
+                0.0137 * ((i as f64) * 0.7).sin()
+            };
+            let (s, c) = trig.sin_cos(x);
+            let (s0, c0) = x.sin_cos();
+            worst = worst.max((s - s0).abs()).max((c - c0).abs());
+        }
+        assert!(worst <= 4.0 * f64::EPSILON, "{worst}");
     }
 
     #[test]

@@ -158,7 +158,7 @@ impl<S: Spring> Run<'_, S> {
             self.push(t_start + t, stride, Phase::Stance, world(s), foot);
         }
         match result {
-            Ok((t, s)) => Ok((t, lift(&s))),
+            Ok(lo) => Ok((lo.t, lift(&lo.y))),
             Err(f) => Err(f.status),
         }
     }

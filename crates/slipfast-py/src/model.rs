@@ -14,7 +14,9 @@ use slip_core::gravity::StanceOptions;
 use slip_core::ode::{Limits, Method, Tolerances};
 use slip_core::pitch::Touchdown;
 use slip_core::simulate::{self, Sample, StanceModel};
-use slip_core::{AirSpring, AirSpringLls, Executor, Hopper, LinearSpring, Params, SpringLaw};
+use slip_core::{
+    AirSpring, AirSpringLls, Executor, Hopper, LinearSpring, Params, SpringLaw, for_law,
+};
 
 /// A leg-spring law (built by `slipfast.LinearSpring`, `AirSpring`, `AirSpringLLS`).
 #[pyclass(
@@ -105,6 +107,7 @@ type ExactTuple = (
     [f64; 4],
     [f64; 3],
     [f64; 2],
+    u64,
     Option<Vec<f64>>,
     Option<Vec<f64>>,
 );
@@ -244,9 +247,11 @@ impl PyHopper {
                 Some(d) => Some(d.as_slice_mut()?),
                 None => None,
             };
-            run_detached(py, progress.as_ref(), |between| {
-                evaluate::sweep_batch(&self.hopper, v, delta, &exec, vals, ders, between)
-            })?;
+            run_detached(
+                py,
+                progress.as_ref(),
+                |between| for_law!(self.hopper, h => evaluate::sweep_batch(h, v, delta, &exec, vals, ders, between)),
+            )?;
         }
         Ok((values, derivs))
     }
@@ -267,9 +272,11 @@ impl PyHopper {
         {
             let mut guard = out.readwrite();
             let slice = guard.as_slice_mut()?;
-            run_detached(py, progress.as_ref(), |between| {
-                evaluate::turning_point_batch(&self.hopper, v, delta, &exec, slice, between)
-            })?;
+            run_detached(
+                py,
+                progress.as_ref(),
+                |between| for_law!(self.hopper, h => evaluate::turning_point_batch(h, v, delta, &exec, slice, between)),
+            )?;
         }
         Ok(out)
     }
@@ -292,9 +299,11 @@ impl PyHopper {
         let (v, delta) = (v.as_slice()?, delta.as_slice()?);
         let exec = executor(n_threads)?;
         map_columns(py, v.len(), derivative, |cols| {
-            run_detached(py, progress.as_ref(), |between| {
-                evaluate::gravity_free_batch(&self.hopper, stage, v, delta, &exec, cols, between)
-            })
+            run_detached(
+                py,
+                progress.as_ref(),
+                |between| for_law!(self.hopper, h => evaluate::gravity_free_batch(h, stage, v, delta, &exec, cols, between)),
+            )
         })
     }
 
@@ -333,6 +342,7 @@ impl PyHopper {
         let dim = state_dimension(&self.hopper);
         let pitch_n = if dim == 4 { n } else { 0 };
         let status = PyArray1::<i8>::zeros(py, n, false);
+        let evaluations = PyArray1::<u64>::zeros(py, n, false);
         let sizes = [n, n, pitch_n, pitch_n, n, n, n, n, n];
         let names = [
             "v", "delta", "theta", "omega", "v_lo", "delta_lo", "sweep", "t_stance", "t_flight",
@@ -345,6 +355,7 @@ impl PyHopper {
         };
         {
             let mut st = status.readwrite();
+            let mut ev = evaluations.readwrite();
             let mut fl: Vec<_> = floats.iter().map(|a| a.readwrite()).collect();
             let mut de: Vec<_> = derivs.iter().map(|a| a.readwrite()).collect();
             let fl: Vec<&mut [f64]> = fl
@@ -364,23 +375,19 @@ impl PyHopper {
                 next: [v1, d1, t1, o1],
                 liftoff: [vlo, dlo, sw],
                 times: [ts, tf],
+                evaluations: ev.as_slice_mut()?,
                 jacobian: de.next(),
                 dliftoff: de.next(),
             };
             run_detached(py, progress.as_ref(), |between| {
-                exact_batch(
-                    &self.hopper,
-                    stage,
-                    inputs,
-                    &opts,
-                    &exec,
-                    &mut cols,
-                    between,
-                )
+                for_law!(self.hopper, h => exact_batch(
+                    h, stage, inputs, &opts, &exec, &mut cols, between
+                ))
             })?;
         }
         let dict = PyDict::new(py);
         dict.set_item("status", status)?;
+        dict.set_item("evaluations", evaluations)?;
         for (name, arr) in names.iter().zip(floats) {
             dict.set_item(*name, arr)?;
         }
@@ -392,7 +399,8 @@ impl PyHopper {
     }
 
     /// One exact step, without numpy: (status, (v, delta, theta, omega), (v_lo, delta_lo, sweep),
-    /// (t_stance, t_flight), jacobian or None, dliftoff or None), flat row-major derivatives.
+    /// (t_stance, t_flight), evaluations, jacobian or None, dliftoff or None), flat row-major
+    /// derivatives.
     /// The integrator's bounds raise `IntegrationError` instead of returning NO_LIFTOFF.
     #[pyo3(signature = (stage, v, delta, theta, omega, derivative, rtol, atol, max_steps, method))]
     #[allow(clippy::too_many_arguments)]
@@ -421,7 +429,7 @@ impl PyHopper {
         // The same checks as a batch, then the point itself (keeping the integrator's error).
         check_exact(&self.hopper, &inputs, &opts).map_err(to_py)?;
         let dim = state_dimension(&self.hopper);
-        let r = exact_point(&self.hopper, stage, &inputs, 0, derivative, &opts);
+        let r = for_law!(self.hopper, h => exact_point(h, stage, &inputs, 0, derivative, &opts));
         if r.status == slip_core::Status::NoLiftoff.code() {
             let why = r.error.map_or_else(
                 || "the stance did not end within its time bound".to_owned(),
@@ -433,7 +441,15 @@ impl PyHopper {
         }
         let jac = derivative.then(|| r.jacobian[..dim * dim].to_vec());
         let dlift = derivative.then(|| r.dliftoff[..3 * dim].to_vec());
-        Ok((r.status, r.next, r.liftoff, r.times, jac, dlift))
+        Ok((
+            r.status,
+            r.next,
+            r.liftoff,
+            r.times,
+            r.evaluations,
+            jac,
+            dlift,
+        ))
     }
 
     /// A simulated run as a dict: status (int), samples and events (dicts of 1-D arrays: t,
@@ -474,7 +490,9 @@ impl PyHopper {
             omega,
         };
         let run = py
-            .detach(|| simulate::run(&self.hopper, td, strides, model, &opts, points))
+            .detach(
+                || for_law!(self.hopper, h => simulate::run(h, td, strides, model, &opts, points)),
+            )
             .map_err(to_py)?;
         let columns = |xs: &[Sample]| -> PyResult<Bound<'py, PyDict>> {
             let d = PyDict::new(py);
@@ -514,18 +532,18 @@ impl PyHopper {
     fn sweep_angle_scalar(&self, v: f64, delta: f64, derivative: bool) -> PyResult<(f64, f64)> {
         let (mut x, mut dx) = ([f64::NAN], [f64::NAN]);
         let dx_out = derivative.then_some(&mut dx[..]);
-        one_point(|exec, between| {
-            evaluate::sweep_batch(&self.hopper, &[v], &[delta], exec, &mut x, dx_out, between)
-        })?;
+        one_point(
+            |exec, between| for_law!(self.hopper, h => evaluate::sweep_batch(h, &[v], &[delta], exec, &mut x, dx_out, between)),
+        )?;
         Ok((x[0], dx[0]))
     }
 
     /// ζ_b at one point, without numpy.
     fn turning_point_scalar(&self, v: f64, delta: f64) -> PyResult<f64> {
         let mut z = [f64::NAN];
-        one_point(|exec, between| {
-            evaluate::turning_point_batch(&self.hopper, &[v], &[delta], exec, &mut z, between)
-        })?;
+        one_point(
+            |exec, between| for_law!(self.hopper, h => evaluate::turning_point_batch(h, &[v], &[delta], exec, &mut z, between)),
+        )?;
         Ok(z[0])
     }
 
@@ -552,15 +570,9 @@ impl PyHopper {
             dsweep: derivative.then_some(&mut cds[..]),
         };
         one_point(|exec, between| {
-            evaluate::gravity_free_batch(
-                &self.hopper,
-                stage,
-                &[v],
-                &[delta],
-                exec,
-                &mut cols,
-                between,
-            )
+            for_law!(self.hopper, h => evaluate::gravity_free_batch(
+                h, stage, &[v], &[delta], exec, &mut cols, between
+            ))
         })?;
         Ok((
             status[0], c[0][0], c[1][0], c[2][0], c[3][0], c[4][0], c[5][0], c[6][0],

@@ -20,7 +20,7 @@ impl<const N: usize> Dop853Scheme<N> {
         }
     }
 
-    /// h Σ_j<i a_ij k_j for stage i.
+    /// h Σ_j<i a_ij k_j for stage i (inlined where i is a constant).
     #[inline(always)]
     fn increment(&self, i: usize, h: f64) -> State<N> {
         let mut acc = self.k[0] * A[i][0];
@@ -53,30 +53,39 @@ impl<const N: usize> Scheme<N> for Dop853Scheme<N> {
         tol: Tolerances,
     ) -> (State<N>, State<N>, f64) {
         self.k[0] = *k1;
-        for i in 1..STAGES {
-            self.k[i] = f(t + C[i] * h, &(y + self.increment(i, h)));
+        // Unrolled so that each stage's sum has constant bounds and its zero terms fold away.
+        macro_rules! stages {
+            ($($i:literal)*) => {$(
+                self.k[$i] = f(t + C[$i] * h, &(y + self.increment($i, h)));
+            )*};
         }
-        let mut sum = self.k[0] * B[0];
-        for (i, b) in B.iter().enumerate().skip(1) {
-            if *b != 0.0 {
-                sum += self.k[i] * *b;
-            }
+        stages!(1 2 3 4 5 6 7 8 9 10 11);
+        // Σ w_i k_i over the 13 stages with constant weights: unrolled, zero weights fold away.
+        macro_rules! combine {
+            ($w:expr) => {{
+                let mut acc = State::<N>::zeros();
+                combine!(@ acc, $w, 0 1 2 3 4 5 6 7 8 9 10 11 12);
+                acc
+            }};
+            (@ $acc:ident, $w:expr, $($i:literal)*) => {$(
+                if let Some(&w) = $w.get($i)
+                    && w != 0.0
+                {
+                    $acc += self.k[$i] * w;
+                }
+            )*};
         }
-        let y1 = y + sum * h;
+        let y1 = y + combine!(B) * h;
         let k_end = f(t + h, &y1);
         self.k[STAGES] = k_end;
         // The error: the fifth-order estimate, damped where the third-order one is larger (as
         // in dop853.f): err = h ‖e5‖² / √(‖e5‖² + 0.01 ‖e3‖²), norms weighted and averaged.
+        let (e5, e3) = (combine!(E5), combine!(E3));
         let (mut n5, mut n3) = (0.0, 0.0);
         for c in 0..N {
             let sc = tol.atol + tol.rtol * y[c].abs().max(y1[c].abs());
-            let (mut e5, mut e3) = (0.0, 0.0);
-            for i in 0..=STAGES {
-                e5 += E5[i] * self.k[i][c];
-                e3 += E3[i] * self.k[i][c];
-            }
-            n5 += (e5 / sc).powi(2);
-            n3 += (e3 / sc).powi(2);
+            n5 += (e5[c] / sc).powi(2);
+            n3 += (e3[c] / sc).powi(2);
         }
         let err = if n5 == 0.0 && n3 == 0.0 {
             0.0
@@ -97,9 +106,12 @@ impl<const N: usize> Scheme<N> for Dop853Scheme<N> {
         k_end: &State<N>,
         h: f64,
     ) -> (DenseStep<N>, usize) {
-        for s in STAGES + 1..16 {
-            self.k[s] = f(t + C[s] * h, &(y + self.increment(s, h)));
+        macro_rules! stages {
+            ($($i:literal)*) => {$(
+                self.k[$i] = f(t + C[$i] * h, &(y + self.increment($i, h)));
+            )*};
         }
+        stages!(13 14 15);
         let dy = y1 - y;
         let mut r = [State::<N>::zeros(); DENSE_TERMS];
         r[0] = *y;

@@ -71,6 +71,8 @@ pub enum OdeError {
         t: f64,
         /// The bound.
         max_steps: usize,
+        /// Right-hand-side evaluations spent.
+        evaluations: usize,
     },
     /// The step size fell below `h_min`.
     #[error("integration step {h:e} below the minimum at t = {t}")]
@@ -79,7 +81,19 @@ pub enum OdeError {
         t: f64,
         /// The rejected step size.
         h: f64,
+        /// Right-hand-side evaluations spent.
+        evaluations: usize,
     },
+}
+
+impl OdeError {
+    /// Right-hand-side evaluations spent before the bound was hit.
+    pub fn evaluations(&self) -> usize {
+        match *self {
+            OdeError::TooManySteps { evaluations, .. }
+            | OdeError::StepTooSmall { evaluations, .. } => evaluations,
+        }
+    }
 }
 
 /// Which sign changes of an event function count.
@@ -729,6 +743,7 @@ where
             return Err(OdeError::TooManySteps {
                 t,
                 max_steps: limits.max_steps,
+                evaluations: stats.evaluations,
             });
         }
         let mut last = false;
@@ -737,7 +752,11 @@ where
             last = true;
         }
         if h < limits.h_min && !last {
-            return Err(OdeError::StepTooSmall { t, h });
+            return Err(OdeError::StepTooSmall {
+                t,
+                h,
+                evaluations: stats.evaluations,
+            });
         }
         let (y1, k_end, err) = scheme.attempt(&mut f, t, &y, &k1, h, tol);
         stats.evaluations += S::EVALUATIONS;
@@ -747,7 +766,11 @@ where
             rejected_last = true;
             h *= S::FAC_MIN;
             if h < limits.h_min {
-                return Err(OdeError::StepTooSmall { t, h });
+                return Err(OdeError::StepTooSmall {
+                    t,
+                    h,
+                    evaluations: stats.evaluations,
+                });
             }
             continue;
         }
@@ -772,27 +795,18 @@ where
         }
         let mut first: Option<(f64, usize)> = None;
         if !events.is_empty() {
-            let screen: [State<N>; 3] = match &dense {
-                Some(d) if !S::COSTLY_DENSE => [d.eval(t + 0.5 * h); 3],
-                _ => [0.25, 0.5, 0.75].map(|th| hermite(&y, &y1, &k1, &k_end, h, th)),
+            // The state mid-step: from the dense output when it is cheap, else the cubic
+            // Hermite interpolant (O(h⁴), enough to tell that g stays clear of zero).
+            let mid = match &dense {
+                Some(d) if !S::COSTLY_DENSE => d.eval(t + 0.5 * h),
+                _ => hermite(&y, &y1, &k1, &k_end, h, 0.5),
             };
             for (i, ev) in events.iter().enumerate() {
                 let g_end = (ev.g)(t + h, &y1);
                 let tr = &mut trackers[i];
-                if tr.armed {
-                    let far = if S::COSTLY_DENSE {
-                        let gs = [0.25, 0.5, 0.75]
-                            .iter()
-                            .zip(&screen)
-                            .map(|(th, s)| (ev.g)(t + th * h, s));
-                        clear_of_zero(tr.last, gs, g_end)
-                    } else {
-                        far_from_zero(tr.last, (ev.g)(t + 0.5 * h, &screen[0]), g_end)
-                    };
-                    if far {
-                        tr.last = g_end;
-                        continue;
-                    }
+                if tr.armed && far_from_zero(tr.last, (ev.g)(t + 0.5 * h, &mid), g_end) {
+                    tr.last = g_end;
+                    continue;
                 }
                 let d = match dense {
                     Some(d) => d,
@@ -871,22 +885,4 @@ fn hermite<const N: usize>(
 ) -> State<N> {
     let d = y1 - y0;
     y0 + d * th + (d * (1.0 - 2.0 * th) + f0 * ((th - 1.0) * h) + f1 * (th * h)) * (th * (th - 1.0))
-}
-
-/// Whether g keeps one sign across a step with a clear margin, from its values at the ends and
-/// at three inner points: all on one side, none below a quarter of the largest.
-fn clear_of_zero(g0: f64, inner: impl Iterator<Item = f64>, g1: f64) -> bool {
-    let side = g0.signum();
-    if g0 == 0.0 || g1.signum() != side || g1 == 0.0 {
-        return false;
-    }
-    let (mut lo, mut hi) = (g0.abs().min(g1.abs()), g0.abs().max(g1.abs()));
-    for g in inner {
-        if g.signum() != side || g == 0.0 {
-            return false;
-        }
-        lo = lo.min(g.abs());
-        hi = hi.max(g.abs());
-    }
-    lo > 0.25 * hi
 }
