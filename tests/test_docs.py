@@ -3,11 +3,17 @@
 from __future__ import annotations
 
 import doctest
+import re
+from pathlib import Path
 
 import pytest
 
 import slipfast
 import slipfast.hopper
+import slipfast.nondimensional
+import slipfast.trajectory
+
+README = Path(__file__).resolve().parents[1] / "README.md"
 
 
 @pytest.mark.parametrize("module", [slipfast, slipfast.hopper])
@@ -23,3 +29,13 @@ def test_command_line_demo_runs(capsys):
     assert main(["--points", "4"]) == 0
     out = capsys.readouterr().out
     assert "Hopper(LinearSpring(k=100.0)" in out and "random points" in out
+
+
+def test_readme_python_blocks_run(capsys):
+    """Every ```python block of the README runs, in order, in one namespace."""
+    blocks = re.findall(r"```python\n(.*?)```", README.read_text(encoding="utf-8"), re.S)
+    assert len(blocks) >= 2
+    namespace: dict[str, object] = {}
+    for block in blocks:
+        exec(compile(block, str(README), "exec"), namespace)
+    assert capsys.readouterr().out

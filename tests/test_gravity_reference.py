@@ -57,3 +57,18 @@ def test_exact_map_matches_scipy_dop853(case):
     if ours.status == Status.OK:
         assert abs(ours.delta - ref["delta"]) < 1e-8
         assert abs(ours.v - ref["v"]) < 1e-8 * v
+
+
+def test_a_short_stiff_stance_is_not_taken_in_one_step():
+    """A near-glancing stance of a stiff air spring lasts 9 ms: DOP853 once covered it in one
+    step and missed δ by 3e-9 at rtol 1e-10; now every stance takes at least a few steps."""
+    law, p, m, eta0, beta, v, delta = ("air", 1686.2003186692452, 9.42163554876626,
+                                       0.9180955562207758, 0.9039400649717092, 5.10675690935577,
+                                       -0.45231012476922117)  # fmt: skip
+    hopper = make_hopper(law, p, m, eta0, beta)
+    ref = scipy_gravity.return_map(law, p, m, eta0, beta, 9.81, v, delta, rtol=1e-13, atol=1e-13)
+    for method in ["dop853", "dopri5"]:
+        ours = hopper.return_map(v, delta, stance="gravity", method=method)
+        assert ours.status == Status.OK
+        assert abs(ours.delta - ref["delta"]) < 1e-9, method
+        assert abs(ours.t_stance - ref["t_stance"]) < 1e-11

@@ -56,6 +56,36 @@ pub fn stance_time_bound(eta0: f64, g: f64, v: f64, max_crossings: f64) -> f64 {
     max_crossings * crossing.max(fall)
 }
 
+/// The options of one stance with the step size capped at an eighth of the stance's time
+/// scale: the shorter of the chord time 2 η0 cos(β_e − δ) / v of the leg circle (a stance near
+/// glancing contact is about that long) and the half period π / w of the spring at rest length,
+/// w² = V″(η0) (1/m + d²/I). DOP853's error estimate is asymptotic: over a stance of only two or
+/// three steps (short, stiff air-spring stances) it underestimated the error fifty-fold.
+pub fn step_capped<S: Spring>(
+    opts: &StanceOptions,
+    hopper: &Hopper<S>,
+    v: f64,
+    delta: f64,
+    beta_e: f64,
+) -> StanceOptions {
+    let p = hopper.params();
+    let chord = 2.0 * p.eta0 * (beta_e - delta).cos().abs() / v;
+    let stiffness = hopper.spring().d2potential(p.eta0, 0.0, p.eta0);
+    let inv_mass = 1.0 / p.m + p.inertia.map_or(0.0, |i| p.d * p.d / i);
+    let w = (stiffness * inv_mass).sqrt();
+    let half_period = if w > 0.0 {
+        std::f64::consts::PI / w
+    } else {
+        f64::INFINITY
+    };
+    let cap = 0.125 * chord.min(half_period);
+    let mut capped = *opts;
+    if cap > 0.0 {
+        capped.limits.h_max = capped.limits.h_max.min(cap);
+    }
+    capped
+}
+
 /// The point-mass stance (2.6) in foot-centred Cartesian coordinates, state (x, y, ẋ, ẏ):
 /// m ẍ = −V′(ρ) x/ρ, m ÿ = −V′(ρ) y/ρ − m g, ρ = √(x² + y²).
 #[derive(Debug, Clone, Copy)]
@@ -231,6 +261,7 @@ pub fn stance_map<S: Spring>(
     let sys = PointMass::new(hopper);
     let start = touchdown_state(p.eta0, p.beta, v, delta);
     let t_end = stance_time_bound(p.eta0, p.g, v, opts.max_crossings);
+    let opts = &step_capped(opts, hopper, v, delta, p.beta);
     let (t, s, evaluations) = match integrate(&sys, &start, t_end, opts, None) {
         Ok(lo) => (lo.t, lo.y, lo.evaluations),
         Err(f) => return undefined(f.status, f.error, f.evaluations),
@@ -331,6 +362,7 @@ pub fn return_map_jacobian<S: Spring>(
     let dd = seeded(delta, Vector2::new(0.0, 1.0));
     let start = touchdown(p.eta0, p.beta, vd, dd);
     let t_end = stance_time_bound(p.eta0, p.g, v, opts.max_crossings);
+    let opts = &step_capped(opts, hopper, v, delta, p.beta);
     let sys = PointMass::new(hopper);
     let (t, s, evaluations) =
         match integrate_sensitivities::<_, 4, 2, 12>(&sys, &start, t_end, opts) {

@@ -56,7 +56,8 @@ fn head<const N: usize, const M: usize>(z: &State<M>) -> [f64; N] {
 }
 
 /// Integrates the stance from `y0` (at t = 0) to liftoff, showing every accepted step (its
-/// dense output) to `observer` if there is one.
+/// dense output) to `observer` if there is one. A stance that took fewer than [`MIN_STEPS`]
+/// steps is integrated again with the step size capped at its duration over `MIN_STEPS`.
 pub fn integrate<Sys: StanceSystem<N>, const N: usize>(
     sys: &Sys,
     y0: &State<N>,
@@ -79,7 +80,7 @@ fn run<const M: usize>(
     y0: &State<M>,
     t_end: f64,
     opts: &StanceOptions,
-    observer: Option<&mut dyn FnMut(Observation<'_, M>)>,
+    mut observer: Option<&mut dyn FnMut(Observation<'_, M>)>,
 ) -> Result<Lifted<M>, StanceFailure> {
     let events = [
         Event {
@@ -96,38 +97,87 @@ fn run<const M: usize>(
             start_zero: 0.0,
         },
     ];
-    let observe = observer.is_some();
-    let mut ignore = |_: Observation<'_, M>| {};
-    let sol = solve_with(
-        opts.method,
-        observe,
-        rhs,
-        0.0,
-        *y0,
-        t_end,
-        opts.tol,
-        opts.limits,
-        None,
-        &events,
-        observer.unwrap_or(&mut ignore),
-    );
     let fail = |status, error: Option<OdeError>, evaluations| StanceFailure {
         status,
         error,
         evaluations,
     };
-    let sol = sol.map_err(|e| fail(Status::NoLiftoff, Some(e), e.evaluations()))?;
-    let evaluations = sol.stats.evaluations;
-    match sol.event {
-        Some(hit) if hit.index == 0 => Ok(Lifted {
+    let mut rhs = rhs;
+    let mut limits = opts.limits;
+    let mut evaluations = 0;
+    // Steps of the last attempt, shown to the observer once the attempt is final.
+    let mut steps: Vec<crate::ode::DenseStep<M>> = Vec::new();
+    loop {
+        steps.clear();
+        let observe = observer.is_some();
+        let mut keep = |o: Observation<'_, M>| {
+            if let Observation::Step(d) = o {
+                steps.push(*d);
+            }
+        };
+        let sol = solve_with(
+            opts.method,
+            observe,
+            &mut rhs,
+            0.0,
+            *y0,
+            t_end,
+            opts.tol,
+            limits,
+            None,
+            &events,
+            &mut keep,
+        );
+        let mut show = |steps: &[crate::ode::DenseStep<M>]| {
+            if let Some(obs) = observer.as_deref_mut() {
+                for d in steps {
+                    obs(Observation::Step(d));
+                }
+            }
+        };
+        let sol = match sol {
+            Ok(sol) => sol,
+            Err(e) => {
+                show(&steps);
+                return Err(fail(
+                    Status::NoLiftoff,
+                    Some(e),
+                    evaluations + e.evaluations(),
+                ));
+            }
+        };
+        evaluations += sol.stats.evaluations;
+        let hit = match sol.event {
+            Some(hit) if hit.index == 0 => hit,
+            other => {
+                show(&steps);
+                let status = if other.is_some() {
+                    Status::Fall
+                } else {
+                    Status::NoLiftoff
+                };
+                return Err(fail(status, None, evaluations));
+            }
+        };
+        // A stance of a few steps is outside the error estimate's asymptotic range (DOP853
+        // took a short stiff stance in one step and missed by fifty times the tolerance): such
+        // a stance is integrated again with at least MIN_STEPS steps.
+        let cap = hit.t / MIN_STEPS as f64;
+        if sol.stats.accepted < MIN_STEPS && cap < limits.h_max && cap > limits.h_min {
+            limits.h_max = cap;
+            continue;
+        }
+        show(&steps);
+        return Ok(Lifted {
             t: hit.t,
             y: hit.y,
             evaluations,
-        }),
-        Some(_) => Err(fail(Status::Fall, None, evaluations)),
-        None => Err(fail(Status::NoLiftoff, None, evaluations)),
+        });
     }
 }
+
+/// Fewest steps a stance is integrated with (see [`integrate`]).
+pub const MIN_STEPS: usize = 6;
 
 /// [`integrate`] carrying the derivatives of the state with respect to K inputs: `y0` holds the
 /// touchdown state with ∂y0/∂p. `M` must be N (K + 1): the state followed by ∂y/∂p row by row.

@@ -16,7 +16,7 @@
 //! η0 sin β_e(t) (a zero of the difference at liftoff itself does not count), a stumble when the
 //! hip reaches the ground first.
 
-use crate::gravity::{StanceOptions, stance_time_bound};
+use crate::gravity::{StanceOptions, stance_time_bound, step_capped};
 use crate::hopper::{Hopper, Protocol};
 use crate::hybrid::{StanceSystem, integrate, integrate_sensitivities};
 use crate::ode::{OdeError, State};
@@ -287,6 +287,8 @@ pub fn stance_map<S: Spring>(
     }
     let sys = RigidBody::new(hopper);
     let t_end = stance_time_bound(p.eta0, p.g, td.v, opts.max_crossings);
+    let be = placement_angle(p.protocol, p.beta, td.theta);
+    let opts = &step_capped(opts, hopper, td.v, td.delta, be);
     let (t, s, evaluations) = match integrate(&sys, &State::<6>::from(s0), t_end, opts, None) {
         Ok(lo) => (lo.t, lo.y, lo.evaluations),
         Err(f) => return undefined(f.status, f.error, f.evaluations),
@@ -693,6 +695,8 @@ pub fn return_map_jacobian<S: Spring>(
     }
     let sys = RigidBody::new(hopper);
     let t_end = stance_time_bound(p.eta0, p.g, td.v, opts.max_crossings);
+    let be = placement_angle(p.protocol, p.beta, td.theta);
+    let opts = &step_capped(opts, hopper, td.v, td.delta, be);
     let (t, s, evaluations) = match integrate_sensitivities::<_, 6, 4, 30>(&sys, &s0, t_end, opts) {
         Ok(lo) => lo,
         Err(f) => {

@@ -9,7 +9,7 @@
 
 use crate::error::Error;
 use crate::evaluate::{check_speeds, check_stance_options};
-use crate::gravity::{PointMass, StanceOptions, stance_time_bound};
+use crate::gravity::{PointMass, StanceOptions, stance_time_bound, step_capped};
 use crate::gravity_free;
 use crate::hopper::Hopper;
 use crate::hybrid::{StanceSystem, integrate};
@@ -73,6 +73,8 @@ pub struct Trajectory {
 struct Run<'a, S: Spring> {
     hopper: &'a Hopper<S>,
     opts: StanceOptions,
+    /// The options of the current stance (step size capped by its time scale).
+    stance_opts: StanceOptions,
     points: usize,
     out: Trajectory,
 }
@@ -140,7 +142,7 @@ impl<S: Spring> Run<'_, S> {
             sys,
             &s0,
             t_end,
-            &self.opts,
+            &self.stance_opts,
             Some(&mut |obs| {
                 if let Observation::Step(s) = obs {
                     steps.push(*s);
@@ -291,6 +293,7 @@ pub fn simulate<S: Spring>(
     let mut run = Run {
         hopper,
         opts: *opts,
+        stance_opts: *opts,
         points: points.max(2),
         out: Trajectory {
             samples: Vec::new(),
@@ -342,6 +345,8 @@ fn strides_loop<S: Spring>(
         if !entered {
             return Status::TouchdownOutOfRange;
         }
+        let be = pitch::placement_angle(p.protocol, p.beta, td.theta);
+        run.stance_opts = step_capped(&run.opts, hopper, td.v, td.delta, be);
         let mut world0 = s0;
         world0[0] += foot;
         run.event(t, stride, Phase::Stance, world0, foot);
