@@ -56,9 +56,10 @@ pub fn stance_time_bound(eta0: f64, g: f64, v: f64, max_crossings: f64) -> f64 {
     max_crossings * crossing.max(fall)
 }
 
-/// The options of one stance with the step size capped at an eighth of the stance's time
-/// scale: the shorter of the chord time 2 η0 cos(β_e − δ) / v of the leg circle (a stance near
-/// glancing contact is about that long) and the half period π / w of the spring at rest length,
+/// The options of one stance with the step size capped at a sixth of the stance's time scale
+/// (as [`crate::hybrid::MIN_STEPS`] asks of a stance that lifted off): the shorter of the chord
+/// time 2 η0 cos(β_e − δ) / v of the leg circle (a stance near glancing contact is about that
+/// long) and the half period π / w of the spring at rest length,
 /// w² = V″(η0) (1/m + d²/I). DOP853's error estimate is asymptotic: over a stance of only two or
 /// three steps (short, stiff air-spring stances) it underestimated the error fifty-fold.
 pub fn step_capped<S: Spring>(
@@ -78,7 +79,7 @@ pub fn step_capped<S: Spring>(
     } else {
         f64::INFINITY
     };
-    let cap = 0.125 * chord.min(half_period);
+    let cap = chord.min(half_period) / crate::hybrid::MIN_STEPS as f64;
     let mut capped = *opts;
     if cap > 0.0 {
         capped.limits.h_max = capped.limits.h_max.min(cap);

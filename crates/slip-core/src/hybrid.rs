@@ -9,7 +9,7 @@
 //! dt*/dp = −(∇h·∂y/∂p) / (∇h·f) times the vector field there.
 
 use crate::gravity::StanceOptions;
-use crate::ode::{Direction, Event, Observation, OdeError, State, solve_with};
+use crate::ode::{DenseStep, Direction, Event, Observation, OdeError, State, solve_with};
 use crate::scalar::{Scalar, gradient, seeded};
 use crate::status::Status;
 use nalgebra::SVector;
@@ -72,15 +72,15 @@ pub fn integrate<Sys: StanceSystem<N>, const N: usize>(
 }
 
 #[allow(clippy::too_many_arguments)]
-fn run<const M: usize>(
+fn run<const M: usize, R: FnMut(f64, &State<M>) -> State<M> + Copy>(
     eta0: f64,
-    rhs: impl FnMut(f64, &State<M>) -> State<M>,
+    rhs: R,
     leg: &dyn Fn(f64, &State<M>) -> f64,
     ground: &dyn Fn(f64, &State<M>) -> f64,
     y0: &State<M>,
     t_end: f64,
     opts: &StanceOptions,
-    mut observer: Option<&mut dyn FnMut(Observation<'_, M>)>,
+    observer: Option<&mut dyn FnMut(Observation<'_, M>)>,
 ) -> Result<Lifted<M>, StanceFailure> {
     let events = [
         Event {
@@ -97,83 +97,75 @@ fn run<const M: usize>(
             start_zero: 0.0,
         },
     ];
-    let fail = |status, error: Option<OdeError>, evaluations| StanceFailure {
-        status,
-        error,
-        evaluations,
-    };
-    let mut rhs = rhs;
-    let mut limits = opts.limits;
-    let mut evaluations = 0;
-    // Steps of the last attempt, shown to the observer once the attempt is final.
-    let mut steps: Vec<crate::ode::DenseStep<M>> = Vec::new();
-    loop {
-        steps.clear();
-        let observe = observer.is_some();
-        let mut keep = |o: Observation<'_, M>| {
-            if let Observation::Step(d) = o {
-                steps.push(*d);
-            }
-        };
-        let sol = solve_with(
-            opts.method,
-            observe,
-            &mut rhs,
-            0.0,
-            *y0,
-            t_end,
-            opts.tol,
-            limits,
-            None,
-            &events,
-            &mut keep,
-        );
-        let mut show = |steps: &[crate::ode::DenseStep<M>]| {
-            if let Some(obs) = observer.as_deref_mut() {
-                for d in steps {
-                    obs(Observation::Step(d));
-                }
-            }
-        };
-        let sol = match sol {
-            Ok(sol) => sol,
-            Err(e) => {
-                show(&steps);
-                return Err(fail(
-                    Status::NoLiftoff,
-                    Some(e),
-                    evaluations + e.evaluations(),
-                ));
-            }
-        };
-        evaluations += sol.stats.evaluations;
-        let hit = match sol.event {
-            Some(hit) if hit.index == 0 => hit,
-            other => {
-                show(&steps);
-                let status = if other.is_some() {
-                    Status::Fall
-                } else {
-                    Status::NoLiftoff
-                };
-                return Err(fail(status, None, evaluations));
-            }
-        };
-        // A stance of a few steps is outside the error estimate's asymptotic range (DOP853
-        // took a short stiff stance in one step and missed by fifty times the tolerance): such
-        // a stance is integrated again with at least MIN_STEPS steps.
-        let cap = hit.t / MIN_STEPS as f64;
-        if sol.stats.accepted < MIN_STEPS && cap < limits.h_max && cap > limits.h_min {
-            limits.h_max = cap;
-            continue;
+    // Steps are shown to the observer once the attempt is known to be final.
+    let mut steps: Vec<DenseStep<M>> = Vec::new();
+    let observe = observer.is_some();
+    let mut keep = |o: Observation<'_, M>| {
+        if let Observation::Step(d) = o {
+            steps.push(*d);
         }
-        show(&steps);
-        return Ok(Lifted {
-            t: hit.t,
-            y: hit.y,
-            evaluations,
-        });
+    };
+    let sol = solve_with(
+        opts.method,
+        observe,
+        rhs,
+        0.0,
+        *y0,
+        t_end,
+        opts.tol,
+        opts.limits,
+        None,
+        &events,
+        &mut keep,
+    );
+    let end = match sol {
+        Ok(sol) => {
+            let evaluations = sol.stats.evaluations;
+            match sol.event {
+                Some(hit) if hit.index == 0 => {
+                    // A stance of a few steps is outside the error estimate's asymptotic range
+                    // (DOP853 took a short stiff stance in one step and missed by fifty times
+                    // the tolerance): it is integrated again with at least MIN_STEPS steps.
+                    let cap = hit.t / MIN_STEPS as f64;
+                    let limits = opts.limits;
+                    if sol.stats.accepted < MIN_STEPS && cap < limits.h_max && cap > limits.h_min {
+                        let mut capped = *opts;
+                        capped.limits.h_max = cap;
+                        let again = run(eta0, rhs, leg, ground, y0, t_end, &capped, observer);
+                        return again.map(|l| Lifted {
+                            evaluations: l.evaluations + evaluations,
+                            ..l
+                        });
+                    }
+                    Ok(Lifted {
+                        t: hit.t,
+                        y: hit.y,
+                        evaluations,
+                    })
+                }
+                other => Err(StanceFailure {
+                    status: if other.is_some() {
+                        Status::Fall
+                    } else {
+                        Status::NoLiftoff
+                    },
+                    error: None,
+                    evaluations,
+                }),
+            }
+        }
+        Err(e) => Err(StanceFailure {
+            status: Status::NoLiftoff,
+            error: Some(e),
+            evaluations: e.evaluations(),
+        }),
+    };
+    if let Some(obs) = observer {
+        for d in &steps {
+            obs(Observation::Step(d));
+        }
     }
+    end
 }
 
 /// Fewest steps a stance is integrated with (see [`integrate`]).

@@ -89,11 +89,12 @@ pub struct PitchStep {
 #[derive(Debug, Clone)]
 pub struct RigidBody<'a, S: Spring> {
     spring: &'a S,
-    m: f64,
     eta0: f64,
     g: f64,
     d: f64,
-    inertia: f64,
+    /// 1/m and d/I: multiplications on the right-hand side's critical path, not divisions.
+    inv_m: f64,
+    d_over_i: f64,
     trig: NearbyAngle,
 }
 
@@ -155,11 +156,11 @@ impl<'a, S: Spring> RigidBody<'a, S> {
         let p = hopper.params();
         Self {
             spring: hopper.spring(),
-            m: p.m,
             eta0: p.eta0,
             g: p.g,
             d: p.d,
-            inertia: p.inertia.unwrap_or(f64::INFINITY),
+            inv_m: 1.0 / p.m,
+            d_over_i: p.inertia.map_or(0.0, |i| p.d / i),
             trig: NearbyAngle::new(),
         }
     }
@@ -184,15 +185,9 @@ impl<S: Spring> StanceSystem<6> for RigidBody<'_, S> {
             .dpotential(eta, c::<T>(self.eta0) - eta, self.eta0)
             / eta;
         let (fx, fy) = (phi * hx, phi * hy);
-        let torque = -(sin * fy + cos * fx) * self.d;
-        [
-            vx,
-            vy,
-            om,
-            fx / self.m,
-            fy / self.m - self.g,
-            torque / self.inertia,
-        ]
+        // I θ̈ = d (−sin θ F_y − cos θ F_x)
+        let alpha = -(sin * fy + cos * fx) * self.d_over_i;
+        [vx, vy, om, fx * self.inv_m, fy * self.inv_m - self.g, alpha]
     }
 
     #[inline]
