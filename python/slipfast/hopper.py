@@ -26,7 +26,12 @@ Stance = Literal["gravity-free", "gravity"]
 _STANCES = ("gravity-free", "gravity")
 
 DEFAULT_RTOL = 1e-10
-"""Default relative tolerance of the stance integration (``stance="gravity"``)."""
+"""Default relative tolerance of the stance integration (``stance="gravity"``).
+
+With :data:`DEFAULT_ATOL` it gives the next touchdown state to about 1e-10 (δ, v/v) and 5e-10
+(θ, θ̇) in the worst case and a few 1e-12 typically, measured against SciPy's DOP853 at 1e-13
+over random hoppers (``benches/accuracy_exact_vs_dop853.py``, table in ``benches/README.md``).
+"""
 DEFAULT_ATOL = 1e-12
 """Default absolute tolerance of the stance integration."""
 DEFAULT_MAX_STEPS = 100_000
@@ -428,7 +433,9 @@ class Hopper:
             ``stance="gravity"`` the whole Jacobian of the map (variational equations with
             saltation terms at liftoff and touchdown).
         rtol, atol : float, default 1e-10, 1e-12
-            Integrator tolerances for ``stance="gravity"``.
+            Integrator tolerances for ``stance="gravity"``. The defaults give the next
+            touchdown state to about 1e-10 rad (δ) in the worst case and ~3e-12 typically
+            (against SciPy DOP853 at 1e-13); the error scales with the tolerance.
         max_steps : int, default 100000
             Integrator step bound for ``stance="gravity"``: a single point that hits it raises
             ``IntegrationError``; inside a batch it gets ``Status.NO_LIFTOFF``.
