@@ -123,3 +123,17 @@ def test_bad_states_raise():
         linear().simulate(8.0, float("inf"))
     with pytest.raises(slipfast.InvalidParameterError, match="d = 0"):
         linear(d=0.1, inertia=0.01).simulate(8.0, 0.3, stance="gravity-free")
+
+
+def test_figure_6_runs_converge_or_stumble_as_the_paper_shows():
+    """Figure 6 (k = 100, m = 1, η0 = 1.5, β = 1.25, δ0 = 0.1, gravity-free map): at v = 5 the
+    run settles on the stable gait; at v = 6 it enters the gap and stumbles (case (d))."""
+    hopper = slipfast.Hopper(slipfast.LinearSpring(100.0), eta0=1.5, beta=1.25)
+    settled = hopper.simulate(5.0, 0.1, strides=60, stance="gravity-free")
+    assert settled.status == Status.OK
+    last = settled.touchdown_delta[-5:]
+    assert np.ptp(last) < 1e-6
+    step = hopper.return_map(5.0, float(last[-1]))
+    assert abs(step.delta - last[-1]) < 1e-6  # a fixed point of the map
+    stumbled = hopper.simulate(6.0, 0.1, strides=60, stance="gravity-free")
+    assert stumbled.status == Status.STUMBLE and stumbled.strides < 60
