@@ -54,6 +54,14 @@ pub struct ExactRecord {
     pub evaluations: u64,
 }
 
+impl ExactRecord {
+    /// Stores the Jacobians, given row-major (nalgebra is column-major: pass the transposes).
+    fn set_derivatives(&mut self, map: &[f64], liftoff: &[f64]) {
+        self.jacobian[..map.len()].copy_from_slice(map);
+        self.dliftoff[..liftoff.len()].copy_from_slice(liftoff);
+    }
+}
+
 impl Default for ExactRecord {
     fn default() -> Self {
         Self {
@@ -233,12 +241,7 @@ pub fn exact_point<S: Spring>(
         r.error = l.error;
         r.evaluations = l.evaluations as u64;
         if let Some((map, lift)) = jac {
-            for (k, x) in map.transpose().iter().enumerate() {
-                r.jacobian[k] = *x;
-            }
-            for (k, x) in lift.transpose().iter().enumerate() {
-                r.dliftoff[k] = *x;
-            }
+            r.set_derivatives(map.transpose().as_slice(), lift.transpose().as_slice());
         }
     } else {
         let td = Touchdown {
@@ -261,13 +264,7 @@ pub fn exact_point<S: Spring>(
         r.error = l.error;
         r.evaluations = l.evaluations as u64;
         if let Some((map, lift)) = jac {
-            // nalgebra iterates column-major: transpose for row-major records.
-            for (k, x) in map.transpose().iter().enumerate() {
-                r.jacobian[k] = *x;
-            }
-            for (k, x) in lift.transpose().iter().enumerate() {
-                r.dliftoff[k] = *x;
-            }
+            r.set_derivatives(map.transpose().as_slice(), lift.transpose().as_slice());
         }
     }
     if stage == Stage::Stance {

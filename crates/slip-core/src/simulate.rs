@@ -105,23 +105,13 @@ fn sample_steps<const N: usize>(
 
 impl<S: Spring> Run<'_, S> {
     fn push(&mut self, t: f64, stride: u32, phase: Phase, state: [f64; 6], foot: f64) {
-        self.out.samples.push(Sample {
-            t,
-            stride,
-            phase,
-            state,
-            foot,
-        });
+        let s = sample(t, stride, phase, state, foot);
+        self.out.samples.push(s);
     }
 
     fn event(&mut self, t: f64, stride: u32, phase: Phase, state: [f64; 6], foot: f64) {
-        self.out.events.push(Sample {
-            t,
-            stride,
-            phase,
-            state,
-            foot,
-        });
+        let s = sample(t, stride, phase, state, foot);
+        self.out.events.push(s);
     }
 
     /// Integrates one stance from `s0` (relative to the foot), sampling it; returns the liftoff
@@ -175,6 +165,16 @@ impl<S: Spring> Run<'_, S> {
             let s = ballistic(&lo, g, t);
             self.push(t_start + t, stride, Phase::Flight, s, f64::NAN);
         }
+    }
+}
+
+fn sample(t: f64, stride: u32, phase: Phase, state: [f64; 6], foot: f64) -> Sample {
+    Sample {
+        t,
+        stride,
+        phase,
+        state,
+        foot,
     }
 }
 

@@ -579,35 +579,28 @@ pub fn solve_with<const N: usize, F>(
 where
     F: FnMut(f64, &State<N>) -> State<N>,
 {
+    macro_rules! with {
+        ($scheme:expr) => {
+            run(
+                $scheme,
+                observe_steps,
+                f,
+                t0,
+                y0,
+                t_end,
+                tol,
+                limits,
+                h0,
+                events,
+                observer,
+            )
+        };
+    }
     match method {
-        Method::Dopri5 => run(
-            Dopri5Scheme {
-                stages: [State::<N>::zeros(); 6],
-            },
-            observe_steps,
-            f,
-            t0,
-            y0,
-            t_end,
-            tol,
-            limits,
-            h0,
-            events,
-            observer,
-        ),
-        Method::Dop853 => run(
-            super::dop853::Dop853Scheme::<N>::new(),
-            observe_steps,
-            f,
-            t0,
-            y0,
-            t_end,
-            tol,
-            limits,
-            h0,
-            events,
-            observer,
-        ),
+        Method::Dopri5 => with!(Dopri5Scheme {
+            stages: [State::<N>::zeros(); 6],
+        }),
+        Method::Dop853 => with!(super::dop853::Dop853Scheme::<N>::new()),
     }
 }
 
