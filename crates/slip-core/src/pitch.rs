@@ -328,20 +328,26 @@ struct Flight {
     eta0: f64,
     beta: f64,
     body: bool,
+    /// sin β and cos β.
+    beta_trig: (f64, f64),
+    /// sin and cos of the pitch at nearby sample times.
+    trig: NearbyAngle,
 }
 
 impl Flight {
     /// (f, f′, f″) at time t.
     fn eval(&self, t: f64) -> (f64, f64, f64) {
         let th = self.theta + self.omega * t;
-        let (s, c) = th.sin_cos();
+        let (s, c) = self.trig.sin_cos(th);
         let mut f = self.y + t * (self.vy - 0.5 * self.g * t) + self.d * c;
         let mut f1 = self.vy - self.g * t - self.d * self.omega * s;
         let mut f2 = -self.g - self.d * self.omega * self.omega * c;
+        let (sin_b, cos_b) = self.beta_trig;
         let (sb, cb) = if self.body {
-            (self.beta - th).sin_cos()
+            // sin(β − θ), cos(β − θ) by the difference formulas
+            (sin_b * c - cos_b * s, cos_b * c + sin_b * s)
         } else {
-            self.beta.sin_cos()
+            (sin_b, cos_b)
         };
         f -= self.eta0 * sb;
         if self.body {
@@ -352,7 +358,8 @@ impl Flight {
     }
 
     fn hip(&self, t: f64) -> f64 {
-        self.y + t * (self.vy - 0.5 * self.g * t) + self.d * (self.theta + self.omega * t).cos()
+        let (_, c) = self.trig.sin_cos(self.theta + self.omega * t);
+        self.y + t * (self.vy - 0.5 * self.g * t) + self.d * c
     }
 
     /// The first falling zero of f after t = 0, or `None` (a stumble) if the hip reaches the
@@ -566,6 +573,8 @@ fn fly<T: Scalar>(
         eta0: p.eta0,
         beta: p.beta,
         body: p.protocol == Protocol::Body,
+        beta_trig: p.beta.sin_cos(),
+        trig: NearbyAngle::new(),
     };
     let t_cap = stance_time_bound(p.eta0, p.g, v, opts.max_crossings);
     match flight.touchdown(t_cap, opts.limits.max_steps.max(64)) {
@@ -864,6 +873,8 @@ mod tests {
             eta0: 1.0,
             beta: 1.0,
             body,
+            beta_trig: 1f64.sin_cos(),
+            trig: NearbyAngle::new(),
         }
     }
 
