@@ -72,7 +72,9 @@ def test_energy_is_conserved_along_the_samples(kw, start):
     assert np.all(np.diff(s.t) >= 0)
     # In stance the leg is compressed, and at the events it is at rest length.
     stance = s.select(s.phase == Phase.STANCE)
-    assert np.all(stance.eta <= hopper.eta0 * (1 + 1e-12))
+    # The samples' hip is placed by θ; the integration carries cos θ and sin θ alongside θ
+    # (they agree to the tolerance, 1e-10), so the leg length is at most η0 to about 1e-10 d.
+    assert np.all(stance.eta <= hopper.eta0 + 1e-10 * (1.0 + hopper.d))
     ev = run.events
     np.testing.assert_allclose(np.hypot(ev.hip_x - np.nan_to_num(ev.foot), ev.hip_y)[::2], 1.5)
 

@@ -28,7 +28,7 @@ _STANCES = ("gravity-free", "gravity")
 DEFAULT_RTOL = 1e-10
 """Default relative tolerance of the stance integration (``stance="gravity"``).
 
-With :data:`DEFAULT_ATOL` it gives the next touchdown state to about 1e-10 (δ, v/v) and 5e-10
+With :data:`DEFAULT_ATOL` it gives the next touchdown state to about 1e-10 (δ, v/v) and 6e-10
 (θ, θ̇) in the worst case and a few 1e-12 typically, measured against SciPy's DOP853 at 1e-13
 over random hoppers (``benches/accuracy_exact_vs_dop853.py``, table in ``benches/README.md``).
 """

@@ -85,7 +85,11 @@ pub struct PitchStep {
     pub liftoff: PitchLiftoff,
 }
 
-/// The rigid-body stance (2.4) in foot-centred Cartesian coordinates, state (x, y, θ, ẋ, ẏ, θ̇).
+/// The rigid-body stance (2.4) in foot-centred Cartesian coordinates. The integrated state is
+/// (x, y, θ, cos θ, sin θ, ẋ, ẏ, θ̇) (see [`to_stance`]): carrying cos θ and sin θ as state
+/// (c′ = −θ̇ s, s′ = θ̇ c) takes the trigonometry off the right-hand side, where it sat on the
+/// critical path of every stage before the leg length's square root; they stay on the unit
+/// circle to the integration's accuracy.
 #[derive(Debug, Clone)]
 pub struct RigidBody<'a, S: Spring> {
     spring: &'a S,
@@ -95,20 +99,32 @@ pub struct RigidBody<'a, S: Spring> {
     /// 1/m and d/I: multiplications on the right-hand side's critical path, not divisions.
     inv_m: f64,
     d_over_i: f64,
-    trig: NearbyAngle,
 }
 
-/// sin and cos of angles near the last one computed: the stages of a step (and the event
-/// checks) see nearby pitch angles, so sin(θ_ref + δ) and cos(θ_ref + δ) follow from the cached
+/// The integrated stance state from the physical one (x, y, θ, ẋ, ẏ, θ̇): cos θ and sin θ
+/// inserted after θ.
+pub fn to_stance<T: Scalar>(s: &[T; 6]) -> [T; 8] {
+    let (sin, cos) = s[2].sin_cos();
+    [s[0], s[1], s[2], cos, sin, s[3], s[4], s[5]]
+}
+
+/// The physical state (x, y, θ, ẋ, ẏ, θ̇) from the integrated one.
+pub fn from_stance<T: Scalar>(s: &[T; 8]) -> [T; 6] {
+    [s[0], s[1], s[2], s[5], s[6], s[7]]
+}
+
+/// sin and cos of angles near the last one computed: the samples of the flight's touchdown
+/// search see nearby pitch angles, so sin(θ_ref + δ) and cos(θ_ref + δ) follow from the cached
 /// sin θ_ref, cos θ_ref and short series in δ, at a fraction of the library's cost (it was a
-/// third of the pitching map's time). The series to δ⁹ and δ¹⁰ for |δ| ≤ 1/16 leave < 1e-20.
+/// third of the pitching map's time when the stance used it too). The series to δ⁷ and δ⁶ for |δ| ≤ 1/32 leave less than
+/// 1e-19 and 3e-17 (a quarter of an ulp of 1).
 #[derive(Debug, Clone)]
 struct NearbyAngle {
     reference: std::cell::Cell<[f64; 3]>,
 }
 
 impl NearbyAngle {
-    const REACH: f64 = 0.0625;
+    const REACH: f64 = 1.0 / 32.0;
 
     fn new() -> Self {
         Self {
@@ -125,27 +141,20 @@ impl NearbyAngle {
             self.reference.set([x, s, c]);
             return (s, c);
         }
-        let z = d * d;
-        // Taylor coefficients as constants (multiplications, not divisions, on the chain).
+        // Taylor coefficients as constants (multiplications, not divisions), evaluated in
+        // Estrin's order (z and z² in parallel): the pitch's sine and cosine sit on the
+        // right-hand side's critical path, before the leg length's square root.
         const S3: f64 = -1.0 / 6.0;
         const S5: f64 = 1.0 / 120.0;
         const S7: f64 = -1.0 / 5040.0;
-        const S9: f64 = 1.0 / 362_880.0;
         const C2: f64 = -0.5;
         const C4: f64 = 1.0 / 24.0;
         const C6: f64 = -1.0 / 720.0;
-        const C8: f64 = 1.0 / 40_320.0;
-        const C10: f64 = -1.0 / 3_628_800.0;
-        let sd = d * (1.0 + z * (S3 + z * (S5 + z * (S7 + z * S9))));
-        let cd = 1.0 + z * (C2 + z * (C4 + z * (C6 + z * (C8 + z * C10))));
+        let z = d * d;
+        let z2 = z * z;
+        let sd = d * ((1.0 + z * S3) + z2 * (S5 + z * S7));
+        let cd = (1.0 + z * C2) + z2 * (C4 + z * C6);
         (s0 * cd + c0 * sd, c0 * cd - s0 * sd)
-    }
-
-    /// sin and cos of a scalar (its derivatives carried).
-    #[inline]
-    fn of<T: Scalar>(&self, x: T) -> (T, T) {
-        let (s, c) = self.sin_cos(x.value());
-        (x.lift(s, c, -s), x.lift(c, -s, -c))
     }
 }
 
@@ -161,7 +170,6 @@ impl<'a, S: Spring> RigidBody<'a, S> {
             d: p.d,
             inv_m: 1.0 / p.m,
             d_over_i: p.inertia.map_or(0.0, |i| p.d / i),
-            trig: NearbyAngle::new(),
         }
     }
 
@@ -172,11 +180,10 @@ impl<'a, S: Spring> RigidBody<'a, S> {
     }
 }
 
-impl<S: Spring> StanceSystem<6> for RigidBody<'_, S> {
+impl<S: Spring> StanceSystem<8> for RigidBody<'_, S> {
     #[inline]
-    fn rhs<T: Scalar>(&self, s: &[T; 6]) -> [T; 6] {
-        let [x, y, th, vx, vy, om] = *s;
-        let (sin, cos) = self.trig.of(th);
+    fn rhs<T: Scalar>(&self, s: &[T; 8]) -> [T; 8] {
+        let [x, y, _th, cos, sin, vx, vy, om] = *s;
         let (hx, hy) = self.hip(x, y, sin, cos);
         let eta = (hx * hx + hy * hy).sqrt();
         // −V′(η)/η: the leg force per unit length, along O→H
@@ -187,26 +194,27 @@ impl<S: Spring> StanceSystem<6> for RigidBody<'_, S> {
         let (fx, fy) = (phi * hx, phi * hy);
         // I θ̈ = d (−sin θ F_y − cos θ F_x)
         let alpha = -(sin * fy + cos * fx) * self.d_over_i;
-        [vx, vy, om, fx * self.inv_m, fy * self.inv_m - self.g, alpha]
+        [
+            vx,
+            vy,
+            om,
+            -om * sin,
+            om * cos,
+            fx * self.inv_m,
+            fy * self.inv_m - self.g,
+            alpha,
+        ]
     }
 
     #[inline]
-    fn leg<T: Scalar>(&self, s: &[T; 6]) -> T {
-        let (sin, cos) = self.trig.of(s[2]);
-        let (hx, hy) = self.hip(s[0], s[1], sin, cos);
+    fn leg<T: Scalar>(&self, s: &[T; 8]) -> T {
+        let (hx, hy) = self.hip(s[0], s[1], s[4], s[3]);
         (hx * hx + hy * hy).sqrt() - self.eta0
     }
 
     #[inline]
-    fn height(&self, s: &[f64; 6]) -> f64 {
-        // The hip is at least y − d high: while that is well above the ground, y − d stands in
-        // for the exact lowest height (only its sign and its zero matter, and those it keeps),
-        // which spares a cosine per event check.
-        if s[1] > 2.0 * self.d {
-            s[1] - self.d
-        } else {
-            s[1].min(s[1] + self.d * self.trig.sin_cos(s[2]).1)
-        }
+    fn height(&self, s: &[f64; 8]) -> f64 {
+        s[1].min(s[1] + self.d * s[3])
     }
 
     fn eta0(&self) -> f64 {
@@ -284,8 +292,13 @@ pub fn stance_map<S: Spring>(
     let t_end = stance_time_bound(p.eta0, p.g, td.v, opts.max_crossings);
     let be = placement_angle(p.protocol, p.beta, td.theta);
     let opts = &step_capped(opts, hopper, td.v, td.delta, be);
-    let (t, s, evaluations) = match integrate(&sys, &State::<6>::from(s0), t_end, opts, None) {
-        Ok(lo) => (lo.t, lo.y, lo.evaluations),
+    let start = State::<8>::from(to_stance(&s0));
+    let (t, s, evaluations) = match integrate(&sys, &start, t_end, opts, None) {
+        Ok(lo) => (
+            lo.t,
+            State::<6>::from(from_stance(&lo.y.into())),
+            lo.evaluations,
+        ),
         Err(f) => return undefined(f.status, f.error, f.evaluations),
     };
     let status = if s[3] <= 0.0 {
@@ -701,13 +714,15 @@ pub fn return_map_jacobian<S: Spring>(
     let t_end = stance_time_bound(p.eta0, p.g, td.v, opts.max_crossings);
     let be = placement_angle(p.protocol, p.beta, td.theta);
     let opts = &step_capped(opts, hopper, td.v, td.delta, be);
-    let (t, s, evaluations) = match integrate_sensitivities::<_, 6, 4, 30>(&sys, &s0, t_end, opts) {
-        Ok(lo) => lo,
-        Err(f) => {
-            out.step = nan_step(f.status, f.error, f.evaluations);
-            return out;
-        }
-    };
+    let start8 = to_stance(&s0);
+    let (t, s, evaluations) =
+        match integrate_sensitivities::<_, 8, 4, 40>(&sys, &start8, t_end, opts) {
+            Ok((t, s8, evaluations)) => (t, from_stance(&s8), evaluations),
+            Err(f) => {
+                out.step = nan_step(f.status, f.error, f.evaluations);
+                return out;
+            }
+        };
     let fields = liftoff_fields(&s0, &s);
     let values: [f64; 6] = std::array::from_fn(|i| s[i].re);
     let status = if values[3] <= 0.0 {

@@ -355,8 +355,9 @@ fn strides_loop<S: Spring>(
             (true, StanceModel::GravityFree) => return Status::NumericalFailure,
             (true, StanceModel::Gravity) => {
                 let sys = RigidBody::new(hopper);
-                run.stance(&sys, State::<6>::from(s0), td.v, clock, |s| {
-                    [s[0], s[1], s[2], s[3], s[4], s[5]]
+                let start = State::<8>::from(pitch::to_stance(&s0));
+                run.stance(&sys, start, td.v, clock, |s| {
+                    pitch::from_stance(&std::array::from_fn(|i| s[i]))
                 })
             }
             (false, m) => {

@@ -19,18 +19,6 @@ impl<const N: usize> Dop853Scheme<N> {
             k: [State::<N>::zeros(); 16],
         }
     }
-
-    /// h Σ_j<i a_ij k_j for stage i (inlined where i is a constant).
-    #[inline(always)]
-    fn increment(&self, i: usize, h: f64) -> State<N> {
-        let mut acc = self.k[0] * A[i][0];
-        for j in 1..i {
-            if A[i][j] != 0.0 {
-                acc += self.k[j] * A[i][j];
-            }
-        }
-        acc * h
-    }
 }
 
 impl<const N: usize> Scheme<N> for Dop853Scheme<N> {
@@ -53,13 +41,32 @@ impl<const N: usize> Scheme<N> for Dop853Scheme<N> {
         tol: Tolerances,
     ) -> (State<N>, State<N>, f64) {
         self.k[0] = *k1;
-        // Unrolled so that each stage's sum has constant bounds and its zero terms fold away.
-        macro_rules! stages {
-            ($($i:literal)*) => {$(
-                self.k[$i] = f(t + C[$i] * h, &(y + self.increment($i, h)));
-            )*};
+        // Written out term by term: with literal indices the coefficients are constants, the
+        // zero ones fold away, and no loop or branch is left (a loop over j cost four times
+        // the arithmetic).
+        macro_rules! stage {
+            ($i:literal; $($j:literal)*) => {{
+                #[allow(unused_mut)]
+                let mut acc = self.k[0] * A[$i][0];
+                $(
+                    if A[$i][$j] != 0.0 {
+                        acc += self.k[$j] * A[$i][$j];
+                    }
+                )*
+                self.k[$i] = f(t + C[$i] * h, &(y + acc * h));
+            }};
         }
-        stages!(1 2 3 4 5 6 7 8 9 10 11);
+        stage!(1;);
+        stage!(2; 1);
+        stage!(3; 1 2);
+        stage!(4; 1 2 3);
+        stage!(5; 1 2 3 4);
+        stage!(6; 1 2 3 4 5);
+        stage!(7; 1 2 3 4 5 6);
+        stage!(8; 1 2 3 4 5 6 7);
+        stage!(9; 1 2 3 4 5 6 7 8);
+        stage!(10; 1 2 3 4 5 6 7 8 9);
+        stage!(11; 1 2 3 4 5 6 7 8 9 10);
         // Σ w_i k_i over the 13 stages with constant weights: unrolled, zero weights fold away.
         macro_rules! combine {
             ($w:expr) => {{
@@ -83,9 +90,9 @@ impl<const N: usize> Scheme<N> for Dop853Scheme<N> {
         let (e5, e3) = (combine!(E5), combine!(E3));
         let (mut n5, mut n3) = (0.0, 0.0);
         for c in 0..N {
-            let sc = tol.atol + tol.rtol * y[c].abs().max(y1[c].abs());
-            n5 += (e5[c] / sc).powi(2);
-            n3 += (e3[c] / sc).powi(2);
+            let inv = 1.0 / (tol.atol + tol.rtol * y[c].abs().max(y1[c].abs()));
+            n5 += (e5[c] * inv).powi(2);
+            n3 += (e3[c] * inv).powi(2);
         }
         let err = if n5 == 0.0 && n3 == 0.0 {
             0.0
@@ -106,12 +113,20 @@ impl<const N: usize> Scheme<N> for Dop853Scheme<N> {
         k_end: &State<N>,
         h: f64,
     ) -> (DenseStep<N>, usize) {
-        macro_rules! stages {
-            ($($i:literal)*) => {$(
-                self.k[$i] = f(t + C[$i] * h, &(y + self.increment($i, h)));
-            )*};
+        macro_rules! stage {
+            ($i:literal; $($j:literal)*) => {{
+                let mut acc = self.k[0] * A[$i][0];
+                $(
+                    if A[$i][$j] != 0.0 {
+                        acc += self.k[$j] * A[$i][$j];
+                    }
+                )*
+                self.k[$i] = f(t + C[$i] * h, &(y + acc * h));
+            }};
         }
-        stages!(13 14 15);
+        stage!(13; 1 2 3 4 5 6 7 8 9 10 11 12);
+        stage!(14; 1 2 3 4 5 6 7 8 9 10 11 12 13);
+        stage!(15; 1 2 3 4 5 6 7 8 9 10 11 12 13 14);
         let dy = y1 - y;
         let mut r = [State::<N>::zeros(); DENSE_TERMS];
         r[0] = *y;
