@@ -85,6 +85,16 @@ class Hopper:
         n_threads: int | None = None,
         progress: Callable[[int], None] | None = None,
     ) -> dict[str, Any]: ...
+    def fixed_points(
+        self,
+        v: float,
+        stance: str,
+        grid: int,
+        rtol: float,
+        atol: float,
+        max_steps: int,
+        method: str,
+    ) -> tuple[list[float], list[float]]: ...
     def simulate(
         self,
         stance: str,

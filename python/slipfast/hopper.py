@@ -14,7 +14,7 @@ from slipfast._progress import progress_callback
 from slipfast._validate import broadcast_points, real_parameter, thread_count
 from slipfast.exceptions import InvalidParameterError
 from slipfast.nondimensional import Groups, groups_of, unit_hopper
-from slipfast.results import MapResult, StanceResult
+from slipfast.results import FixedPoints, MapResult, StanceResult
 from slipfast.springs import AirSpring, AirSpringLLS, LinearSpring, Spring
 from slipfast.status import Status
 from slipfast.trajectory import Trajectory
@@ -488,6 +488,67 @@ class Hopper:
             t_flight=r.get("t_flight"),
             jacobian=r.get("jacobian"),
             evaluations=r.get("evaluations"),
+        )
+
+    def fixed_points(
+        self,
+        v: float,
+        *,
+        stance: Stance | None = None,
+        grid: int | None = None,
+        rtol: float = DEFAULT_RTOL,
+        atol: float = DEFAULT_ATOL,
+        max_steps: int = DEFAULT_MAX_STEPS,
+        method: Method = DEFAULT_METHOD,
+    ) -> FixedPoints:
+        """Every period-1 gait at speed ``v``: the fixed points δ̄ ∈ (0, β) of δ ↦ P(v, δ).
+
+        The roots of P(δ) − δ are bracketed on a grid clustered towards both ends of (0, β),
+        with the extrema of P(δ) − δ located between grid points so that the close pairs near a
+        saddle node are not missed, and polished with the exact derivative, which also gives
+        each gait's stability multiplier λ = ∂P/∂δ (2.24).
+
+        Parameters
+        ----------
+        v : float
+            The speed v̄ (the maps conserve it), finite and > 0.
+        stance : {"gravity-free", "gravity"}, optional
+            The map, as for :meth:`return_map` (default "gravity-free"); the pitching map's
+            gaits are not available yet.
+        grid : int, optional
+            Search grid points (default 512 gravity-free, 128 with gravity), at least 16.
+        rtol, atol, max_steps, method
+            Integrator settings for ``stance="gravity"``, as for :meth:`return_map`.
+
+        Returns
+        -------
+        FixedPoints
+            ``delta``, ``multiplier`` and ``stable`` arrays (empty below the saddle node).
+
+        Examples
+        --------
+        >>> import slipfast
+        >>> hopper = slipfast.Hopper(slipfast.LinearSpring(100.0), eta0=1.5, beta=1.25)
+        >>> gaits = hopper.fixed_points(5.0)
+        >>> len(gaits), bool(gaits.stable[0])
+        (2, True)
+
+        """
+        if stance is None:
+            stance = "gravity" if self.pitching else "gravity-free"
+        _check_stance(stance)
+        default_grid = 512 if stance == "gravity-free" else 128
+        delta, mult = self._core.fixed_points(
+            real_parameter("v", v),
+            stance,
+            default_grid if grid is None else _positive_int("grid", grid),
+            real_parameter("rtol", rtol),
+            real_parameter("atol", atol),
+            _positive_int("max_steps", max_steps),
+            _check_method(method),
+        )
+        return FixedPoints(
+            float(v), np.asarray(delta, dtype=np.float64), np.asarray(mult, dtype=np.float64)
         )
 
     def simulate(

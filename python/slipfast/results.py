@@ -142,3 +142,34 @@ def _ok(status: Any) -> bool | npt.NDArray[np.bool_]:
     if isinstance(status, np.ndarray):
         return np.asarray(status == Status.OK, dtype=np.bool_)
     return bool(status == Status.OK)
+
+
+@dataclass(frozen=True)
+class FixedPoints:
+    """The period-1 gaits of a map at one speed (section 2.1.5).
+
+    Attributes
+    ----------
+    v : float
+        The speed v̄.
+    delta : ndarray
+        Touchdown angles δ̄ of the fixed points, increasing, in (0, β).
+    multiplier : ndarray
+        Stability multipliers λ = ∂P/∂δ at δ̄ (λ₂ of (2.24); the other eigenvalue is 1, from
+        energy conservation), exact.
+    stable : ndarray of bool
+        |λ| < 1.
+
+    """
+
+    v: float
+    delta: npt.NDArray[np.float64]
+    multiplier: npt.NDArray[np.float64]
+
+    @property
+    def stable(self) -> npt.NDArray[np.bool_]:
+        """Asymptotically stable fixed points: |λ| < 1."""
+        return np.asarray(np.abs(self.multiplier) < 1.0, dtype=np.bool_)
+
+    def __len__(self) -> int:
+        return int(self.delta.size)

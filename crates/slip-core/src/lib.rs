@@ -18,6 +18,7 @@ pub mod eft;
 pub mod error;
 pub mod evaluate;
 pub mod exact;
+pub mod fixed_points;
 pub mod gravity;
 pub mod gravity_free;
 pub mod hopper;

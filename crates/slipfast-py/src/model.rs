@@ -10,6 +10,7 @@ use slip_core::evaluate::{self, Stage, StepColumns};
 use slip_core::exact::{
     ExactColumns, ExactInputs, check_exact, exact_batch, exact_point, state_dimension,
 };
+use slip_core::fixed_points::{self, Model as FixedPointModel};
 use slip_core::gravity::StanceOptions;
 use slip_core::ode::{Limits, Method, Tolerances};
 use slip_core::pitch::Touchdown;
@@ -526,6 +527,41 @@ impl PyHopper {
         tds.set_item("omega", PyArray1::from_iter(py, t.iter().map(|x| x.omega)))?;
         out.set_item("touchdowns", tds)?;
         Ok(out)
+    }
+
+    /// The period-1 fixed points at speed `v` as (delta, multiplier) lists, increasing δ̄.
+    #[pyo3(signature = (v, stance, grid, rtol, atol, max_steps, method))]
+    #[allow(clippy::too_many_arguments)]
+    fn fixed_points(
+        &self,
+        py: Python<'_>,
+        v: f64,
+        stance: &str,
+        grid: usize,
+        rtol: f64,
+        atol: f64,
+        max_steps: usize,
+        method: &str,
+    ) -> PyResult<(Vec<f64>, Vec<f64>)> {
+        let model = match stance {
+            "gravity-free" => FixedPointModel::GravityFree,
+            "gravity" => {
+                let opts = stance_options(rtol, atol, max_steps, method)?;
+                slip_core::evaluate::check_stance_options(&opts).map_err(to_py)?;
+                FixedPointModel::Gravity(opts)
+            }
+            other => {
+                return Err(to_py(slip_core::Error::InvalidOption {
+                    name: "stance",
+                    value: other.to_owned(),
+                    allowed: "'gravity-free', 'gravity'",
+                }));
+            }
+        };
+        let fps = py
+            .detach(|| for_law!(self.hopper, h => fixed_points::fixed_points(h, v, &model, grid)))
+            .map_err(to_py)?;
+        Ok(fps.iter().map(|f| (f.delta, f.multiplier)).unzip())
     }
 
     /// Δψ and ∂Δψ/∂δ (NaN unless `derivative`) at one point, without numpy.

@@ -1,0 +1,277 @@
+//! Period-1 gaits: the fixed points δ̄ of the return map δ ↦ P(v̄, δ) at a speed v̄ (section
+//! 2.1.5), with their stability multiplier λ = ∂P/∂δ (2.24).
+//!
+//! Both stance models conserve the speed, so a gait is a root of F(δ) = P(δ) − δ on (0, β).
+//! The roots are bracketed on a grid clustered towards both ends of the interval (the boundary
+//! layer at δ → β and the fast change near 0), and pairs of roots closer than the grid (near a
+//! saddle node) are caught where F′ changes sign between grid points without F doing so: the
+//! extremum of F is located and, when it crosses zero, splits the interval. Each root is
+//! polished by a safeguarded Newton iteration with the exact derivative (dual numbers through
+//! the quadrature for the gravity-free map, the variational equations for the exact one).
+
+use crate::error::Error;
+use crate::gravity::{self, StanceOptions};
+use crate::gravity_free;
+use crate::hopper::Hopper;
+use crate::roots::newton_bracketed;
+use crate::spring::Spring;
+use crate::status::Status;
+use num_dual::Dual64;
+
+/// Which map's gaits.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Model {
+    /// The gravity-free map (2.20).
+    GravityFree,
+    /// The exact map with gravity in stance (2.6), d = 0.
+    Gravity(StanceOptions),
+}
+
+/// A period-1 gait.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct FixedPoint {
+    /// Touchdown angle δ̄.
+    pub delta: f64,
+    /// Stability multiplier λ = ∂P/∂δ at δ̄ (the nontrivial eigenvalue; the other is 1).
+    pub multiplier: f64,
+}
+
+impl FixedPoint {
+    /// Asymptotically stable: |λ| < 1.
+    pub fn stable(&self) -> bool {
+        self.multiplier.abs() < 1.0
+    }
+}
+
+/// Grid points per search (the gravity-free map; a quarter of it for the exact map).
+pub const DEFAULT_GRID: usize = 512;
+
+/// F = P(δ) − δ and F′ at δ, or `None` where the map is undefined.
+fn residual<S: Spring>(
+    hopper: &Hopper<S>,
+    v: f64,
+    delta: f64,
+    model: &Model,
+) -> Option<(f64, f64)> {
+    match model {
+        Model::GravityFree => {
+            let step = gravity_free::return_map(
+                hopper,
+                Dual64::from_re(v),
+                Dual64::from_re(delta).derivative(),
+            );
+            (step.status == Status::Ok).then_some((step.delta.re - delta, step.delta.eps - 1.0))
+        }
+        Model::Gravity(opts) => {
+            let j = gravity::return_map_jacobian(hopper, v, delta, opts);
+            (j.step.status == Status::Ok).then(|| (j.step.delta - delta, j.map[(1, 1)] - 1.0))
+        }
+    }
+}
+
+/// The search grid on (0, β): δ = β s(u) with s the smoothstep 3u² − 2u³ of uniform u, so the
+/// spacing shrinks quadratically towards both ends.
+fn grid(beta: f64, n: usize) -> impl Iterator<Item = f64> {
+    (1..n).map(move |i| {
+        let u = i as f64 / n as f64;
+        beta * u * u * (3.0 - 2.0 * u)
+    })
+}
+
+/// Every period-1 fixed point at speed `v` with δ̄ in (0, β), in increasing δ̄, searched on a
+/// grid of `n` points (≥ 16).
+pub fn fixed_points<S: Spring>(
+    hopper: &Hopper<S>,
+    v: f64,
+    model: &Model,
+    n: usize,
+) -> Result<Vec<FixedPoint>, Error> {
+    if !(v.is_finite() && v > 0.0) {
+        return Err(Error::InvalidParameter {
+            name: "v",
+            value: v,
+            range: "finite and > 0",
+        });
+    }
+    if n < 16 {
+        return Err(Error::InvalidParameter {
+            name: "grid",
+            value: n as f64,
+            range: "at least 16 points",
+        });
+    }
+    if hopper.params().d != 0.0 {
+        return Err(Error::InvalidInput(
+            "fixed points of the pitching map (d > 0) are not available yet",
+        ));
+    }
+    let beta = hopper.params().beta;
+    let f = |d: f64| residual(hopper, v, d, model);
+    let samples: Vec<(f64, Option<(f64, f64)>)> = grid(beta, n).map(|d| (d, f(d))).collect();
+    let mut roots: Vec<f64> = Vec::new();
+    let newton = |a: f64, b: f64| -> Option<f64> {
+        // F is defined at both ends; a gap inside would make the Newton iteration meet NaN.
+        let r = newton_bracketed(
+            |d| f(d).unwrap_or((f64::NAN, f64::NAN)),
+            a,
+            b,
+            0.5 * (a + b),
+        );
+        f(r).map(|_| r)
+    };
+    for w in samples.windows(2) {
+        let ((a, fa), (b, fb)) = (w[0], w[1]);
+        let (Some((fa, da)), Some((fb, db))) = (fa, fb) else {
+            // The map's domain ends between a and b (a gap or the end of the touchdown range):
+            // at a gap's edge δ_{n+1} → 0, so F changes sign just before it.
+            if let Some((inside, f_in, edge, f_edge)) = domain_edge(&f, a, fa, b, fb)
+                && (f_in < 0.0) != (f_edge < 0.0)
+            {
+                let (lo, hi) = if inside < edge {
+                    (inside, edge)
+                } else {
+                    (edge, inside)
+                };
+                roots.extend(newton(lo, hi));
+            }
+            continue;
+        };
+        if fa == 0.0 {
+            roots.push(a);
+            continue;
+        }
+        if (fa < 0.0) != (fb < 0.0) && fb != 0.0 {
+            roots.extend(newton(a, b));
+            continue;
+        }
+        // Same sign at both ends: a pair of roots may hide around an extremum of F.
+        if (da < 0.0) != (db < 0.0) && (fa > 0.0) == (da < 0.0) {
+            let Some(c) = extremum(&f, a, b, da) else {
+                continue;
+            };
+            if let Some((fc, _)) = f(c)
+                && (fc < 0.0) != (fa < 0.0)
+            {
+                roots.extend(newton(a, c));
+                roots.extend(newton(c, b));
+            }
+        }
+    }
+    if let Some(&(last, Some((fl, _)))) = samples.last()
+        && fl == 0.0
+    {
+        roots.push(last);
+    }
+    roots.sort_by(f64::total_cmp);
+    roots.dedup_by(|x, y| (*x - *y).abs() <= 4.0 * f64::EPSILON * y.abs());
+    Ok(roots
+        .into_iter()
+        .filter_map(|d| {
+            f(d).map(|(_, df)| FixedPoint {
+                delta: d,
+                multiplier: df + 1.0,
+            })
+        })
+        .collect())
+}
+
+/// Where exactly one of F(a), F(b) is defined: the last defined point towards the other end
+/// (by bisection to a few ulps), as (defined end, F there, edge, F at the edge).
+fn domain_edge(
+    f: &dyn Fn(f64) -> Option<(f64, f64)>,
+    a: f64,
+    fa: Option<(f64, f64)>,
+    b: f64,
+    fb: Option<(f64, f64)>,
+) -> Option<(f64, f64, f64, f64)> {
+    let (mut inside, f_in, mut outside) = match (fa, fb) {
+        (Some((fa, _)), None) => (a, fa, b),
+        (None, Some((fb, _))) => (b, fb, a),
+        _ => return None,
+    };
+    let start = inside;
+    let mut f_edge = f_in;
+    for _ in 0..60 {
+        let mid = 0.5 * (inside + outside);
+        if (mid - inside).abs() <= 2.0 * f64::EPSILON * mid.abs() {
+            break;
+        }
+        match f(mid) {
+            Some((fm, _)) => {
+                inside = mid;
+                f_edge = fm;
+            }
+            None => outside = mid,
+        }
+    }
+    Some((start, f_in, inside, f_edge))
+}
+
+/// The zero of F′ in [a, b] (F′(a) has the sign of `da`, F′(b) the other), by Illinois
+/// iterations on F′ (F″ is not available), or `None` if F is undefined on the way.
+fn extremum(f: &dyn Fn(f64) -> Option<(f64, f64)>, mut a: f64, mut b: f64, da: f64) -> Option<f64> {
+    let mut fa = da;
+    let mut fb = f(b)?.1;
+    let mut side = 0;
+    for _ in 0..100 {
+        let c = (a * fb - b * fa) / (fb - fa);
+        let c = if c > a.min(b) && c < a.max(b) {
+            c
+        } else {
+            0.5 * (a + b)
+        };
+        let fc = f(c)?.1;
+        if fc == 0.0 || (b - a).abs() <= 4.0 * f64::EPSILON * c.abs() {
+            return Some(c);
+        }
+        if (fc < 0.0) == (fb < 0.0) {
+            (b, fb) = (c, fc);
+            if side == -1 {
+                fa *= 0.5;
+            }
+            side = -1;
+        } else {
+            (a, fa) = (c, fc);
+            if side == 1 {
+                fb *= 0.5;
+            }
+            side = 1;
+        }
+    }
+    Some(0.5 * (a + b))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::hopper::Params;
+    use crate::spring::LinearSpring;
+
+    fn fig7() -> Hopper<LinearSpring> {
+        Hopper::new(LinearSpring { k: 100.0 }, Params::new(1.0, 1.5, 1.25)).unwrap()
+    }
+
+    #[test]
+    fn fixed_points_are_fixed_and_symmetric() {
+        let h = fig7();
+        let fps = fixed_points(&h, 5.0, &Model::GravityFree, DEFAULT_GRID).unwrap();
+        assert!(!fps.is_empty());
+        for fp in &fps {
+            let step = gravity_free::return_map(&h, 5.0, fp.delta);
+            assert!(
+                (step.delta - fp.delta).abs() < 1e-13,
+                "{fp:?} {}",
+                step.delta
+            );
+            // Symmetric stance: Δψ = π − 2β (2.22).
+            let sweep = crate::sweep::sweep_angle(&h, 5.0, fp.delta);
+            assert!((sweep - (std::f64::consts::PI - 2.5)).abs() < 1e-12);
+        }
+    }
+
+    #[test]
+    fn slow_hoppers_have_no_gait() {
+        let fps = fixed_points(&fig7(), 1.75, &Model::GravityFree, DEFAULT_GRID).unwrap();
+        assert!(fps.is_empty(), "{fps:?}");
+    }
+}

@@ -1,0 +1,126 @@
+"""Period-1 gaits (section 2.1.5): hopper.fixed_points against independent checks.
+
+The fixed points must be fixed points of the SciPy reference maps, none may be missed (a dense
+scan of P(δ) − δ finds no sign change the search did not), the multiplier is the map's
+derivative there, and the counts follow the paper's Figure 7 story: none below the saddle node,
+two above it, one once the upper branch has ended at the change of type.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+import slipfast
+from helpers import LAW_CLASSES
+from reference import scipy_gravity, scipy_map
+
+
+def scan(hopper, v, stance, n=20000):
+    """Sign changes of P(δ) − δ on a dense uniform grid of (0, β)."""
+    d = np.linspace(1e-7, hopper.beta * (1 - 1e-9), n)
+    res = hopper.return_map(np.full(n, float(v)), d, stance=stance)
+    f = res.delta - d
+    ok = np.isfinite(f[:-1]) & np.isfinite(f[1:])
+    return d[:-1][ok & (np.sign(f[:-1]) != np.sign(f[1:]))]
+
+
+def test_figure_7_counts_across_the_saddle_node_and_the_change_of_type():
+    # k = 10, β = π/4 (Figure 7): no gait at 3.3, two at 4, one above v_c = η0 √(k/m) = 4.74.
+    h = slipfast.Hopper(slipfast.LinearSpring(10.0), eta0=1.5, beta=math.pi / 4)
+    assert len(h.fixed_points(3.3)) == 0
+    two = h.fixed_points(4.0)
+    assert len(two) == 2
+    assert two.stable.tolist() == [False, False]  # past the period doubling, both unstable
+    assert len(h.fixed_points(5.0)) == 1
+    assert len(h.fixed_points(1.5 * math.sqrt(10.0) * 0.999)) == 2
+
+
+def test_a_pair_just_past_the_saddle_node_is_found():
+    h = slipfast.Hopper(slipfast.LinearSpring(100.0), eta0=1.5, beta=1.25)
+    lo, hi = 3.5, 5.0  # no gait at 3.5, two at 5
+    for _ in range(50):
+        mid = 0.5 * (lo + hi)
+        lo, hi = (mid, hi) if len(h.fixed_points(mid)) == 0 else (lo, mid)
+    pair = h.fixed_points(hi * (1 + 1e-9))
+    assert len(pair) == 2
+    # Close to the fold: the two roots are near each other and λ near 1 (2.27).
+    assert pair.delta[1] - pair.delta[0] < 1e-3
+    assert np.all(np.abs(pair.multiplier - 1.0) < 0.05)
+
+
+@st.composite
+def hoppers(draw):
+    law = draw(st.sampled_from(["linear", "air"]))
+    p = draw(st.floats(5.0, 300.0)) if law == "linear" else draw(st.floats(2.0, 60.0))
+    eta0 = draw(st.floats(0.8, 1.8))
+    beta = draw(st.floats(0.7, 1.35))
+    v = draw(st.floats(1.5, 10.0))
+    return slipfast.Hopper(LAW_CLASSES[law](p), eta0=eta0, beta=beta), v
+
+
+@settings(max_examples=40, deadline=None)
+@given(hoppers())
+def test_no_gait_is_missed_and_each_is_a_gait_of_the_reference(case):
+    hopper, v = case
+    fps = hopper.fixed_points(v)
+    found = fps.delta
+    for d in scan(hopper, v, "gravity-free"):
+        # every sign change of the dense scan is a found root within its grid spacing
+        assert np.any(np.abs(found - d) < 2 * hopper.beta / 20000), (d, found)
+    law = "linear" if isinstance(hopper.spring, slipfast.LinearSpring) else "air"
+    p = hopper.spring.k if law == "linear" else hopper.spring.c  # type: ignore[union-attr]
+    for d, lam in zip(fps.delta, fps.multiplier, strict=True):
+        ref = scipy_map.return_map(law, p, 1.0, hopper.eta0, hopper.beta, 9.81, v, float(d))
+        assert abs(ref["delta"] - d) < 1e-10
+
+        def ref_map(x):
+            return scipy_map.return_map(law, p, 1.0, hopper.eta0, hopper.beta, 9.81, v, x)["delta"]
+
+        def central(h, at=float(d)):
+            return (ref_map(at + h) - ref_map(at - h)) / (2 * h)
+
+        # Richardson-extrapolated central differences. Near a gap's edge (δ̄ small, where
+        # P → 0) P curves on the scale of δ̄ itself, so the step is a small fraction of it.
+        h = 1e-4 * min(1.0, float(d))
+        fd1, fd2 = central(2 * h), central(h)
+        if math.isfinite(fd1) and math.isfinite(fd2):
+            fd = (4 * fd2 - fd1) / 3
+            # |λ| reaches hundreds at a gap's edge, where the differences lose digits.
+            assert abs(fd - lam) < 1e-5 * (1 + abs(lam)), (fd, lam)
+
+
+def test_gaits_with_gravity_in_stance_are_gaits_of_the_dop853_reference():
+    h = slipfast.Hopper(slipfast.LinearSpring(100.0), eta0=1.5, beta=1.0)  # Figure 4(d)
+    fps = h.fixed_points(8.0, stance="gravity")
+    assert len(fps) >= 1
+    found = fps.delta
+    for d in scan(h, 8.0, "gravity", n=4000):
+        assert np.any(np.abs(found - d) < 2 * h.beta / 4000)
+    for d, lam in zip(fps.delta, fps.multiplier, strict=True):
+        ref = scipy_gravity.return_map("linear", 100.0, 1.0, 1.5, 1.0, 9.81, 8.0, float(d))
+        assert abs(ref["delta"] - d) < 1e-9
+        step = h.return_map(8.0, float(d), stance="gravity", derivative=True)
+        assert step.jacobian is not None and abs(step.jacobian[1, 1] - lam) < 1e-12
+    # Figure 4's gaits are stable.
+    assert np.any(fps.stable)
+
+
+def test_bad_input():
+    h = slipfast.Hopper(slipfast.LinearSpring(100.0), eta0=1.5, beta=1.25)
+    for bad, name in [({"grid": 4}, "grid"), ({"stance": "x"}, "stance")]:
+        try:
+            h.fixed_points(5.0, **bad)  # type: ignore[arg-type]
+        except slipfast.InvalidParameterError as err:
+            assert name in str(err)
+        else:
+            raise AssertionError(f"{bad} accepted")
+    try:
+        h.fixed_points(-1.0)
+    except slipfast.InvalidParameterError as err:
+        assert "v" in str(err)
+    else:
+        raise AssertionError("v < 0 accepted")
