@@ -124,3 +124,41 @@ def test_bad_input():
         assert "v" in str(err)
     else:
         raise AssertionError("v < 0 accepted")
+
+
+def test_figure_8_saddle_node_speeds():
+    """Figure 8: v̄_SN = 8.12 for the linear spring (k = 50, η0 = 1.5, β = 0.8) and 3.95 for the
+    air spring (c = 23, β = 1.25) with η0 = 1.25 (SPEC §4.1: the caption's 1.5 gives 3.28),
+    each within 0.5 %. The gravity-free v̄_SN does not depend on g (SPEC §3)."""
+    lin = slipfast.Hopper(slipfast.LinearSpring(50.0), eta0=1.5, beta=0.8)
+    air = slipfast.Hopper(slipfast.AirSpring(23.0), eta0=1.25, beta=1.25)
+    v_lin, v_air = lin.saddle_node_speed(), air.saddle_node_speed()
+    assert v_lin is not None and abs(v_lin / 8.12 - 1) < 5e-3
+    assert v_air is not None and abs(v_air / 3.95 - 1) < 5e-3
+    assert lin.replace(g=1.62).saddle_node_speed() == v_lin
+
+
+def test_saddle_node_is_where_the_reference_sweep_first_reaches_pi_minus_2_beta():
+    """Independent of the fixed-point search: at v̄_SN the largest sweep of the SciPy reference
+    over δ ∈ (0, β) crosses π − 2β (the fixed-point condition (2.22) with (2.27))."""
+    from scipy.optimize import minimize_scalar
+
+    k, eta0, beta = 50.0, 1.5, 0.8
+    v_sn = slipfast.Hopper(slipfast.LinearSpring(k), eta0=eta0, beta=beta).saddle_node_speed()
+    assert v_sn is not None
+
+    def max_sweep(v):
+        grid = np.linspace(1e-3, beta - 1e-3, 64)
+        vals = [scipy_map.sweep_angle("linear", k, 1.0, eta0, beta, v, float(d)) for d in grid]
+        i = int(np.argmax(vals))
+        lo, hi = grid[max(i - 1, 0)], grid[min(i + 1, grid.size - 1)]
+        res = minimize_scalar(
+            lambda d: -scipy_map.sweep_angle("linear", k, 1.0, eta0, beta, v, d),
+            bounds=(lo, hi),
+            method="bounded",
+            options={"xatol": 1e-10},
+        )
+        return -res.fun
+
+    target = math.pi - 2 * beta
+    assert max_sweep(v_sn * (1 - 1e-5)) < target < max_sweep(v_sn * (1 + 1e-5))

@@ -551,6 +551,65 @@ class Hopper:
             float(v), np.asarray(delta, dtype=np.float64), np.asarray(mult, dtype=np.float64)
         )
 
+    def natural_speed(self) -> float:
+        """The spring's speed scale: η0 √(k/m) (linear; k̃ = 1 there, the change of type) or
+        √(c/m)/η0 (air springs; c̃ = 1)."""
+        law = self.spring
+        if isinstance(law, LinearSpring):
+            return self.eta0 * math.sqrt(law.k / self.m)
+        return math.sqrt(law.c / self.m) / self.eta0
+
+    def saddle_node_speed(
+        self,
+        v_min: float | None = None,
+        v_max: float | None = None,
+        *,
+        stance: Stance | None = None,
+        scan: int = 64,
+        grid: int | None = None,
+        rtol: float = DEFAULT_RTOL,
+        atol: float = DEFAULT_ATOL,
+        max_steps: int = DEFAULT_MAX_STEPS,
+        method: Method = DEFAULT_METHOD,
+    ) -> float | None:
+        """The saddle-node speed v̄_SN (2.27): the lowest speed at which period-1 gaits exist.
+
+        The speeds [v_min, v_max] (default 0.02 to 20 times :meth:`natural_speed`) are scanned
+        on ``scan`` geometric steps for the first with a gait (by :meth:`fixed_points`), then
+        bisected to a relative 1e-10.
+
+        Returns
+        -------
+        float or None
+            v̄_SN, or None if gaits exist already at ``v_min`` or nowhere up to ``v_max``.
+
+        Examples
+        --------
+        >>> import slipfast
+        >>> hopper = slipfast.Hopper(slipfast.LinearSpring(50.0), eta0=1.5, beta=0.8)
+        >>> round(hopper.saddle_node_speed(), 3)   # Figure 8(a) prints 8.12
+        8.139
+
+        """
+        if stance is None:
+            stance = "gravity" if self.pitching else "gravity-free"
+        _check_stance(stance)
+        vn = self.natural_speed()
+        lo = 0.02 * vn if v_min is None else real_parameter("v_min", v_min)
+        hi = 20.0 * vn if v_max is None else real_parameter("v_max", v_max)
+        default_grid = 512 if stance == "gravity-free" else 128
+        return self._core.saddle_node_speed(
+            lo,
+            hi,
+            _positive_int("scan", scan),
+            stance,
+            default_grid if grid is None else _positive_int("grid", grid),
+            real_parameter("rtol", rtol),
+            real_parameter("atol", atol),
+            _positive_int("max_steps", max_steps),
+            _check_method(method),
+        )
+
     def simulate(
         self,
         v: float,

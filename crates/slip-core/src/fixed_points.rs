@@ -241,6 +241,56 @@ fn extremum(f: &dyn Fn(f64) -> Option<(f64, f64)>, mut a: f64, mut b: f64, da: f
     Some(0.5 * (a + b))
 }
 
+/// The saddle-node speed v̄_SN (2.27): the lowest speed in [v_lo, v_hi] at which period-1
+/// gaits exist. The range is scanned on `scan` geometric steps for the first speed with a gait,
+/// then the speed is bisected between it and the last without one to a relative 1e-10 (the
+/// pair born at the fold is found by the extremum test of [`fixed_points`]). `None` if gaits
+/// exist at `v_lo` already or nowhere in the range.
+pub fn saddle_node_speed<S: Spring>(
+    hopper: &Hopper<S>,
+    model: &Model,
+    v_lo: f64,
+    v_hi: f64,
+    scan: usize,
+    grid: usize,
+) -> Result<Option<f64>, Error> {
+    if !(v_lo.is_finite() && v_lo > 0.0 && v_hi.is_finite() && v_hi > v_lo) {
+        return Err(Error::InvalidParameter {
+            name: "v_range",
+            value: v_lo,
+            range: "0 < v_min < v_max, finite",
+        });
+    }
+    let exists =
+        |v: f64| -> Result<bool, Error> { Ok(!fixed_points(hopper, v, model, grid)?.is_empty()) };
+    if exists(v_lo)? {
+        return Ok(None);
+    }
+    let ratio = (v_hi / v_lo).powf(1.0 / scan.max(1) as f64);
+    let (mut below, mut above) = (v_lo, None);
+    let mut v = v_lo;
+    for _ in 0..scan.max(1) {
+        v *= ratio;
+        if exists(v)? {
+            above = Some(v);
+            break;
+        }
+        below = v;
+    }
+    let Some(mut above) = above else {
+        return Ok(None);
+    };
+    while above - below > 1e-10 * above {
+        let mid = 0.5 * (below + above);
+        if exists(mid)? {
+            above = mid;
+        } else {
+            below = mid;
+        }
+    }
+    Ok(Some(above))
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -267,6 +317,22 @@ mod tests {
             let sweep = crate::sweep::sweep_angle(&h, 5.0, fp.delta);
             assert!((sweep - (std::f64::consts::PI - 2.5)).abs() < 1e-12);
         }
+    }
+
+    #[test]
+    fn the_saddle_node_is_where_the_pair_is_born() {
+        let h = fig7();
+        let v = saddle_node_speed(&h, &Model::GravityFree, 1.0, 20.0, 64, DEFAULT_GRID)
+            .unwrap()
+            .unwrap();
+        let above = fixed_points(&h, v * (1.0 + 1e-8), &Model::GravityFree, DEFAULT_GRID).unwrap();
+        let below = fixed_points(&h, v * (1.0 - 1e-8), &Model::GravityFree, DEFAULT_GRID).unwrap();
+        assert!(below.is_empty() && above.len() == 2, "{below:?} {above:?}");
+        // λ = 1 at the fold (2.27).
+        assert!(
+            above.iter().all(|f| (f.multiplier - 1.0).abs() < 1e-2),
+            "{above:?}"
+        );
     }
 
     #[test]

@@ -137,6 +137,28 @@ fn stance_options(rtol: f64, atol: f64, max_steps: usize, method: &str) -> PyRes
     })
 }
 
+fn fixed_point_model(
+    stance: &str,
+    rtol: f64,
+    atol: f64,
+    max_steps: usize,
+    method: &str,
+) -> PyResult<FixedPointModel> {
+    match stance {
+        "gravity-free" => Ok(FixedPointModel::GravityFree),
+        "gravity" => {
+            let opts = stance_options(rtol, atol, max_steps, method)?;
+            slip_core::evaluate::check_stance_options(&opts).map_err(to_py)?;
+            Ok(FixedPointModel::Gravity(opts))
+        }
+        other => Err(to_py(slip_core::Error::InvalidOption {
+            name: "stance",
+            value: other.to_owned(),
+            allowed: "'gravity-free', 'gravity'",
+        })),
+    }
+}
+
 /// Allocates the output columns of a map batch of `n` points as numpy arrays, lets `fill` write
 /// them (with the GIL released by the caller's helper) and returns them by name.
 fn map_columns<'py>(
@@ -543,25 +565,34 @@ impl PyHopper {
         max_steps: usize,
         method: &str,
     ) -> PyResult<(Vec<f64>, Vec<f64>)> {
-        let model = match stance {
-            "gravity-free" => FixedPointModel::GravityFree,
-            "gravity" => {
-                let opts = stance_options(rtol, atol, max_steps, method)?;
-                slip_core::evaluate::check_stance_options(&opts).map_err(to_py)?;
-                FixedPointModel::Gravity(opts)
-            }
-            other => {
-                return Err(to_py(slip_core::Error::InvalidOption {
-                    name: "stance",
-                    value: other.to_owned(),
-                    allowed: "'gravity-free', 'gravity'",
-                }));
-            }
-        };
+        let model = fixed_point_model(stance, rtol, atol, max_steps, method)?;
         let fps = py
             .detach(|| for_law!(self.hopper, h => fixed_points::fixed_points(h, v, &model, grid)))
             .map_err(to_py)?;
         Ok(fps.iter().map(|f| (f.delta, f.multiplier)).unzip())
+    }
+
+    /// The saddle-node speed in [v_lo, v_hi], or None.
+    #[pyo3(signature = (v_lo, v_hi, scan, stance, grid, rtol, atol, max_steps, method))]
+    #[allow(clippy::too_many_arguments)]
+    fn saddle_node_speed(
+        &self,
+        py: Python<'_>,
+        v_lo: f64,
+        v_hi: f64,
+        scan: usize,
+        stance: &str,
+        grid: usize,
+        rtol: f64,
+        atol: f64,
+        max_steps: usize,
+        method: &str,
+    ) -> PyResult<Option<f64>> {
+        let model = fixed_point_model(stance, rtol, atol, max_steps, method)?;
+        py.detach(|| {
+            for_law!(self.hopper, h => fixed_points::saddle_node_speed(h, &model, v_lo, v_hi, scan, grid))
+        })
+        .map_err(to_py)
     }
 
     /// Δψ and ∂Δψ/∂δ (NaN unless `derivative`) at one point, without numpy.
