@@ -162,3 +162,25 @@ def test_saddle_node_is_where_the_reference_sweep_first_reaches_pi_minus_2_beta(
 
     target = math.pi - 2 * beta
     assert max_sweep(v_sn * (1 - 1e-5)) < target < max_sweep(v_sn * (1 + 1e-5))
+
+
+def test_section_3_2_1_gap_onset_speeds():
+    """Section 3.2.1: the gap opens at v̄_GP = 1.7162 for the gravity-free map (β = 0.961,
+    c/m = 0.01839, η0 = 0.173) and at 1.697 with gravity in stance (c/m = 0.03839, η0 = 0.17),
+    each within 0.2 % (SPEC §4.3: sensitive to the last printed digits of β and η0). The
+    saddle node of the first, 1.5128, is where the paper's speed range starts (1.515)."""
+    free = slipfast.Hopper(slipfast.AirSpring(0.01839), eta0=0.173, beta=0.961)
+    v_free = free.gap_onset_speed()
+    assert v_free is not None and abs(v_free / 1.7162 - 1) < 2e-3
+    sn = free.saddle_node_speed()
+    assert sn is not None and abs(sn / 1.515 - 1) < 2e-3
+    grav = slipfast.Hopper(slipfast.AirSpring(0.03839), eta0=0.17, beta=0.961)
+    v_grav = grav.gap_onset_speed(stance="gravity")
+    assert v_grav is not None and abs(v_grav / 1.697 - 1) < 2e-3
+    # Just above v̄_GP the map stumbles somewhere in (0, β); just below it does not.
+    for hopper, v, stance in [(free, v_free, "gravity-free"), (grav, v_grav, "gravity")]:
+        d = np.linspace(0.0, hopper.beta, 20001)[1:-1]
+        above = hopper.return_map(np.full(d.size, v * (1 + 1e-4)), d, stance=stance)
+        below = hopper.return_map(np.full(d.size, v * (1 - 1e-4)), d, stance=stance)
+        assert np.any(above.status == slipfast.Status.STUMBLE)
+        assert not np.any(below.status == slipfast.Status.STUMBLE)

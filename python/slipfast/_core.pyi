@@ -95,6 +95,18 @@ class Hopper:
         max_steps: int,
         method: str,
     ) -> tuple[list[float], list[float]]: ...
+    def gap_onset_speed(
+        self,
+        v_lo: float,
+        v_hi: float,
+        scan: int,
+        stance: str,
+        grid: int,
+        rtol: float,
+        atol: float,
+        max_steps: int,
+        method: str,
+    ) -> float | None: ...
     def saddle_node_speed(
         self,
         v_lo: float,

@@ -552,8 +552,10 @@ class Hopper:
         )
 
     def natural_speed(self) -> float:
-        """The spring's speed scale: η0 √(k/m) (linear; k̃ = 1 there, the change of type) or
-        √(c/m)/η0 (air springs; c̃ = 1)."""
+        """The spring's speed scale: η0 √(k/m) (linear) or √(c/m)/η0 (air springs).
+
+        At it k̃ = 1 (the linear spring's change of type) or c̃ = 1.
+        """
         law = self.spring
         if isinstance(law, LinearSpring):
             return self.eta0 * math.sqrt(law.k / self.m)
@@ -591,6 +593,68 @@ class Hopper:
         8.139
 
         """
+        return self._speed_search(
+            self._core.saddle_node_speed,
+            (v_min, v_max, stance, scan, grid),
+            (rtol, atol, max_steps, method),
+        )
+
+    def gap_onset_speed(
+        self,
+        v_min: float | None = None,
+        v_max: float | None = None,
+        *,
+        stance: Stance | None = None,
+        scan: int = 64,
+        grid: int | None = None,
+        rtol: float = DEFAULT_RTOL,
+        atol: float = DEFAULT_ATOL,
+        max_steps: int = DEFAULT_MAX_STEPS,
+        method: Method = DEFAULT_METHOD,
+    ) -> float | None:
+        """The gap's onset v̄_GP: where the map first stumbles inside the touchdown range.
+
+        That is where (2.26) first fails (section 2.1.5). The least stumble margin over δ (the
+        discriminant of (2.26) for upward liftoffs below the touchdown height, located on a
+        clustered grid and refined by golden section) is bisected to zero in v to a relative 1e-10
+        after a geometric scan of [v_min, v_max]. The default v_min is the saddle-node speed: the
+        gap is the "second critical speed" of section 2.1.5, and the stumbles of slower hoppers
+        (below v̄_SN, where no gait exists; with gravity in stance they cover much of the touchdown
+        range) are not it. The default v_max is 20 times :meth:`natural_speed`. Points where the
+        liftoff energy is insufficient (``Status.NO_LIFTOFF_ENERGY``, SPEC §4.7) are not part of the
+        gap.
+
+        Returns
+        -------
+        float or None
+            v̄_GP, or None if the gap is open at ``v_min`` already or nowhere up to ``v_max``.
+
+        Examples
+        --------
+        >>> import slipfast
+        >>> hopper = slipfast.Hopper(slipfast.AirSpring(0.01839), eta0=0.173, beta=0.961)
+        >>> round(hopper.gap_onset_speed(), 4)   # section 3.2.1 prints 1.7162
+        1.7155
+
+        """
+        if v_min is None:
+            v_min = self.saddle_node_speed(
+                stance=stance, scan=scan, grid=grid, rtol=rtol, atol=atol,
+                max_steps=max_steps, method=method,
+            )  # fmt: skip
+        return self._speed_search(
+            self._core.gap_onset_speed,
+            (v_min, v_max, stance, scan, grid),
+            (rtol, atol, max_steps, method),
+        )
+
+    def _speed_search(
+        self,
+        search: Any,
+        what: tuple[float | None, float | None, str | None, int, int | None],
+        tolerances: tuple[float, float, int, str],
+    ) -> float | None:
+        v_min, v_max, stance, scan, grid = what
         if stance is None:
             stance = "gravity" if self.pitching else "gravity-free"
         _check_stance(stance)
@@ -598,7 +662,8 @@ class Hopper:
         lo = 0.02 * vn if v_min is None else real_parameter("v_min", v_min)
         hi = 20.0 * vn if v_max is None else real_parameter("v_max", v_max)
         default_grid = 512 if stance == "gravity-free" else 128
-        return self._core.saddle_node_speed(
+        rtol, atol, max_steps, method = tolerances
+        result: float | None = search(
             lo,
             hi,
             _positive_int("scan", scan),
@@ -609,6 +674,7 @@ class Hopper:
             _positive_int("max_steps", max_steps),
             _check_method(method),
         )
+        return result
 
     def simulate(
         self,

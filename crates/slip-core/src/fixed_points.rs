@@ -291,6 +291,136 @@ pub fn saddle_node_speed<S: Spring>(
     Ok(Some(above))
 }
 
+/// How far the flight after a stance at (v, δ) is from stumbling: positive when it reaches the
+/// touchdown height on a descending branch (or lifts off above it), negative when it stumbles,
+/// and, for an upward liftoff below the touchdown height, the discriminant of (2.26) (its
+/// apex's excess over the touchdown height, times 2g) in units of v², which passes zero where
+/// the gap opens. `None` where the stance itself is undefined.
+fn stumble_margin<S: Spring>(hopper: &Hopper<S>, v: f64, delta: f64, model: &Model) -> Option<f64> {
+    let p = hopper.params();
+    match model {
+        Model::GravityFree => {
+            let l = gravity_free::stance_map(hopper, v, delta);
+            if l.status != Status::Ok {
+                return None;
+            }
+            let half = 0.5 * l.sweep;
+            let below = (p.beta + half).cos() * half.sin() < 0.0;
+            if !below {
+                return Some(1.0);
+            }
+            let theta = l.delta_lo;
+            if theta <= 0.0 {
+                return Some(-1.0);
+            }
+            // (2.26): sin²θ + (1 − S) cos²θ, 1 − S = (4gη0/v²) cos(β + Δψ/2) sin(Δψ/2)
+            let oms = (half + p.beta).cos() * half.sin() * (4.0 * p.g * p.eta0 / (v * v));
+            Some(theta.sin().powi(2) + oms * theta.cos().powi(2))
+        }
+        Model::Gravity(opts) => {
+            let l = gravity::stance_map(hopper, v, delta, opts);
+            if l.status != Status::Ok {
+                return None;
+            }
+            let (y, vy) = (l.state[1], l.state[3]);
+            let y_td = p.eta0 * p.beta.sin();
+            if y >= y_td {
+                return Some(1.0);
+            }
+            if vy <= 0.0 {
+                return Some(-1.0);
+            }
+            Some((vy * vy + 2.0 * p.g * (y - y_td)) / (v * v))
+        }
+    }
+}
+
+/// The smallest stumble margin over the touchdown range at speed v: a grid of `n` points
+/// clustered at both ends, refined around its smallest value by golden-section search.
+fn least_margin<S: Spring>(hopper: &Hopper<S>, v: f64, model: &Model, n: usize) -> f64 {
+    let beta = hopper.params().beta;
+    let lo = beta - std::f64::consts::FRAC_PI_2;
+    let at = |u: f64| lo + (beta - lo) * u * u * (3.0 - 2.0 * u);
+    let m = |u: f64| stumble_margin(hopper, v, at(u), model).unwrap_or(f64::INFINITY);
+    let us: Vec<f64> = (1..n).map(|i| i as f64 / n as f64).collect();
+    let vals: Vec<f64> = us.iter().map(|&u| m(u)).collect();
+    let Some((k, &best)) = vals.iter().enumerate().min_by(|a, b| a.1.total_cmp(b.1)) else {
+        return f64::INFINITY;
+    };
+    if best < 0.0 || !best.is_finite() {
+        return best;
+    }
+    // Golden-section search in the cell around the smallest sample.
+    let (mut a, mut b) = (
+        if k == 0 { 0.0 } else { us[k - 1] },
+        if k + 1 == us.len() { 1.0 } else { us[k + 1] },
+    );
+    const R: f64 = 0.618_033_988_749_894_8;
+    let (mut c, mut d) = (b - R * (b - a), a + R * (b - a));
+    let (mut fc, mut fd) = (m(c), m(d));
+    for _ in 0..80 {
+        if fc < fd {
+            (b, d, fd) = (d, c, fc);
+            c = b - R * (b - a);
+            fc = m(c);
+        } else {
+            (a, c, fc) = (c, d, fd);
+            d = a + R * (b - a);
+            fd = m(d);
+        }
+    }
+    best.min(fc).min(fd)
+}
+
+/// The gap's onset v̄_GP: the lowest speed in [v_lo, v_hi] at which the map stumbles
+/// somewhere inside the touchdown range ((2.26) fails; SPEC §4.7's no-liftoff-energy points
+/// are not part of the gap). Scanned on `scan` geometric steps, then the least stumble margin
+/// over δ is bisected to zero in v to a relative 1e-10. `None` if the gap is open at `v_lo`
+/// already or nowhere in the range.
+pub fn gap_onset_speed<S: Spring>(
+    hopper: &Hopper<S>,
+    model: &Model,
+    v_lo: f64,
+    v_hi: f64,
+    scan: usize,
+    grid: usize,
+) -> Result<Option<f64>, Error> {
+    if !(v_lo.is_finite() && v_lo > 0.0 && v_hi.is_finite() && v_hi > v_lo) {
+        return Err(Error::InvalidParameter {
+            name: "v_range",
+            value: v_lo,
+            range: "0 < v_min < v_max, finite",
+        });
+    }
+    let open = |v: f64| least_margin(hopper, v, model, grid) < 0.0;
+    if open(v_lo) {
+        return Ok(None);
+    }
+    let ratio = (v_hi / v_lo).powf(1.0 / scan.max(1) as f64);
+    let (mut below, mut above) = (v_lo, None);
+    let mut v = v_lo;
+    for _ in 0..scan.max(1) {
+        v *= ratio;
+        if open(v) {
+            above = Some(v);
+            break;
+        }
+        below = v;
+    }
+    let Some(mut above) = above else {
+        return Ok(None);
+    };
+    while above - below > 1e-10 * above {
+        let mid = 0.5 * (below + above);
+        if open(mid) {
+            above = mid;
+        } else {
+            below = mid;
+        }
+    }
+    Ok(Some(above))
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

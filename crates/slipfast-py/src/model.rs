@@ -595,6 +595,29 @@ impl PyHopper {
         .map_err(to_py)
     }
 
+    /// The gap's onset speed in [v_lo, v_hi], or None.
+    #[pyo3(signature = (v_lo, v_hi, scan, stance, grid, rtol, atol, max_steps, method))]
+    #[allow(clippy::too_many_arguments)]
+    fn gap_onset_speed(
+        &self,
+        py: Python<'_>,
+        v_lo: f64,
+        v_hi: f64,
+        scan: usize,
+        stance: &str,
+        grid: usize,
+        rtol: f64,
+        atol: f64,
+        max_steps: usize,
+        method: &str,
+    ) -> PyResult<Option<f64>> {
+        let model = fixed_point_model(stance, rtol, atol, max_steps, method)?;
+        py.detach(|| {
+            for_law!(self.hopper, h => fixed_points::gap_onset_speed(h, &model, v_lo, v_hi, scan, grid))
+        })
+        .map_err(to_py)
+    }
+
     /// Δψ and ∂Δψ/∂δ (NaN unless `derivative`) at one point, without numpy.
     fn sweep_angle_scalar(&self, v: f64, delta: f64, derivative: bool) -> PyResult<(f64, f64)> {
         let (mut x, mut dx) = ([f64::NAN], [f64::NAN]);
