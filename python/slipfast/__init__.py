@@ -19,7 +19,7 @@ from slipfast._core import __version__
 from slipfast.exceptions import IntegrationError, InvalidParameterError, SlipError
 from slipfast.hopper import Hopper
 from slipfast.nondimensional import Groups
-from slipfast.results import FixedPoints, MapResult, StanceResult
+from slipfast.results import FixedPoints, LyapunovResult, MapResult, StanceResult
 from slipfast.springs import AirSpring, AirSpringLLS, LinearSpring, Spring
 from slipfast.status import Status
 from slipfast.trajectory import Phase, Samples, Trajectory
@@ -33,6 +33,7 @@ __all__ = [
     "IntegrationError",
     "InvalidParameterError",
     "LinearSpring",
+    "LyapunovResult",
     "MapResult",
     "Phase",
     "Samples",

@@ -95,6 +95,21 @@ class Hopper:
         max_steps: int,
         method: str,
     ) -> tuple[list[float], list[float]]: ...
+    def lyapunov(
+        self,
+        v: _F64,
+        delta0: _F64,
+        n_max: int,
+        tol: float,
+        full: bool,
+        stance: str,
+        rtol: float,
+        atol: float,
+        max_steps: int,
+        method: str,
+        n_threads: int | None = None,
+        progress: Callable[[int], None] | None = None,
+    ) -> tuple[_F64, npt.NDArray[np.uint64], npt.NDArray[np.int8]]: ...
     def gap_onset_speed(
         self,
         v_lo: float,

@@ -14,7 +14,7 @@ from slipfast._progress import progress_callback
 from slipfast._validate import broadcast_points, real_parameter, thread_count
 from slipfast.exceptions import InvalidParameterError
 from slipfast.nondimensional import Groups, groups_of, unit_hopper
-from slipfast.results import FixedPoints, MapResult, StanceResult
+from slipfast.results import FixedPoints, LyapunovResult, MapResult, StanceResult
 from slipfast.springs import AirSpring, AirSpringLLS, LinearSpring, Spring
 from slipfast.status import Status
 from slipfast.trajectory import Trajectory
@@ -550,6 +550,81 @@ class Hopper:
         return FixedPoints(
             float(v), np.asarray(delta, dtype=np.float64), np.asarray(mult, dtype=np.float64)
         )
+
+    def lyapunov(
+        self,
+        v: ArrayLike,
+        *,
+        delta0: ArrayLike | None = None,
+        n_max: int = 10_000,
+        tol: float = 1e-6,
+        full: bool = False,
+        stance: Stance | None = None,
+        rtol: float = DEFAULT_RTOL,
+        atol: float = DEFAULT_ATOL,
+        max_steps: int = DEFAULT_MAX_STEPS,
+        method: Method = DEFAULT_METHOD,
+        n_threads: int | None = None,
+        progress: bool | None = None,
+    ) -> LyapunovResult:
+        """Lyapunov exponents of δ ↦ P₂(v̄, δ) by (3.1), with the stopping rule (3.2).
+
+        λ_K = (1/K) Σ ln |dP₂/dδ(δ_i)| along the orbit of ``delta0``, with the exact derivative;
+        the sum stops at the first K with |λ_K − λ_{K−1}| < ``tol`` (K < ``n_max``), or runs all
+        ``n_max`` iterations with ``full=True`` (SPEC §5: the rule can stop early by
+        coincidence, so K is returned with every exponent). Orbits are computed in parallel.
+
+        Parameters
+        ----------
+        v : float or array_like
+            Speeds v̄ (finite, > 0).
+        delta0 : float or array_like, optional
+            Starting touchdown angles (default β/2); broadcast against ``v``.
+        n_max, tol : int, float, default 10000, 1e-6
+            N̄ and ε of (3.2).
+        full : bool, default False
+            Run all ``n_max`` iterations.
+        stance, rtol, atol, max_steps, method, n_threads, progress
+            As for :meth:`return_map`.
+
+        Returns
+        -------
+        LyapunovResult
+            ``exponent``, ``iterations`` (K) and ``status`` (why an orbit ended early).
+
+        Examples
+        --------
+        >>> import slipfast
+        >>> hopper = slipfast.Hopper(slipfast.AirSpring(0.01839), eta0=0.173, beta=0.961)
+        >>> res = hopper.lyapunov([1.60, 1.714], full=True)   # Figure 12
+        >>> res.chaotic.tolist()
+        [False, True]
+
+        """
+        if stance is None:
+            stance = "gravity" if self.pitching else "gravity-free"
+        _check_stance(stance)
+        if isinstance(full, bool) is False:
+            raise TypeError("full must be a bool")
+        d0 = 0.5 * self.beta if delta0 is None else delta0
+        shape, scalar, (vf, df) = broadcast_points(v=v, delta0=d0)
+        exp, its, st = self._core.lyapunov(
+            vf,
+            df,
+            _positive_int("n_max", n_max),
+            real_parameter("tol", tol),
+            full,
+            stance,
+            real_parameter("rtol", rtol),
+            real_parameter("atol", atol),
+            _positive_int("max_steps", max_steps),
+            _check_method(method),
+            thread_count(n_threads),
+            progress_callback(progress, vf.size * 1000),
+        )
+        if scalar:
+            return LyapunovResult(float(exp[0]), int(its[0]), Status(int(st[0])))
+        return LyapunovResult(exp.reshape(shape), its.reshape(shape), st.reshape(shape))
 
     def natural_speed(self) -> float:
         """The spring's speed scale: η0 √(k/m) (linear) or √(c/m)/η0 (air springs).

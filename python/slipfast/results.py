@@ -173,3 +173,30 @@ class FixedPoints:
 
     def __len__(self) -> int:
         return int(self.delta.size)
+
+
+@dataclass(frozen=True)
+class LyapunovResult:
+    """Lyapunov exponents (3.1) of the one-dimensional map, one per starting point.
+
+    Attributes
+    ----------
+    exponent : float or ndarray
+        λ_K (NaN where the orbit left the map's domain).
+    iterations : int or ndarray
+        K, the iterations summed: where the rule (3.2) stopped, N̄, or where the orbit ended.
+    status : Status or ndarray of int8
+        ``Status.OK``, or why the orbit ended (``STUMBLE`` into the gap, ``REVERSAL``, ...).
+
+    """
+
+    exponent: FloatOrArray
+    iterations: int | npt.NDArray[np.uint64]
+    status: StatusOrArray
+
+    @property
+    def chaotic(self) -> bool | npt.NDArray[np.bool_]:
+        """Where the exponent is positive."""
+        e = np.asarray(self.exponent)
+        out = np.asarray(np.nan_to_num(e, nan=-np.inf) > 0.0)
+        return bool(out) if out.ndim == 0 else out

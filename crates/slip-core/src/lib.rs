@@ -23,6 +23,7 @@ pub mod gravity;
 pub mod gravity_free;
 pub mod hopper;
 pub mod hybrid;
+pub mod lyapunov;
 pub mod ode;
 pub mod pitch;
 pub mod quadrature;

@@ -12,6 +12,7 @@ use slip_core::exact::{
 };
 use slip_core::fixed_points::{self, Model as FixedPointModel};
 use slip_core::gravity::StanceOptions;
+use slip_core::lyapunov::{self, Exponent, Rule as LyapunovRule};
 use slip_core::ode::{Limits, Method, Tolerances};
 use slip_core::pitch::Touchdown;
 use slip_core::simulate::{self, Sample, StanceModel};
@@ -67,6 +68,13 @@ impl PySpring {
 pub struct PyHopper {
     hopper: Hopper<SpringLaw>,
 }
+
+/// Exponents, iterations and statuses of a Lyapunov batch.
+type LyapunovArrays<'py> = (
+    Bound<'py, PyArray1<f64>>,
+    Bound<'py, PyArray1<u64>>,
+    Bound<'py, PyArray1<i8>>,
+);
 
 /// Values and, when asked for, their derivatives.
 type ValuesAndDerivatives<'py> = (Bound<'py, PyArray1<f64>>, Option<Bound<'py, PyArray1<f64>>>);
@@ -616,6 +624,43 @@ impl PyHopper {
             for_law!(self.hopper, h => fixed_points::gap_onset_speed(h, &model, v_lo, v_hi, scan, grid))
         })
         .map_err(to_py)
+    }
+
+    /// Lyapunov exponents (3.1)–(3.2) at every (v[i], delta0[i]): (exponent, iterations,
+    /// status) arrays.
+    #[pyo3(signature = (v, delta0, n_max, tol, full, stance, rtol, atol, max_steps, method, n_threads=None, progress=None))]
+    #[allow(clippy::too_many_arguments)]
+    fn lyapunov<'py>(
+        &self,
+        py: Python<'py>,
+        v: PyReadonlyArray1<'py, f64>,
+        delta0: PyReadonlyArray1<'py, f64>,
+        n_max: usize,
+        tol: f64,
+        full: bool,
+        stance: &str,
+        rtol: f64,
+        atol: f64,
+        max_steps: usize,
+        method: &str,
+        n_threads: Option<usize>,
+        progress: Option<Bound<'py, PyAny>>,
+    ) -> PyResult<LyapunovArrays<'py>> {
+        let model = fixed_point_model(stance, rtol, atol, max_steps, method)?;
+        let rule = LyapunovRule { n_max, tol, full };
+        let (v, delta0) = (v.as_slice()?, delta0.as_slice()?);
+        let exec = executor(n_threads)?;
+        let mut out = vec![Exponent::default(); v.len()];
+        run_detached(py, progress.as_ref(), |between| {
+            for_law!(self.hopper, h => lyapunov::exponents(
+                h, v, delta0, &model, &rule, &exec, &mut out, between
+            ))
+        })?;
+        Ok((
+            PyArray1::from_iter(py, out.iter().map(|e| e.exponent)),
+            PyArray1::from_iter(py, out.iter().map(|e| e.iterations as u64)),
+            PyArray1::from_iter(py, out.iter().map(|e| e.status.code())),
+        ))
     }
 
     /// Δψ and ∂Δψ/∂δ (NaN unless `derivative`) at one point, without numpy.

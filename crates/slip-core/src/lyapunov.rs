@@ -1,0 +1,200 @@
+//! Lyapunov exponents of the one-dimensional map δ ↦ P₂(v̄, δ), (3.1) with the stopping rule
+//! (3.2), from exact derivatives along the orbit.
+
+use crate::batch::Executor;
+use crate::error::Error;
+use crate::evaluate::Between;
+use crate::fixed_points::Model;
+use crate::gravity;
+use crate::gravity_free;
+use crate::hopper::Hopper;
+use crate::spring::Spring;
+use crate::status::Status;
+use num_dual::Dual64;
+
+/// The exponent of one orbit.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Exponent {
+    /// λ_K of (3.1) (NaN when the orbit left the map's domain).
+    pub exponent: f64,
+    /// Iterations K summed.
+    pub iterations: usize,
+    /// [`Status::Ok`], or why the orbit ended (a stumble into the gap, a reversal, …).
+    pub status: Status,
+}
+
+impl Default for Exponent {
+    fn default() -> Self {
+        Self {
+            exponent: f64::NAN,
+            iterations: 0,
+            status: Status::NanInput,
+        }
+    }
+}
+
+/// How to run an orbit: at most `n_max` iterations, stopping early by (3.2) when
+/// |λ_K − λ_{K−1}| < `tol` unless `full`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Rule {
+    /// N̄ of (3.2).
+    pub n_max: usize,
+    /// ε of (3.2).
+    pub tol: f64,
+    /// Run all N̄ iterations (SPEC §5: the rule can stop early by coincidence).
+    pub full: bool,
+}
+
+/// δ_{n+1} and dδ_{n+1}/dδ_n, or the status where the step is undefined.
+fn step<S: Spring>(
+    hopper: &Hopper<S>,
+    v: f64,
+    delta: f64,
+    model: &Model,
+) -> Result<(f64, f64), Status> {
+    match model {
+        Model::GravityFree => {
+            let s = gravity_free::return_map(
+                hopper,
+                Dual64::from_re(v),
+                Dual64::from_re(delta).derivative(),
+            );
+            if s.status == Status::Ok {
+                Ok((s.delta.re, s.delta.eps))
+            } else {
+                Err(s.status)
+            }
+        }
+        Model::Gravity(opts) => {
+            let j = gravity::return_map_jacobian(hopper, v, delta, opts);
+            if j.step.status == Status::Ok {
+                Ok((j.step.delta, j.map[(1, 1)]))
+            } else {
+                Err(j.step.status)
+            }
+        }
+    }
+}
+
+/// The Lyapunov exponent (3.1) of the orbit of δ0 at speed v, with the rule (3.2).
+pub fn exponent<S: Spring>(
+    hopper: &Hopper<S>,
+    v: f64,
+    delta0: f64,
+    model: &Model,
+    rule: &Rule,
+) -> Exponent {
+    if v.is_nan() || delta0.is_nan() {
+        return Exponent::default();
+    }
+    let mut delta = delta0;
+    let mut sum = 0.0;
+    let mut previous = f64::NAN;
+    for k in 1..=rule.n_max {
+        let (next, slope) = match step(hopper, v, delta, model) {
+            Ok(s) => s,
+            Err(status) => {
+                return Exponent {
+                    exponent: f64::NAN,
+                    iterations: k - 1,
+                    status,
+                };
+            }
+        };
+        sum += slope.abs().ln();
+        let lambda = sum / k as f64;
+        if !rule.full && k > 1 && (lambda - previous).abs() < rule.tol {
+            return Exponent {
+                exponent: lambda,
+                iterations: k,
+                status: Status::Ok,
+            };
+        }
+        previous = lambda;
+        delta = next;
+    }
+    Exponent {
+        exponent: previous,
+        iterations: rule.n_max,
+        status: Status::Ok,
+    }
+}
+
+/// Speeds per chunk between interruption checks (an orbit of 10⁴ gravity-free steps takes a few
+/// milliseconds).
+pub const LYAPUNOV_CHUNK: usize = 16;
+
+/// The exponents at every (v[i], δ0[i]), in parallel, into `out`.
+#[allow(clippy::too_many_arguments)]
+pub fn exponents<S: Spring>(
+    hopper: &Hopper<S>,
+    v: &[f64],
+    delta0: &[f64],
+    model: &Model,
+    rule: &Rule,
+    exec: &Executor,
+    out: &mut [Exponent],
+    between: Between<'_>,
+) -> Result<(), Error> {
+    if v.len() != delta0.len() || out.len() != v.len() {
+        return Err(Error::InvalidInput(
+            "v, delta0 and the output must have the same length",
+        ));
+    }
+    if rule.n_max < 2 {
+        return Err(Error::InvalidParameter {
+            name: "n_max",
+            value: rule.n_max as f64,
+            range: "an integer >= 2",
+        });
+    }
+    if !(rule.tol.is_finite() && rule.tol > 0.0) {
+        return Err(Error::InvalidParameter {
+            name: "tol",
+            value: rule.tol,
+            range: "finite and > 0",
+        });
+    }
+    crate::evaluate::check_speeds(hopper.params().m, v)?;
+    crate::evaluate::check_angles(delta0)?;
+    if hopper.params().d != 0.0 {
+        return Err(Error::InvalidInput(
+            "Lyapunov exponents of the pitching map (d > 0) are not available",
+        ));
+    }
+    let eval = |i: usize| exponent(hopper, v[i], delta0[i], model, rule);
+    exec.map_chunked(
+        v.len(),
+        LYAPUNOV_CHUNK,
+        &eval,
+        |start, recs: &[Exponent]| out[start..start + recs.len()].copy_from_slice(recs),
+        between,
+    )
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::hopper::Params;
+    use crate::spring::LinearSpring;
+
+    #[test]
+    fn a_stable_gait_has_the_log_of_its_multiplier() {
+        let h = Hopper::new(LinearSpring { k: 100.0 }, Params::new(1.0, 1.5, 1.25)).unwrap();
+        let fps = crate::fixed_points::fixed_points(&h, 5.0, &Model::GravityFree, 512).unwrap();
+        let stable = fps.iter().find(|f| f.stable()).unwrap();
+        let rule = Rule {
+            n_max: 20_000,
+            tol: 1e-6,
+            full: true,
+        };
+        let e = exponent(&h, 5.0, stable.delta + 1e-3, &Model::GravityFree, &rule);
+        assert_eq!(e.status, Status::Ok);
+        assert_eq!(e.iterations, 20_000);
+        // The orbit converges: λ → ln |λ₂| as the transient's weight decays like 1/N.
+        assert!(
+            (e.exponent - stable.multiplier.abs().ln()).abs() < 2e-3,
+            "{e:?} {stable:?}"
+        );
+    }
+}

@@ -1,0 +1,84 @@
+"""Lyapunov exponents (3.1)–(3.2) of the gravity-free map against a SciPy orbit and Figure 12."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+import slipfast
+from reference import scipy_map
+from slipfast import Status
+
+FIG12 = {"c": 0.01839, "eta0": 0.173, "beta": 0.961}  # m = 1, g = 9.81
+
+
+def fig12():
+    return slipfast.Hopper(slipfast.AirSpring(FIG12["c"]), eta0=FIG12["eta0"], beta=FIG12["beta"])
+
+
+def test_the_exponent_is_the_reference_orbit_average():
+    """At v̄ = 1.6 (a stable period-2 regime: orbits do not separate) the exponent over 1500
+    iterations equals the average of ln|dP₂/dδ| along the SciPy reference orbit, its
+    derivative by Richardson central differences."""
+    c, eta0, beta = FIG12["c"], FIG12["eta0"], FIG12["beta"]
+    v, n = 1.6, 1500
+
+    def ref(d):
+        return scipy_map.return_map("air", c, 1.0, eta0, beta, 9.81, v, d)["delta"]
+
+    def slope(d, h=1e-6):
+        c1 = (ref(d + h) - ref(d - h)) / (2 * h)
+        c2 = (ref(d + 2 * h) - ref(d - 2 * h)) / (4 * h)
+        return (4 * c1 - c2) / 3
+
+    d, total = 0.5 * beta, 0.0
+    for _ in range(n):
+        total += math.log(abs(slope(d)))
+        d = ref(d)
+    ours = fig12().lyapunov(v, n_max=n, full=True)
+    assert ours.status == Status.OK and ours.iterations == n
+    assert abs(ours.exponent - total / n) < 1e-6
+
+
+def test_figure_12_exponent_turns_positive_near_1_713():
+    """Section 3.2.1: λ > 0 from v̄_Chaos ≈ 1.713, before the gap at 1.7162 (gravity-free), within
+    0.2 %. All 10⁴ iterations (full=True): the rule (3.2) can stop early by coincidence."""
+    v = np.linspace(1.70, 1.7150, 151)
+    res = fig12().lyapunov(v, full=True)
+    assert np.all(res.status == Status.OK)
+    positive = v[res.exponent > 0]
+    assert positive.size and abs(positive[0] / 1.713 - 1) < 2e-3
+    # Period-doubled but not chaotic just below: negative exponents there.
+    assert np.all(res.exponent[v < 1.705] < 0)
+
+
+def test_the_rule_stops_early_and_reports_k():
+    res = fig12().lyapunov([1.55, 1.60], tol=1e-6)
+    assert np.all(res.status == Status.OK)
+    assert np.all(res.iterations < 10_000)
+    full = fig12().lyapunov([1.55, 1.60], full=True)
+    assert np.all(full.iterations == 10_000)
+    # Where the rule stopped, the exponent is near the full one (not necessarily within tol).
+    assert np.all(np.abs(np.asarray(res.exponent) - np.asarray(full.exponent)) < 0.05)
+
+
+def test_orbits_that_leave_the_domain_say_why():
+    # Past the gap's onset many orbits stumble into it (Figure 6(d)'s fate).
+    hopper = slipfast.Hopper(slipfast.LinearSpring(100.0), eta0=1.5, beta=1.25)
+    res = hopper.lyapunov(6.0, delta0=0.1)
+    assert res.status == Status.STUMBLE and math.isnan(res.exponent) and res.iterations < 100
+
+
+def test_results_do_not_depend_on_the_thread_count():
+    v = np.linspace(1.6, 1.716, 40)
+    one = fig12().lyapunov(v, full=True, n_max=2000, n_threads=1)
+    two = fig12().lyapunov(v, full=True, n_max=2000, n_threads=2)
+    np.testing.assert_array_equal(one.exponent, two.exponent)
+
+
+@pytest.mark.parametrize(("kw", "name"), [({"n_max": 1}, "n_max"), ({"tol": 0.0}, "tol")])
+def test_bad_input(kw, name):
+    with pytest.raises(slipfast.InvalidParameterError, match=name):
+        fig12().lyapunov(1.6, **kw)
