@@ -19,7 +19,7 @@ from slipfast._core import __version__
 from slipfast.exceptions import IntegrationError, InvalidParameterError, SlipError
 from slipfast.hopper import Hopper
 from slipfast.nondimensional import Groups
-from slipfast.results import FixedPoints, LyapunovResult, MapResult, StanceResult
+from slipfast.results import Basins, FixedPoints, LyapunovResult, MapResult, StanceResult
 from slipfast.springs import AirSpring, AirSpringLLS, LinearSpring, Spring
 from slipfast.status import Status
 from slipfast.trajectory import Phase, Samples, Trajectory
@@ -27,6 +27,7 @@ from slipfast.trajectory import Phase, Samples, Trajectory
 __all__ = [
     "AirSpring",
     "AirSpringLLS",
+    "Basins",
     "FixedPoints",
     "Groups",
     "Hopper",

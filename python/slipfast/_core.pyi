@@ -95,6 +95,21 @@ class Hopper:
         max_steps: int,
         method: str,
     ) -> tuple[list[float], list[float]]: ...
+    def basins(
+        self,
+        v: _F64,
+        delta0: _F64,
+        n_max: int,
+        k_max: int,
+        tol: float,
+        stance: str,
+        rtol: float,
+        atol: float,
+        max_steps: int,
+        method: str,
+        n_threads: int | None = None,
+        progress: Callable[[int], None] | None = None,
+    ) -> tuple[npt.NDArray[np.uint32], npt.NDArray[np.int8], npt.NDArray[np.uint32], _F64]: ...
     def lyapunov(
         self,
         v: _F64,

@@ -14,7 +14,7 @@ from slipfast._progress import progress_callback
 from slipfast._validate import broadcast_points, real_parameter, thread_count
 from slipfast.exceptions import InvalidParameterError
 from slipfast.nondimensional import Groups, groups_of, unit_hopper
-from slipfast.results import FixedPoints, LyapunovResult, MapResult, StanceResult
+from slipfast.results import Basins, FixedPoints, LyapunovResult, MapResult, StanceResult
 from slipfast.springs import AirSpring, AirSpringLLS, LinearSpring, Spring
 from slipfast.status import Status
 from slipfast.trajectory import Trajectory
@@ -550,6 +550,68 @@ class Hopper:
         return FixedPoints(
             float(v), np.asarray(delta, dtype=np.float64), np.asarray(mult, dtype=np.float64)
         )
+
+    def basins(
+        self,
+        v: ArrayLike,
+        delta0: ArrayLike,
+        *,
+        n_max: int = 1000,
+        k_max: int = 16,
+        tol: float = 1e-9,
+        stance: Stance | None = None,
+        rtol: float = DEFAULT_RTOL,
+        atol: float = DEFAULT_ATOL,
+        max_steps: int = DEFAULT_MAX_STEPS,
+        method: Method = DEFAULT_METHOD,
+        n_threads: int | None = None,
+        progress: bool | None = None,
+    ) -> Basins:
+        """The fate of every start (v̄, δ0): domains of attraction (Figure 13).
+
+        Each start is iterated until it settles on a period-k orbit (k ≤ ``k_max``: |δ_n −
+        δ_{n−k}| < ``tol`` for k consecutive strides), leaves the map's domain (its status
+        says how), or reaches ``n_max`` strides (undecided: chaotic or slow). Starts run in
+        parallel. ``v`` and ``delta0`` broadcast, so ``v[:, None]`` and a row of angles give a
+        grid.
+
+        Parameters
+        ----------
+        v, delta0 : float or array_like
+            Speeds and starting touchdown angles.
+        n_max, k_max, tol : int, int, float, default 1000, 16, 1e-9
+            Stride bound, longest period looked for (≤ 64), settling tolerance on δ.
+        stance, rtol, atol, max_steps, method, n_threads, progress
+            As for :meth:`return_map`.
+
+        Returns
+        -------
+        Basins
+            ``period``, ``status``, ``strides`` and ``delta`` arrays of the broadcast shape.
+
+        """
+        if stance is None:
+            stance = "gravity" if self.pitching else "gravity-free"
+        _check_stance(stance)
+        shape, _scalar, (vf, df) = broadcast_points(v=v, delta0=delta0)
+        period, status, strides, delta = self._core.basins(
+            vf,
+            df,
+            _positive_int("n_max", n_max),
+            _positive_int("k_max", k_max),
+            real_parameter("tol", tol),
+            stance,
+            real_parameter("rtol", rtol),
+            real_parameter("atol", atol),
+            _positive_int("max_steps", max_steps),
+            _check_method(method),
+            thread_count(n_threads),
+            progress_callback(progress, vf.size * 100),
+        )
+        return Basins(
+            period.reshape(shape), status.reshape(shape), strides.reshape(shape),
+            delta.reshape(shape),
+        )  # fmt: skip
 
     def lyapunov(
         self,

@@ -200,3 +200,38 @@ class LyapunovResult:
         e = np.asarray(self.exponent)
         out = np.asarray(np.nan_to_num(e, nan=-np.inf) > 0.0)
         return bool(out) if out.ndim == 0 else out
+
+
+@dataclass(frozen=True)
+class Basins:
+    """Where each start (v̄, δ0) goes under the return map (Figure 13).
+
+    Attributes
+    ----------
+    period : ndarray of uint32
+        The period k of the orbit a start settled on; 0 if it did not settle within the stride
+        bound or left the map's domain.
+    status : ndarray of int8
+        ``Status.OK`` while the orbit stayed in the domain; else why it left (``STUMBLE``,
+        ``REVERSAL``, ``TOUCHDOWN_OUT_OF_RANGE``, ...).
+    strides : ndarray of uint32
+        Strides taken to settle, to fail, or the bound.
+    delta : ndarray
+        The smallest δ of the settled orbit (NaN otherwise): tells apart coexisting attractors.
+
+    """
+
+    period: npt.NDArray[np.uint32]
+    status: npt.NDArray[np.int8]
+    strides: npt.NDArray[np.uint32]
+    delta: npt.NDArray[np.float64]
+
+    @property
+    def settled(self) -> npt.NDArray[np.bool_]:
+        """Starts that settled on a periodic orbit."""
+        return np.asarray(self.period > 0)
+
+    @property
+    def undecided(self) -> npt.NDArray[np.bool_]:
+        """Starts still in the domain but not periodic after the stride bound (chaos, slow)."""
+        return np.asarray((self.period == 0) & (self.status == Status.OK))

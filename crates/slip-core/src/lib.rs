@@ -13,6 +13,7 @@
 //! # Ok::<(), slip_core::Error>(())
 //! ```
 
+pub mod basins;
 pub mod batch;
 pub mod eft;
 pub mod error;

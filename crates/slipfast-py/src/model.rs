@@ -6,6 +6,7 @@ use numpy::{PyArray1, PyArrayMethods, PyReadonlyArray1};
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
+use slip_core::basins::{self, Fate, Settling};
 use slip_core::evaluate::{self, Stage, StepColumns};
 use slip_core::exact::{
     ExactColumns, ExactInputs, check_exact, exact_batch, exact_point, state_dimension,
@@ -68,6 +69,14 @@ impl PySpring {
 pub struct PyHopper {
     hopper: Hopper<SpringLaw>,
 }
+
+/// Periods, statuses, strides and orbit points of a basin batch.
+type FateArrays<'py> = (
+    Bound<'py, PyArray1<u32>>,
+    Bound<'py, PyArray1<i8>>,
+    Bound<'py, PyArray1<u32>>,
+    Bound<'py, PyArray1<f64>>,
+);
 
 /// Exponents, iterations and statuses of a Lyapunov batch.
 type LyapunovArrays<'py> = (
@@ -660,6 +669,43 @@ impl PyHopper {
             PyArray1::from_iter(py, out.iter().map(|e| e.exponent)),
             PyArray1::from_iter(py, out.iter().map(|e| e.iterations as u64)),
             PyArray1::from_iter(py, out.iter().map(|e| e.status.code())),
+        ))
+    }
+
+    /// Fates of the starts (v[i], delta0[i]): (period, status, strides, delta) arrays.
+    #[pyo3(signature = (v, delta0, n_max, k_max, tol, stance, rtol, atol, max_steps, method, n_threads=None, progress=None))]
+    #[allow(clippy::too_many_arguments)]
+    fn basins<'py>(
+        &self,
+        py: Python<'py>,
+        v: PyReadonlyArray1<'py, f64>,
+        delta0: PyReadonlyArray1<'py, f64>,
+        n_max: usize,
+        k_max: usize,
+        tol: f64,
+        stance: &str,
+        rtol: f64,
+        atol: f64,
+        max_steps: usize,
+        method: &str,
+        n_threads: Option<usize>,
+        progress: Option<Bound<'py, PyAny>>,
+    ) -> PyResult<FateArrays<'py>> {
+        let model = fixed_point_model(stance, rtol, atol, max_steps, method)?;
+        let how = Settling { n_max, k_max, tol };
+        let (v, delta0) = (v.as_slice()?, delta0.as_slice()?);
+        let exec = executor(n_threads)?;
+        let mut out = vec![Fate::default(); v.len()];
+        run_detached(
+            py,
+            progress.as_ref(),
+            |between| for_law!(self.hopper, h => basins::fates(h, v, delta0, &model, &how, &exec, &mut out, between)),
+        )?;
+        Ok((
+            PyArray1::from_iter(py, out.iter().map(|f| f.period)),
+            PyArray1::from_iter(py, out.iter().map(|f| f.status.code())),
+            PyArray1::from_iter(py, out.iter().map(|f| f.strides)),
+            PyArray1::from_iter(py, out.iter().map(|f| f.delta)),
         ))
     }
 

@@ -1,0 +1,203 @@
+//! Domains of attraction (Figure 13): the fate of each start (v̄, δ0) under the return map.
+
+use crate::batch::Executor;
+use crate::error::Error;
+use crate::evaluate::Between;
+use crate::fixed_points::Model;
+use crate::gravity;
+use crate::gravity_free;
+use crate::hopper::Hopper;
+use crate::spring::Spring;
+use crate::status::Status;
+
+/// Where an orbit went.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Fate {
+    /// The period k ≥ 1 of the orbit it settled on, 0 if it did not settle (or left the
+    /// domain).
+    pub period: u32,
+    /// [`Status::Ok`] while the orbit stays in the map's domain; else why it left (a stumble,
+    /// a reversal, …).
+    pub status: Status,
+    /// Strides taken (to the settling or the failure, or `n_max`).
+    pub strides: u32,
+    /// A point of the settled orbit (its smallest δ), NaN otherwise.
+    pub delta: f64,
+}
+
+impl Default for Fate {
+    fn default() -> Self {
+        Self {
+            period: 0,
+            status: Status::NanInput,
+            strides: 0,
+            delta: f64::NAN,
+        }
+    }
+}
+
+/// How to judge an orbit: at most `n_max` strides; settled on period k ≤ `k_max` when
+/// |δ_n − δ_{n−k}| < `tol` for k consecutive n.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Settling {
+    /// Stride bound.
+    pub n_max: usize,
+    /// Longest period looked for (at most 64).
+    pub k_max: usize,
+    /// Tolerance on δ.
+    pub tol: f64,
+}
+
+const RING: usize = 128;
+
+/// The fate of the orbit of (v, δ0).
+pub fn fate<S: Spring>(
+    hopper: &Hopper<S>,
+    v: f64,
+    delta0: f64,
+    model: &Model,
+    how: &Settling,
+) -> Fate {
+    if v.is_nan() || delta0.is_nan() {
+        return Fate::default();
+    }
+    let mut ring = [f64::NAN; RING];
+    let mut streak = [0u32; 65];
+    let mut delta = delta0;
+    ring[0] = delta;
+    for n in 1..=how.n_max {
+        let next = match model {
+            Model::GravityFree => {
+                let s = gravity_free::return_map(hopper, v, delta);
+                (s.status == Status::Ok).then_some(s.delta).ok_or(s.status)
+            }
+            Model::Gravity(opts) => {
+                let s = gravity::return_map(hopper, v, delta, opts);
+                (s.status == Status::Ok).then_some(s.delta).ok_or(s.status)
+            }
+        };
+        delta = match next {
+            Ok(d) => d,
+            Err(status) => {
+                return Fate {
+                    period: 0,
+                    status,
+                    strides: n as u32,
+                    delta: f64::NAN,
+                };
+            }
+        };
+        ring[n % RING] = delta;
+        for k in 1..=how.k_max.min(n) {
+            let back = ring[(n + RING - k) % RING];
+            if (delta - back).abs() < how.tol {
+                streak[k] += 1;
+                if streak[k] as usize >= k {
+                    // An orbit still converging with λ < 0 meets the period-2k test before the
+                    // period-k one: reduce to the smallest divisor whose cycle matches too.
+                    let at = |i: usize| ring[(n + RING - i) % RING];
+                    let period = (1..=k)
+                        .filter(|j| k % j == 0)
+                        .find(|&j| (0..k - j).all(|i| (at(i) - at(i + j)).abs() < 100.0 * how.tol))
+                        .unwrap_or(k);
+                    let smallest = (0..period).map(at).fold(f64::INFINITY, f64::min);
+                    return Fate {
+                        period: period as u32,
+                        status: Status::Ok,
+                        strides: n as u32,
+                        delta: smallest,
+                    };
+                }
+            } else {
+                streak[k] = 0;
+            }
+        }
+    }
+    Fate {
+        period: 0,
+        status: Status::Ok,
+        strides: how.n_max as u32,
+        delta: f64::NAN,
+    }
+}
+
+/// Starts per chunk between interruption checks.
+pub const BASIN_CHUNK: usize = 256;
+
+/// The fates of every start (v[i], δ0[i]), in parallel, into `out`.
+#[allow(clippy::too_many_arguments)]
+pub fn fates<S: Spring>(
+    hopper: &Hopper<S>,
+    v: &[f64],
+    delta0: &[f64],
+    model: &Model,
+    how: &Settling,
+    exec: &Executor,
+    out: &mut [Fate],
+    between: Between<'_>,
+) -> Result<(), Error> {
+    if v.len() != delta0.len() || out.len() != v.len() {
+        return Err(Error::InvalidInput(
+            "v, delta0 and the output must have the same length",
+        ));
+    }
+    if !(1..=64).contains(&how.k_max) {
+        return Err(Error::InvalidParameter {
+            name: "k_max",
+            value: how.k_max as f64,
+            range: "an integer in [1, 64]",
+        });
+    }
+    if !(how.tol.is_finite() && how.tol > 0.0) {
+        return Err(Error::InvalidParameter {
+            name: "tol",
+            value: how.tol,
+            range: "finite and > 0",
+        });
+    }
+    if how.n_max < 1 || how.n_max > u32::MAX as usize {
+        return Err(Error::InvalidParameter {
+            name: "n_max",
+            value: how.n_max as f64,
+            range: "an integer in [1, 2^32)",
+        });
+    }
+    crate::evaluate::check_speeds(hopper.params().m, v)?;
+    crate::evaluate::check_angles(delta0)?;
+    if hopper.params().d != 0.0 {
+        return Err(Error::InvalidInput(
+            "basins of the pitching map (d > 0) are not available",
+        ));
+    }
+    let eval = |i: usize| fate(hopper, v[i], delta0[i], model, how);
+    exec.map_chunked(
+        v.len(),
+        BASIN_CHUNK,
+        &eval,
+        |start, recs: &[Fate]| out[start..start + recs.len()].copy_from_slice(recs),
+        between,
+    )
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::hopper::Params;
+    use crate::spring::LinearSpring;
+
+    #[test]
+    fn starts_settle_on_the_stable_gait_or_stumble() {
+        let h = Hopper::new(LinearSpring { k: 100.0 }, Params::new(1.0, 1.5, 1.25)).unwrap();
+        let how = Settling {
+            n_max: 2000,
+            k_max: 16,
+            tol: 1e-10,
+        };
+        let settled = fate(&h, 5.0, 0.1, &Model::GravityFree, &how);
+        assert_eq!((settled.period, settled.status), (1, Status::Ok));
+        let fps = crate::fixed_points::fixed_points(&h, 5.0, &Model::GravityFree, 512).unwrap();
+        assert!(fps.iter().any(|f| (f.delta - settled.delta).abs() < 1e-9));
+        let stumbled = fate(&h, 6.0, 0.1, &Model::GravityFree, &how);
+        assert_eq!(stumbled.status, Status::Stumble);
+    }
+}
