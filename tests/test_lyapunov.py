@@ -82,3 +82,16 @@ def test_results_do_not_depend_on_the_thread_count():
 def test_bad_input(kw, name):
     with pytest.raises(slipfast.InvalidParameterError, match=name):
         fig12().lyapunov(1.6, **kw)
+
+
+def test_with_gravity_in_stance_the_exponent_turns_positive_near_1_6932():
+    """Section 3.2.1 with gravity in stance (c/m = 0.03839, η0 = 0.17, β = 0.961): λ > 0 from
+    v̄_Chaos = 1.6932, before the gap at 1.697; within 0.2 %. Orbits start on the stable gait
+    at v̄ = 1.65."""
+    hopper = slipfast.Hopper(slipfast.AirSpring(0.03839), eta0=0.17, beta=0.961)
+    d0 = float(hopper.fixed_points(1.65, stance="gravity").delta[0])
+    v = np.linspace(1.688, 1.6955, 16)
+    res = hopper.lyapunov(v, delta0=d0, stance="gravity")
+    ok = res.status == Status.OK
+    positive = v[ok & (np.nan_to_num(res.exponent, nan=-1.0) > 0)]
+    assert positive.size and abs(positive[0] / 1.6932 - 1) < 2e-3

@@ -17,6 +17,7 @@ use crate::roots::newton_bracketed;
 use crate::spring::Spring;
 use crate::status::Status;
 use num_dual::Dual64;
+use rayon::prelude::*;
 
 /// Which map's gaits.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -46,13 +47,16 @@ impl FixedPoint {
 /// Grid points per search (the gravity-free map; a quarter of it for the exact map).
 pub const DEFAULT_GRID: usize = 512;
 
-/// F = P(δ) − δ and F′ at δ, or `None` where the map is undefined.
+/// A grid point and F, F′ there (or why the map is undefined there).
+type Sample = (f64, Result<(f64, f64), Status>);
+
+/// F = P(δ) − δ and F′ at δ, or the status where the map is undefined.
 fn residual<S: Spring>(
     hopper: &Hopper<S>,
     v: f64,
     delta: f64,
     model: &Model,
-) -> Option<(f64, f64)> {
+) -> Result<(f64, f64), Status> {
     match model {
         Model::GravityFree => {
             let step = gravity_free::return_map(
@@ -60,13 +64,34 @@ fn residual<S: Spring>(
                 Dual64::from_re(v),
                 Dual64::from_re(delta).derivative(),
             );
-            (step.status == Status::Ok).then_some((step.delta.re - delta, step.delta.eps - 1.0))
+            match step.status {
+                Status::Ok => Ok((step.delta.re - delta, step.delta.eps - 1.0)),
+                other => Err(other),
+            }
         }
         Model::Gravity(opts) => {
             let j = gravity::return_map_jacobian(hopper, v, delta, opts);
-            (j.step.status == Status::Ok).then(|| (j.step.delta - delta, j.map[(1, 1)] - 1.0))
+            match j.step.status {
+                Status::Ok => Ok((j.step.delta - delta, j.map[(1, 1)] - 1.0)),
+                other => Err(other),
+            }
         }
     }
+}
+
+/// F = P(δ) − δ alone (no derivative: cheaper for the exact map), or `None`.
+fn value<S: Spring>(hopper: &Hopper<S>, v: f64, delta: f64, model: &Model) -> Option<f64> {
+    let (status, next) = match model {
+        Model::GravityFree => {
+            let s = gravity_free::return_map(hopper, v, delta);
+            (s.status, s.delta)
+        }
+        Model::Gravity(opts) => {
+            let s = gravity::return_map(hopper, v, delta, opts);
+            (s.status, s.delta)
+        }
+    };
+    (status == Status::Ok).then_some(next - delta)
 }
 
 /// The search grid on (0, β): δ = β s(u) with s the smoothstep 3u² − 2u³ of uniform u, so the
@@ -106,8 +131,13 @@ pub fn fixed_points<S: Spring>(
         ));
     }
     let beta = hopper.params().beta;
-    let f = |d: f64| residual(hopper, v, d, model);
-    let samples: Vec<(f64, Option<(f64, f64)>)> = grid(beta, n).map(|d| (d, f(d))).collect();
+    let f = |d: f64| residual(hopper, v, d, model).ok();
+    // The grid's maps are independent: evaluated in parallel (most of the search's time).
+    let points: Vec<f64> = grid(beta, n).collect();
+    let samples: Vec<Sample> = points
+        .par_iter()
+        .map(|&d| (d, residual(hopper, v, d, model)))
+        .collect();
     let mut roots: Vec<f64> = Vec::new();
     let newton = |a: f64, b: f64| -> Option<f64> {
         // F is defined at both ends; a gap inside would make the Newton iteration meet NaN.
@@ -121,10 +151,17 @@ pub fn fixed_points<S: Spring>(
     };
     for w in samples.windows(2) {
         let ((a, fa), (b, fb)) = (w[0], w[1]);
-        let (Some((fa, da)), Some((fb, db))) = (fa, fb) else {
-            // The map's domain ends between a and b (a gap or the end of the touchdown range):
-            // at a gap's edge δ_{n+1} → 0, so F changes sign just before it.
-            if let Some((inside, f_in, edge, f_edge)) = domain_edge(&f, a, fa, b, fb)
+        let (Ok((fa, da)), Ok((fb, db))) = (fa, fb) else {
+            // A gap begins between a and b: at its edge δ_{n+1} → 0, so F → −δ < 0 there, and
+            // F changes sign just before it if it is positive inside.
+            let edge = match (fa, fb) {
+                (Ok((fa, _)), Err(Status::Stumble)) if fa > 0.0 => Some((a, fa, b)),
+                (Err(Status::Stumble), Ok((fb, _))) if fb > 0.0 => Some((b, fb, a)),
+                _ => None,
+            };
+            let g = |d: f64| value(hopper, v, d, model);
+            if let Some((inside, f_in, outside)) = edge
+                && let Some((edge, f_edge)) = domain_edge(&g, inside, outside)
                 && (f_in < 0.0) != (f_edge < 0.0)
             {
                 let (lo, hi) = if inside < edge {
@@ -157,7 +194,7 @@ pub fn fixed_points<S: Spring>(
             }
         }
     }
-    if let Some(&(last, Some((fl, _)))) = samples.last()
+    if let Some(&(last, Ok((fl, _)))) = samples.last()
         && fl == 0.0
     {
         roots.push(last);
@@ -175,36 +212,28 @@ pub fn fixed_points<S: Spring>(
         .collect())
 }
 
-/// Where exactly one of F(a), F(b) is defined: the last defined point towards the other end
-/// (by bisection to a few ulps), as (defined end, F there, edge, F at the edge).
+/// The last point where `g` is defined going from `inside` (defined) towards `outside` (not),
+/// by bisection to a few ulps, with g there.
 fn domain_edge(
-    f: &dyn Fn(f64) -> Option<(f64, f64)>,
-    a: f64,
-    fa: Option<(f64, f64)>,
-    b: f64,
-    fb: Option<(f64, f64)>,
-) -> Option<(f64, f64, f64, f64)> {
-    let (mut inside, f_in, mut outside) = match (fa, fb) {
-        (Some((fa, _)), None) => (a, fa, b),
-        (None, Some((fb, _))) => (b, fb, a),
-        _ => return None,
-    };
-    let start = inside;
-    let mut f_edge = f_in;
+    g: &dyn Fn(f64) -> Option<f64>,
+    mut inside: f64,
+    mut outside: f64,
+) -> Option<(f64, f64)> {
+    let mut g_edge = g(inside)?;
     for _ in 0..60 {
         let mid = 0.5 * (inside + outside);
         if (mid - inside).abs() <= 2.0 * f64::EPSILON * mid.abs() {
             break;
         }
-        match f(mid) {
-            Some((fm, _)) => {
+        match g(mid) {
+            Some(gm) => {
                 inside = mid;
-                f_edge = fm;
+                g_edge = gm;
             }
             None => outside = mid,
         }
     }
-    Some((start, f_in, inside, f_edge))
+    Some((inside, g_edge))
 }
 
 /// The zero of F′ in [a, b] (F′(a) has the sign of `da`, F′(b) the other), by Illinois
