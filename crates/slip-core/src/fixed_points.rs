@@ -283,41 +283,9 @@ pub fn saddle_node_speed<S: Spring>(
     scan: usize,
     grid: usize,
 ) -> Result<Option<f64>, Error> {
-    if !(v_lo.is_finite() && v_lo > 0.0 && v_hi.is_finite() && v_hi > v_lo) {
-        return Err(Error::InvalidParameter {
-            name: "v_range",
-            value: v_lo,
-            range: "0 < v_min < v_max, finite",
-        });
-    }
-    let exists =
-        |v: f64| -> Result<bool, Error> { Ok(!fixed_points(hopper, v, model, grid)?.is_empty()) };
-    if exists(v_lo)? {
-        return Ok(None);
-    }
-    let ratio = (v_hi / v_lo).powf(1.0 / scan.max(1) as f64);
-    let (mut below, mut above) = (v_lo, None);
-    let mut v = v_lo;
-    for _ in 0..scan.max(1) {
-        v *= ratio;
-        if exists(v)? {
-            above = Some(v);
-            break;
-        }
-        below = v;
-    }
-    let Some(mut above) = above else {
-        return Ok(None);
-    };
-    while above - below > 1e-10 * above {
-        let mid = 0.5 * (below + above);
-        if exists(mid)? {
-            above = mid;
-        } else {
-            below = mid;
-        }
-    }
-    Ok(Some(above))
+    lowest_speed(v_lo, v_hi, scan, &|v| {
+        Ok(!fixed_points(hopper, v, model, grid)?.is_empty())
+    })
 }
 
 /// How far the flight after a stance at (v, δ) is from stumbling: positive when it reaches the
@@ -414,6 +382,19 @@ pub fn gap_onset_speed<S: Spring>(
     scan: usize,
     grid: usize,
 ) -> Result<Option<f64>, Error> {
+    lowest_speed(v_lo, v_hi, scan, &|v| {
+        Ok(least_margin(hopper, v, model, grid) < 0.0)
+    })
+}
+
+/// The lowest speed in [v_lo, v_hi] where `holds` becomes true: a geometric scan of `scan`
+/// steps, then bisection to a relative 1e-10. `None` if it holds at `v_lo` or nowhere.
+fn lowest_speed(
+    v_lo: f64,
+    v_hi: f64,
+    scan: usize,
+    holds: &dyn Fn(f64) -> Result<bool, Error>,
+) -> Result<Option<f64>, Error> {
     if !(v_lo.is_finite() && v_lo > 0.0 && v_hi.is_finite() && v_hi > v_lo) {
         return Err(Error::InvalidParameter {
             name: "v_range",
@@ -421,8 +402,7 @@ pub fn gap_onset_speed<S: Spring>(
             range: "0 < v_min < v_max, finite",
         });
     }
-    let open = |v: f64| least_margin(hopper, v, model, grid) < 0.0;
-    if open(v_lo) {
+    if holds(v_lo)? {
         return Ok(None);
     }
     let ratio = (v_hi / v_lo).powf(1.0 / scan.max(1) as f64);
@@ -430,7 +410,7 @@ pub fn gap_onset_speed<S: Spring>(
     let mut v = v_lo;
     for _ in 0..scan.max(1) {
         v *= ratio;
-        if open(v) {
+        if holds(v)? {
             above = Some(v);
             break;
         }
@@ -441,7 +421,7 @@ pub fn gap_onset_speed<S: Spring>(
     };
     while above - below > 1e-10 * above {
         let mid = 0.5 * (below + above);
-        if open(mid) {
+        if holds(mid)? {
             above = mid;
         } else {
             below = mid;

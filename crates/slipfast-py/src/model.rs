@@ -606,10 +606,7 @@ impl PyHopper {
         method: &str,
     ) -> PyResult<Option<f64>> {
         let model = fixed_point_model(stance, rtol, atol, max_steps, method)?;
-        py.detach(|| {
-            for_law!(self.hopper, h => fixed_points::saddle_node_speed(h, &model, v_lo, v_hi, scan, grid))
-        })
-        .map_err(to_py)
+        self.speed(py, Speed::SaddleNode, &model, (v_lo, v_hi, scan, grid))
     }
 
     /// The gap's onset speed in [v_lo, v_hi], or None.
@@ -629,10 +626,7 @@ impl PyHopper {
         method: &str,
     ) -> PyResult<Option<f64>> {
         let model = fixed_point_model(stance, rtol, atol, max_steps, method)?;
-        py.detach(|| {
-            for_law!(self.hopper, h => fixed_points::gap_onset_speed(h, &model, v_lo, v_hi, scan, grid))
-        })
-        .map_err(to_py)
+        self.speed(py, Speed::GapOnset, &model, (v_lo, v_hi, scan, grid))
     }
 
     /// Lyapunov exponents (3.1)–(3.2) at every (v[i], delta0[i]): (exponent, iterations,
@@ -758,5 +752,31 @@ impl PyHopper {
         Ok((
             status[0], c[0][0], c[1][0], c[2][0], c[3][0], c[4][0], c[5][0], c[6][0],
         ))
+    }
+}
+
+/// Which critical speed a search finds.
+#[derive(Clone, Copy)]
+enum Speed {
+    SaddleNode,
+    GapOnset,
+}
+
+impl PyHopper {
+    /// A critical-speed search in the core, with the GIL released.
+    fn speed(
+        &self,
+        py: Python<'_>,
+        which: Speed,
+        model: &FixedPointModel,
+        (v_lo, v_hi, scan, grid): (f64, f64, usize, usize),
+    ) -> PyResult<Option<f64>> {
+        py.detach(|| {
+            for_law!(self.hopper, h => match which {
+                Speed::SaddleNode => fixed_points::saddle_node_speed(h, model, v_lo, v_hi, scan, grid),
+                Speed::GapOnset => fixed_points::gap_onset_speed(h, model, v_lo, v_hi, scan, grid),
+            })
+        })
+        .map_err(to_py)
     }
 }
