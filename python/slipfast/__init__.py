@@ -19,7 +19,14 @@ from slipfast._core import __version__
 from slipfast.exceptions import IntegrationError, InvalidParameterError, SlipError
 from slipfast.hopper import Hopper
 from slipfast.nondimensional import Groups
-from slipfast.results import Basins, FixedPoints, LyapunovResult, MapResult, StanceResult
+from slipfast.results import (
+    Basins,
+    FixedPoints,
+    LyapunovResult,
+    MapResult,
+    Orbit,
+    StanceResult,
+)
 from slipfast.springs import AirSpring, AirSpringLLS, LinearSpring, Spring
 from slipfast.status import Status
 from slipfast.trajectory import Phase, Samples, Trajectory
@@ -36,6 +43,7 @@ __all__ = [
     "LinearSpring",
     "LyapunovResult",
     "MapResult",
+    "Orbit",
     "Phase",
     "Samples",
     "SlipError",

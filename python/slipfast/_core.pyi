@@ -137,6 +137,17 @@ class Hopper:
         max_steps: int,
         method: str,
     ) -> float | None: ...
+    def periodic_orbits(
+        self,
+        v: float,
+        period: int,
+        stance: str,
+        grid: int,
+        rtol: float,
+        atol: float,
+        max_steps: int,
+        method: str,
+    ) -> list[tuple[list[float], float]]: ...
     def saddle_node_speed(
         self,
         v_lo: float,

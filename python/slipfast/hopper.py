@@ -14,7 +14,14 @@ from slipfast._progress import progress_callback
 from slipfast._validate import broadcast_points, real_parameter, thread_count
 from slipfast.exceptions import InvalidParameterError
 from slipfast.nondimensional import Groups, groups_of, unit_hopper
-from slipfast.results import Basins, FixedPoints, LyapunovResult, MapResult, StanceResult
+from slipfast.results import (
+    Basins,
+    FixedPoints,
+    LyapunovResult,
+    MapResult,
+    Orbit,
+    StanceResult,
+)
 from slipfast.springs import AirSpring, AirSpringLLS, LinearSpring, Spring
 from slipfast.status import Status
 from slipfast.trajectory import Trajectory
@@ -687,6 +694,48 @@ class Hopper:
         if scalar:
             return LyapunovResult(float(exp[0]), int(its[0]), Status(int(st[0])))
         return LyapunovResult(exp.reshape(shape), its.reshape(shape), st.reshape(shape))
+
+    def periodic_orbits(
+        self,
+        v: float,
+        period: int,
+        *,
+        stance: Stance | None = None,
+        grid: int | None = None,
+        rtol: float = DEFAULT_RTOL,
+        atol: float = DEFAULT_ATOL,
+        max_steps: int = DEFAULT_MAX_STEPS,
+        method: Method = DEFAULT_METHOD,
+    ) -> list[Orbit]:
+        """Every orbit of least period ``period`` at speed ``v`` with a point in (0, β).
+
+        The roots of Pⁿ(δ) = δ are found as by :meth:`fixed_points` on a grid ``period`` times
+        finer; orbits of a smaller period (the fixed points among them) are dropped, and each
+        orbit is reported once, with its multiplier (Pⁿ)′ = ∏ P′(δᵢ).
+
+        Examples
+        --------
+        >>> import math, slipfast
+        >>> hopper = slipfast.Hopper(slipfast.LinearSpring(10.0), eta0=1.5, beta=math.pi / 4)
+        >>> [o.period for o in hopper.periodic_orbits(3.87, 2)]   # Figure 9's period two
+        [2]
+
+        """
+        if stance is None:
+            stance = "gravity" if self.pitching else "gravity-free"
+        _check_stance(stance)
+        default_grid = 512 if stance == "gravity-free" else 128
+        found = self._core.periodic_orbits(
+            real_parameter("v", v),
+            _positive_int("period", period),
+            stance,
+            default_grid if grid is None else _positive_int("grid", grid),
+            real_parameter("rtol", rtol),
+            real_parameter("atol", atol),
+            _positive_int("max_steps", max_steps),
+            _check_method(method),
+        )
+        return [Orbit(np.asarray(p, dtype=np.float64), float(m)) for p, m in found]
 
     def natural_speed(self) -> float:
         """The spring's speed scale: η0 √(k/m) (linear) or √(c/m)/η0 (air springs).

@@ -235,3 +235,30 @@ class Basins:
     def undecided(self) -> npt.NDArray[np.bool_]:
         """Starts still in the domain but not periodic after the stride bound (chaos, slow)."""
         return np.asarray((self.period == 0) & (self.status == Status.OK))
+
+
+@dataclass(frozen=True)
+class Orbit:
+    """A periodic orbit of the return map at one speed (a period-n gait).
+
+    Attributes
+    ----------
+    points : ndarray
+        Its touchdown angles δ₁, …, δₙ in stride order, starting from the smallest.
+    multiplier : float
+        (Pⁿ)′ = ∏ P′(δᵢ), exact.
+
+    """
+
+    points: npt.NDArray[np.float64]
+    multiplier: float
+
+    @property
+    def period(self) -> int:
+        """n, the least period."""
+        return int(self.points.size)
+
+    @property
+    def stable(self) -> bool:
+        """|(Pⁿ)′| < 1."""
+        return bool(abs(self.multiplier) < 1.0)

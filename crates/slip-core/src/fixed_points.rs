@@ -50,8 +50,8 @@ pub const DEFAULT_GRID: usize = 512;
 /// A grid point and F, F′ there (or why the map is undefined there).
 type Sample = (f64, Result<(f64, f64), Status>);
 
-/// F = P(δ) − δ and F′ at δ, or the status where the map is undefined.
-fn residual<S: Spring>(
+/// One step δ ↦ P(δ) with dP/dδ, or the status where it is undefined.
+fn step<S: Spring>(
     hopper: &Hopper<S>,
     v: f64,
     delta: f64,
@@ -59,39 +59,69 @@ fn residual<S: Spring>(
 ) -> Result<(f64, f64), Status> {
     match model {
         Model::GravityFree => {
-            let step = gravity_free::return_map(
+            let s = gravity_free::return_map(
                 hopper,
                 Dual64::from_re(v),
                 Dual64::from_re(delta).derivative(),
             );
-            match step.status {
-                Status::Ok => Ok((step.delta.re - delta, step.delta.eps - 1.0)),
+            match s.status {
+                Status::Ok => Ok((s.delta.re, s.delta.eps)),
                 other => Err(other),
             }
         }
         Model::Gravity(opts) => {
             let j = gravity::return_map_jacobian(hopper, v, delta, opts);
             match j.step.status {
-                Status::Ok => Ok((j.step.delta - delta, j.map[(1, 1)] - 1.0)),
+                Status::Ok => Ok((j.step.delta, j.map[(1, 1)])),
                 other => Err(other),
             }
         }
     }
 }
 
-/// F = P(δ) − δ alone (no derivative: cheaper for the exact map), or `None`.
-fn value<S: Spring>(hopper: &Hopper<S>, v: f64, delta: f64, model: &Model) -> Option<f64> {
-    let (status, next) = match model {
-        Model::GravityFree => {
-            let s = gravity_free::return_map(hopper, v, delta);
-            (s.status, s.delta)
+/// F = Pⁿ(δ) − δ and F′ = (Pⁿ)′(δ) − 1 at δ (n = `period`), or the status where an iterate
+/// is undefined.
+fn residual<S: Spring>(
+    hopper: &Hopper<S>,
+    v: f64,
+    delta: f64,
+    model: &Model,
+    period: usize,
+) -> Result<(f64, f64), Status> {
+    let (mut x, mut slope) = (delta, 1.0);
+    for _ in 0..period {
+        let (next, d) = step(hopper, v, x, model)?;
+        (x, slope) = (next, slope * d);
+    }
+    Ok((x - delta, slope - 1.0))
+}
+
+/// F = Pⁿ(δ) − δ alone (no derivative: cheaper for the exact map), or `None`.
+fn value<S: Spring>(
+    hopper: &Hopper<S>,
+    v: f64,
+    delta: f64,
+    model: &Model,
+    period: usize,
+) -> Option<f64> {
+    let mut x = delta;
+    for _ in 0..period {
+        let (status, next) = match model {
+            Model::GravityFree => {
+                let s = gravity_free::return_map(hopper, v, x);
+                (s.status, s.delta)
+            }
+            Model::Gravity(opts) => {
+                let s = gravity::return_map(hopper, v, x, opts);
+                (s.status, s.delta)
+            }
+        };
+        if status != Status::Ok {
+            return None;
         }
-        Model::Gravity(opts) => {
-            let s = gravity::return_map(hopper, v, delta, opts);
-            (s.status, s.delta)
-        }
-    };
-    (status == Status::Ok).then_some(next - delta)
+        x = next;
+    }
+    Some(x - delta)
 }
 
 /// The search grid on (0, β): δ = β s(u) with s the smoothstep 3u² − 2u³ of uniform u, so the
@@ -110,6 +140,17 @@ pub fn fixed_points<S: Spring>(
     v: f64,
     model: &Model,
     n: usize,
+) -> Result<Vec<FixedPoint>, Error> {
+    roots_of_iterate(hopper, v, model, n, 1)
+}
+
+/// The roots δ ∈ (0, β) of Pⁿ(δ) = δ (n = `period`) with (Pⁿ)′ there.
+fn roots_of_iterate<S: Spring>(
+    hopper: &Hopper<S>,
+    v: f64,
+    model: &Model,
+    n: usize,
+    period: usize,
 ) -> Result<Vec<FixedPoint>, Error> {
     if !(v.is_finite() && v > 0.0) {
         return Err(Error::InvalidParameter {
@@ -131,12 +172,12 @@ pub fn fixed_points<S: Spring>(
         ));
     }
     let beta = hopper.params().beta;
-    let f = |d: f64| residual(hopper, v, d, model).ok();
+    let f = |d: f64| residual(hopper, v, d, model, period).ok();
     // The grid's maps are independent: evaluated in parallel (most of the search's time).
     let points: Vec<f64> = grid(beta, n).collect();
     let samples: Vec<Sample> = points
         .par_iter()
-        .map(|&d| (d, residual(hopper, v, d, model)))
+        .map(|&d| (d, residual(hopper, v, d, model, period)))
         .collect();
     let mut roots: Vec<f64> = Vec::new();
     let newton = |a: f64, b: f64| -> Option<f64> {
@@ -159,7 +200,7 @@ pub fn fixed_points<S: Spring>(
                 (Err(Status::Stumble), Ok((fb, _))) if fb > 0.0 => Some((b, fb, a)),
                 _ => None,
             };
-            let g = |d: f64| value(hopper, v, d, model);
+            let g = |d: f64| value(hopper, v, d, model, period);
             if let Some((inside, f_in, outside)) = edge
                 && let Some((edge, f_edge)) = domain_edge(&g, inside, outside)
                 && (f_in < 0.0) != (f_edge < 0.0)
@@ -286,6 +327,70 @@ pub fn saddle_node_speed<S: Spring>(
     lowest_speed(v_lo, v_hi, scan, &|v| {
         Ok(!fixed_points(hopper, v, model, grid)?.is_empty())
     })
+}
+
+/// A periodic orbit of the map at one speed.
+#[derive(Debug, Clone, PartialEq)]
+pub struct PeriodicOrbit {
+    /// Its points δ₁ < … in orbit order from the smallest, one per stride.
+    pub points: Vec<f64>,
+    /// Its multiplier (Pⁿ)′ = ∏ P′(δᵢ): stable when |·| < 1.
+    pub multiplier: f64,
+}
+
+/// Every orbit of least period `period` (≥ 1) at speed `v` with a point in (0, β), each once,
+/// ordered by its smallest point. The roots of Pⁿ(δ) = δ are searched on a grid of
+/// `n · period` points (Pⁿ oscillates n times as fast); those of a smaller period are dropped.
+pub fn periodic_orbits<S: Spring>(
+    hopper: &Hopper<S>,
+    v: f64,
+    model: &Model,
+    period: usize,
+    n: usize,
+) -> Result<Vec<PeriodicOrbit>, Error> {
+    if !(1..=64).contains(&period) {
+        return Err(Error::InvalidParameter {
+            name: "period",
+            value: period as f64,
+            range: "an integer in [1, 64]",
+        });
+    }
+    let roots = roots_of_iterate(hopper, v, model, n.saturating_mul(period), period)?;
+    let mut orbits: Vec<PeriodicOrbit> = Vec::new();
+    for root in roots {
+        let mut points = vec![root.delta];
+        let mut x = root.delta;
+        for _ in 1..period {
+            match step(hopper, v, x, model) {
+                Ok((next, _)) => x = next,
+                Err(_) => break,
+            }
+            points.push(x);
+        }
+        if points.len() < period {
+            continue;
+        }
+        // Least period: no earlier return to the start.
+        let scale = 1e-9 * (1.0 + root.delta.abs());
+        if points[1..].iter().any(|p| (p - root.delta).abs() < scale) {
+            continue;
+        }
+        let start = (0..period)
+            .min_by(|&a, &b| points[a].total_cmp(&points[b]))
+            .unwrap_or(0);
+        points.rotate_left(start);
+        let seen = orbits
+            .iter()
+            .any(|o| (o.points[0] - points[0]).abs() < scale);
+        if !seen {
+            orbits.push(PeriodicOrbit {
+                points,
+                multiplier: root.multiplier,
+            });
+        }
+    }
+    orbits.sort_by(|a, b| a.points[0].total_cmp(&b.points[0]));
+    Ok(orbits)
 }
 
 /// How far the flight after a stance at (v, δ) is from stumbling: positive when it reaches the

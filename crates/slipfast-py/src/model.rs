@@ -589,6 +589,33 @@ impl PyHopper {
         Ok(fps.iter().map(|f| (f.delta, f.multiplier)).unzip())
     }
 
+    /// The orbits of least period `period` at speed `v`: (points, multiplier) pairs.
+    #[pyo3(signature = (v, period, stance, grid, rtol, atol, max_steps, method))]
+    #[allow(clippy::too_many_arguments)]
+    fn periodic_orbits(
+        &self,
+        py: Python<'_>,
+        v: f64,
+        period: usize,
+        stance: &str,
+        grid: usize,
+        rtol: f64,
+        atol: f64,
+        max_steps: usize,
+        method: &str,
+    ) -> PyResult<Vec<(Vec<f64>, f64)>> {
+        let model = fixed_point_model(stance, rtol, atol, max_steps, method)?;
+        let orbits = py
+            .detach(|| {
+                for_law!(self.hopper, h => fixed_points::periodic_orbits(h, v, &model, period, grid))
+            })
+            .map_err(to_py)?;
+        Ok(orbits
+            .into_iter()
+            .map(|o| (o.points, o.multiplier))
+            .collect())
+    }
+
     /// The saddle-node speed in [v_lo, v_hi], or None.
     #[pyo3(signature = (v_lo, v_hi, scan, stance, grid, rtol, atol, max_steps, method))]
     #[allow(clippy::too_many_arguments)]
