@@ -95,3 +95,36 @@ def test_with_gravity_in_stance_the_exponent_turns_positive_near_1_6932():
     ok = res.status == Status.OK
     positive = v[ok & (np.nan_to_num(res.exponent, nan=-1.0) > 0)]
     assert positive.size and abs(positive[0] / 1.6932 - 1) < 2e-3
+
+
+def _interrupted_after(call, delay=0.3):
+    """Run ``call`` and send Ctrl-C after ``delay``; the latency from the signal to the raise."""
+    import _thread
+    import threading
+    import time
+
+    sent = []
+
+    def interrupt():
+        sent.append(time.perf_counter())
+        _thread.interrupt_main()
+
+    timer = threading.Timer(delay, interrupt)
+    timer.start()
+    try:
+        with pytest.raises(KeyboardInterrupt):
+            call()
+    finally:
+        timer.cancel()
+    return time.perf_counter() - sent[0]
+
+
+def test_ctrl_c_interrupts_long_sweeps_promptly():
+    """A sweep of tens of seconds stops within half a second of Ctrl-C (chunks of 16 orbits for
+    the exponents, 64 starts for basins, gravity-free)."""
+    v = np.linspace(1.515, 1.7162, 20_000)
+    assert _interrupted_after(lambda: fig12().lyapunov(v, full=True, n_threads=1)) < 0.5
+    grid_v = np.linspace(1.5, 1.72, 2000)[:, None]
+    grid_d = np.linspace(0.0, 0.961, 1000)[None, :]
+    basins = fig12().basins
+    assert _interrupted_after(lambda: basins(grid_v, grid_d, n_max=5000, n_threads=1)) < 0.5

@@ -121,8 +121,14 @@ pub fn fate<S: Spring>(
     }
 }
 
-/// Starts per chunk between interruption checks.
-pub const BASIN_CHUNK: usize = 256;
+/// Starts per chunk between interruption checks (a start takes up to n_max strides of ~0.3 µs
+/// gravity-free, ~4 µs with gravity in stance).
+pub fn chunk(model: &Model) -> usize {
+    match model {
+        Model::GravityFree => 64,
+        Model::Gravity(_) => 8,
+    }
+}
 
 /// The fates of every start (v[i], δ0[i]), in parallel, into `out`.
 #[allow(clippy::too_many_arguments)]
@@ -172,7 +178,7 @@ pub fn fates<S: Spring>(
     let eval = |i: usize| fate(hopper, v[i], delta0[i], model, how);
     exec.map_chunked(
         v.len(),
-        BASIN_CHUNK,
+        chunk(model),
         &eval,
         |start, recs: &[Fate]| out[start..start + recs.len()].copy_from_slice(recs),
         between,

@@ -120,9 +120,14 @@ pub fn exponent<S: Spring>(
     }
 }
 
-/// Speeds per chunk between interruption checks (an orbit of 10⁴ gravity-free steps takes a few
-/// milliseconds).
-pub const LYAPUNOV_CHUNK: usize = 16;
+/// Speeds per chunk between interruption checks: an orbit of 10⁴ gravity-free steps takes a few
+/// milliseconds, one with gravity in stance about 50 ms.
+pub fn chunk(model: &Model) -> usize {
+    match model {
+        Model::GravityFree => 16,
+        Model::Gravity(_) => 1,
+    }
+}
 
 /// The exponents at every (v[i], δ0[i]), in parallel, into `out`.
 #[allow(clippy::too_many_arguments)]
@@ -165,7 +170,7 @@ pub fn exponents<S: Spring>(
     let eval = |i: usize| exponent(hopper, v[i], delta0[i], model, rule);
     exec.map_chunked(
         v.len(),
-        LYAPUNOV_CHUNK,
+        chunk(model),
         &eval,
         |start, recs: &[Exponent]| out[start..start + recs.len()].copy_from_slice(recs),
         between,
