@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import math
 import numbers
-from typing import Any, Literal, TypeGuard, overload
+from typing import Any, Literal, TypeGuard, cast, overload
 
 import numpy as np
 import numpy.typing as npt
@@ -541,18 +541,12 @@ class Hopper:
         (2, True)
 
         """
-        if stance is None:
-            stance = "gravity" if self.pitching else "gravity-free"
-        _check_stance(stance)
-        default_grid = 512 if stance == "gravity-free" else 128
+        stance = self._stance(stance)
         delta, mult = self._core.fixed_points(
             real_parameter("v", v),
             stance,
-            default_grid if grid is None else _positive_int("grid", grid),
-            real_parameter("rtol", rtol),
-            real_parameter("atol", atol),
-            _positive_int("max_steps", max_steps),
-            _check_method(method),
+            _search_grid(stance, grid),
+            *_integrator(rtol, atol, max_steps, method),
         )
         return FixedPoints(
             float(v), np.asarray(delta, dtype=np.float64), np.asarray(mult, dtype=np.float64)
@@ -597,9 +591,7 @@ class Hopper:
             ``period``, ``status``, ``strides`` and ``delta`` arrays of the broadcast shape.
 
         """
-        if stance is None:
-            stance = "gravity" if self.pitching else "gravity-free"
-        _check_stance(stance)
+        stance = self._stance(stance)
         shape, _scalar, (vf, df) = broadcast_points(v=v, delta0=delta0)
         period, status, strides, delta = self._core.basins(
             vf,
@@ -608,10 +600,7 @@ class Hopper:
             _positive_int("k_max", k_max),
             real_parameter("tol", tol),
             stance,
-            real_parameter("rtol", rtol),
-            real_parameter("atol", atol),
-            _positive_int("max_steps", max_steps),
-            _check_method(method),
+            *_integrator(rtol, atol, max_steps, method),
             thread_count(n_threads),
             progress_callback(progress, vf.size * 100),
         )
@@ -670,9 +659,7 @@ class Hopper:
         [False, True]
 
         """
-        if stance is None:
-            stance = "gravity" if self.pitching else "gravity-free"
-        _check_stance(stance)
+        stance = self._stance(stance)
         if isinstance(full, bool) is False:
             raise TypeError("full must be a bool")
         d0 = 0.5 * self.beta if delta0 is None else delta0
@@ -684,10 +671,7 @@ class Hopper:
             real_parameter("tol", tol),
             full,
             stance,
-            real_parameter("rtol", rtol),
-            real_parameter("atol", atol),
-            _positive_int("max_steps", max_steps),
-            _check_method(method),
+            *_integrator(rtol, atol, max_steps, method),
             thread_count(n_threads),
             progress_callback(progress, vf.size * 1000),
         )
@@ -721,19 +705,13 @@ class Hopper:
         [2]
 
         """
-        if stance is None:
-            stance = "gravity" if self.pitching else "gravity-free"
-        _check_stance(stance)
-        default_grid = 512 if stance == "gravity-free" else 128
+        stance = self._stance(stance)
         found = self._core.periodic_orbits(
             real_parameter("v", v),
             _positive_int("period", period),
             stance,
-            default_grid if grid is None else _positive_int("grid", grid),
-            real_parameter("rtol", rtol),
-            real_parameter("atol", atol),
-            _positive_int("max_steps", max_steps),
-            _check_method(method),
+            _search_grid(stance, grid),
+            *_integrator(rtol, atol, max_steps, method),
         )
         return [Orbit(np.asarray(p, dtype=np.float64), float(m)) for p, m in found]
 
@@ -841,24 +819,17 @@ class Hopper:
         tolerances: tuple[float, float, int, str],
     ) -> float | None:
         v_min, v_max, stance, scan, grid = what
-        if stance is None:
-            stance = "gravity" if self.pitching else "gravity-free"
-        _check_stance(stance)
+        stance = self._stance(stance)
         vn = self.natural_speed()
         lo = 0.02 * vn if v_min is None else real_parameter("v_min", v_min)
         hi = 20.0 * vn if v_max is None else real_parameter("v_max", v_max)
-        default_grid = 512 if stance == "gravity-free" else 128
-        rtol, atol, max_steps, method = tolerances
         result: float | None = search(
             lo,
             hi,
             _positive_int("scan", scan),
             stance,
-            default_grid if grid is None else _positive_int("grid", grid),
-            real_parameter("rtol", rtol),
-            real_parameter("atol", atol),
-            _positive_int("max_steps", max_steps),
-            _check_method(method),
+            _search_grid(stance, grid),
+            *_integrator(*tolerances),
         )
         return result
 
@@ -922,9 +893,7 @@ class Hopper:
         (<Status.OK: 0>, 3)
 
         """
-        if stance is None:
-            stance = "gravity" if self.pitching else "gravity-free"
-        _check_stance(stance)
+        stance = self._stance(stance)
         if (theta is not None or omega is not None) and not self.pitching:
             raise InvalidParameterError(
                 "theta and omega are the pitch state of a pitching hopper (d > 0); "
@@ -938,12 +907,20 @@ class Hopper:
             0.0 if omega is None else real_parameter("omega", omega),
             _positive_int("strides", strides),
             _positive_int("points", points),
-            real_parameter("rtol", rtol),
-            real_parameter("atol", atol),
-            _positive_int("max_steps", max_steps),
-            _check_method(method),
+            *_integrator(rtol, atol, max_steps, method),
         )
         return trajectory_from_core(raw, self.d)
+
+    def _stance(self, stance: str | None) -> Stance:
+        """The stance model asked for, or the hopper's default.
+
+        The default is the integrated stance for a pitching hopper (its only model), the
+        gravity-free one otherwise.
+        """
+        if stance is None:
+            return "gravity" if self.pitching else "gravity-free"
+        _check_stance(stance)
+        return cast(Stance, stance)
 
     def _evaluate(
         self,
@@ -956,9 +933,7 @@ class Hopper:
         progress: bool | None,
     ) -> dict[str, Any]:
         """Run one of the core's maps; scalars for scalar inputs, arrays otherwise."""
-        if stance is None:
-            stance = "gravity" if self.pitching else "gravity-free"
-        _check_stance(stance)
+        stance = self._stance(stance)
         threads = thread_count(n_threads)
         v, delta, theta, omega = state
         if (theta is not None or omega is not None) and not self.pitching:
@@ -1001,11 +976,7 @@ class Hopper:
         progress: bool | None,
     ) -> dict[str, Any]:
         """The exact maps (stance integrated with gravity) for d = 0 and d > 0."""
-        rtol, atol, max_steps, method = tolerances
-        _check_method(method)
-        rtol_f = real_parameter("rtol", rtol)
-        atol_f = real_parameter("atol", atol)
-        steps = _positive_int("max_steps", max_steps)
+        rtol_f, atol_f, steps, method = _integrator(*tolerances)
         v, delta, theta, omega = state
         pitching = self.pitching
         dim = 4 if pitching else 2
@@ -1087,6 +1058,27 @@ def _check_stance(stance: str) -> None:
         raise InvalidParameterError(
             f"stance must be one of 'gravity-free', 'gravity'; got {stance!r}"
         )
+
+
+def _integrator(rtol: Any, atol: Any, max_steps: Any, method: Any) -> tuple[float, float, int, str]:
+    """The integrator settings, checked, in the order the core takes them."""
+    return (
+        real_parameter("rtol", rtol),
+        real_parameter("atol", atol),
+        _positive_int("max_steps", max_steps),
+        _check_method(method),
+    )
+
+
+def _search_grid(stance: str, grid: Any) -> int:
+    """Grid points of a fixed-point search: the given number, or the default.
+
+    The default is 512 for the gravity-free map and 128 for the exact one (each point costs a
+    stance integration there).
+    """
+    if grid is None:
+        return 512 if stance == "gravity-free" else 128
+    return _positive_int("grid", grid)
 
 
 def _check_method(method: Any) -> str:

@@ -4,8 +4,6 @@ use crate::batch::Executor;
 use crate::error::Error;
 use crate::evaluate::Between;
 use crate::fixed_points::Model;
-use crate::gravity;
-use crate::gravity_free;
 use crate::hopper::Hopper;
 use crate::spring::Spring;
 use crate::status::Status;
@@ -66,16 +64,7 @@ pub fn fate<S: Spring>(
     let mut delta = delta0;
     ring[0] = delta;
     for n in 1..=how.n_max {
-        let next = match model {
-            Model::GravityFree => {
-                let s = gravity_free::return_map(hopper, v, delta);
-                (s.status == Status::Ok).then_some(s.delta).ok_or(s.status)
-            }
-            Model::Gravity(opts) => {
-                let s = gravity::return_map(hopper, v, delta, opts);
-                (s.status == Status::Ok).then_some(s.delta).ok_or(s.status)
-            }
-        };
+        let next = model.step(hopper, v, delta);
         delta = match next {
             Ok(d) => d,
             Err(status) => {

@@ -50,31 +50,53 @@ pub const DEFAULT_GRID: usize = 512;
 /// A grid point and F, F′ there (or why the map is undefined there).
 type Sample = (f64, Result<(f64, f64), Status>);
 
-/// One step δ ↦ P(δ) with dP/dδ, or the status where it is undefined.
-fn step<S: Spring>(
-    hopper: &Hopper<S>,
-    v: f64,
-    delta: f64,
-    model: &Model,
-) -> Result<(f64, f64), Status> {
-    match model {
-        Model::GravityFree => {
-            let s = gravity_free::return_map(
-                hopper,
-                Dual64::from_re(v),
-                Dual64::from_re(delta).derivative(),
-            );
-            match s.status {
-                Status::Ok => Ok((s.delta.re, s.delta.eps)),
-                other => Err(other),
+impl Model {
+    /// One step δ ↦ P(v, δ) of the one-dimensional map with dP/dδ (exact), or the status where
+    /// it is undefined.
+    pub fn step_with_slope<S: Spring>(
+        &self,
+        hopper: &Hopper<S>,
+        v: f64,
+        delta: f64,
+    ) -> Result<(f64, f64), Status> {
+        match self {
+            Model::GravityFree => {
+                let s = gravity_free::return_map(
+                    hopper,
+                    Dual64::from_re(v),
+                    Dual64::from_re(delta).derivative(),
+                );
+                match s.status {
+                    Status::Ok => Ok((s.delta.re, s.delta.eps)),
+                    other => Err(other),
+                }
+            }
+            Model::Gravity(opts) => {
+                let j = gravity::return_map_jacobian(hopper, v, delta, opts);
+                match j.step.status {
+                    Status::Ok => Ok((j.step.delta, j.map[(1, 1)])),
+                    other => Err(other),
+                }
             }
         }
-        Model::Gravity(opts) => {
-            let j = gravity::return_map_jacobian(hopper, v, delta, opts);
-            match j.step.status {
-                Status::Ok => Ok((j.step.delta, j.map[(1, 1)])),
-                other => Err(other),
+    }
+
+    /// One step δ ↦ P(v, δ) without the derivative (cheaper for the exact map).
+    pub fn step<S: Spring>(&self, hopper: &Hopper<S>, v: f64, delta: f64) -> Result<f64, Status> {
+        let (status, next) = match self {
+            Model::GravityFree => {
+                let s = gravity_free::return_map(hopper, v, delta);
+                (s.status, s.delta)
             }
+            Model::Gravity(opts) => {
+                let s = gravity::return_map(hopper, v, delta, opts);
+                (s.status, s.delta)
+            }
+        };
+        if status == Status::Ok {
+            Ok(next)
+        } else {
+            Err(status)
         }
     }
 }
@@ -90,7 +112,7 @@ fn residual<S: Spring>(
 ) -> Result<(f64, f64), Status> {
     let (mut x, mut slope) = (delta, 1.0);
     for _ in 0..period {
-        let (next, d) = step(hopper, v, x, model)?;
+        let (next, d) = model.step_with_slope(hopper, v, x)?;
         (x, slope) = (next, slope * d);
     }
     Ok((x - delta, slope - 1.0))
@@ -106,20 +128,7 @@ fn value<S: Spring>(
 ) -> Option<f64> {
     let mut x = delta;
     for _ in 0..period {
-        let (status, next) = match model {
-            Model::GravityFree => {
-                let s = gravity_free::return_map(hopper, v, x);
-                (s.status, s.delta)
-            }
-            Model::Gravity(opts) => {
-                let s = gravity::return_map(hopper, v, x, opts);
-                (s.status, s.delta)
-            }
-        };
-        if status != Status::Ok {
-            return None;
-        }
-        x = next;
+        x = model.step(hopper, v, x).ok()?;
     }
     Some(x - delta)
 }
@@ -361,8 +370,8 @@ pub fn periodic_orbits<S: Spring>(
         let mut points = vec![root.delta];
         let mut x = root.delta;
         for _ in 1..period {
-            match step(hopper, v, x, model) {
-                Ok((next, _)) => x = next,
+            match model.step(hopper, v, x) {
+                Ok(next) => x = next,
                 Err(_) => break,
             }
             points.push(x);

@@ -5,12 +5,9 @@ use crate::batch::Executor;
 use crate::error::Error;
 use crate::evaluate::Between;
 use crate::fixed_points::Model;
-use crate::gravity;
-use crate::gravity_free;
 use crate::hopper::Hopper;
 use crate::spring::Spring;
 use crate::status::Status;
-use num_dual::Dual64;
 
 /// The exponent of one orbit.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -45,37 +42,6 @@ pub struct Rule {
     pub full: bool,
 }
 
-/// δ_{n+1} and dδ_{n+1}/dδ_n, or the status where the step is undefined.
-fn step<S: Spring>(
-    hopper: &Hopper<S>,
-    v: f64,
-    delta: f64,
-    model: &Model,
-) -> Result<(f64, f64), Status> {
-    match model {
-        Model::GravityFree => {
-            let s = gravity_free::return_map(
-                hopper,
-                Dual64::from_re(v),
-                Dual64::from_re(delta).derivative(),
-            );
-            if s.status == Status::Ok {
-                Ok((s.delta.re, s.delta.eps))
-            } else {
-                Err(s.status)
-            }
-        }
-        Model::Gravity(opts) => {
-            let j = gravity::return_map_jacobian(hopper, v, delta, opts);
-            if j.step.status == Status::Ok {
-                Ok((j.step.delta, j.map[(1, 1)]))
-            } else {
-                Err(j.step.status)
-            }
-        }
-    }
-}
-
 /// The Lyapunov exponent (3.1) of the orbit of δ0 at speed v, with the rule (3.2).
 pub fn exponent<S: Spring>(
     hopper: &Hopper<S>,
@@ -91,7 +57,7 @@ pub fn exponent<S: Spring>(
     let mut sum = 0.0;
     let mut previous = f64::NAN;
     for k in 1..=rule.n_max {
-        let (next, slope) = match step(hopper, v, delta, model) {
+        let (next, slope) = match model.step_with_slope(hopper, v, delta) {
             Ok(s) => s,
             Err(status) => {
                 return Exponent {
