@@ -16,6 +16,7 @@ Examples
 """
 
 from slipfast._core import __version__
+from slipfast.bifurcation import BifurcationDiagram, BifurcationPoint, Branch, BranchEnd
 from slipfast.exceptions import IntegrationError, InvalidParameterError, SlipError
 from slipfast.hopper import Hopper
 from slipfast.nondimensional import Groups
@@ -35,6 +36,10 @@ __all__ = [
     "AirSpring",
     "AirSpringLLS",
     "Basins",
+    "BifurcationDiagram",
+    "BifurcationPoint",
+    "Branch",
+    "BranchEnd",
     "FixedPoints",
     "Groups",
     "Hopper",

@@ -12,6 +12,16 @@ __version__: str
 STATUS_CODES: list[tuple[str, int]]
 
 _F64 = npt.NDArray[np.float64]
+_Branch = tuple[
+    list[float],
+    list[float],
+    list[float],
+    list[tuple[str, float, float, float]],
+    tuple[tuple[str, int, float, float], tuple[str, int, float, float]],
+]
+_Diagram = tuple[
+    list[_Branch], tuple[list[float], list[float], list[float]], list[tuple[float, bool]]
+]
 
 @final
 class Spring:
@@ -148,6 +158,41 @@ class Hopper:
         max_steps: int,
         method: str,
     ) -> list[tuple[list[float], float]]: ...
+    def branch(
+        self,
+        parameter: str,
+        v: float,
+        range: tuple[float, float],
+        at: float,
+        delta: float,
+        step: float,
+        max_points: int,
+        stance: str,
+        grid: int,
+        rtol: float,
+        atol: float,
+        max_steps: int,
+        method: str,
+    ) -> _Branch: ...
+    def bifurcation_diagram(
+        self,
+        parameter: str,
+        v: float,
+        range: tuple[float, float],
+        step: float,
+        max_points: int,
+        seeds: int,
+        gap_samples: int,
+        gap_grid: int,
+        stance: str,
+        grid: int,
+        rtol: float,
+        atol: float,
+        max_steps: int,
+        method: str,
+        n_threads: int | None = None,
+        progress: Callable[[int], None] | None = None,
+    ) -> _Diagram: ...
     def saddle_node_speed(
         self,
         v_lo: float,

@@ -9,13 +9,16 @@ from typing import Any
 AUTO_THRESHOLD = 2_000_000
 
 
-def progress_callback(progress: bool | None, total: int) -> Callable[[int], None] | None:
-    """A callback ``f(done)`` that advances a tqdm bar, or None for no bar.
+def progress_callback(
+    progress: bool | None, total: int, weight: float = 1.0, unit: str = "pt"
+) -> Callable[[int], None] | None:
+    """A callback ``f(done)`` that advances a tqdm bar to ``done`` of ``total``, or None.
 
-    ``progress=None`` shows a bar only for inputs of at least ``AUTO_THRESHOLD`` points and only
-    when tqdm is installed; ``True`` requires tqdm; ``False`` never shows one.
+    ``progress=None`` shows a bar only when ``total * weight`` (the work in units of one map
+    evaluation) is at least ``AUTO_THRESHOLD``, and only when tqdm is installed; ``True``
+    requires tqdm; ``False`` never shows one.
     """
-    if progress is False or (progress is None and total < AUTO_THRESHOLD):
+    if progress is False or (progress is None and total * weight < AUTO_THRESHOLD):
         return None
     try:
         from tqdm.auto import tqdm
@@ -25,7 +28,7 @@ def progress_callback(progress: bool | None, total: int) -> Callable[[int], None
                 "progress=True needs tqdm: pip install 'slipfast[progress]'"
             ) from None
         return None
-    bar: Any = tqdm(total=total, unit="pt", unit_scale=True, leave=False)
+    bar: Any = tqdm(total=total, unit=unit, unit_scale=True, leave=False)
 
     def update(done: int) -> None:
         bar.update(done - bar.n)

@@ -12,6 +12,12 @@ import numpy.typing as npt
 from slipfast import _core as _ext
 from slipfast._progress import progress_callback
 from slipfast._validate import broadcast_points, real_parameter, thread_count
+from slipfast.bifurcation import (
+    BifurcationDiagram,
+    Branch,
+    branch_from_core,
+    diagram_from_core,
+)
 from slipfast.exceptions import InvalidParameterError
 from slipfast.nondimensional import Groups, groups_of, unit_hopper
 from slipfast.results import (
@@ -602,7 +608,7 @@ class Hopper:
             stance,
             *_integrator(rtol, atol, max_steps, method),
             thread_count(n_threads),
-            progress_callback(progress, vf.size * 100),
+            progress_callback(progress, vf.size, weight=100),
         )
         return Basins(
             period.reshape(shape), status.reshape(shape), strides.reshape(shape),
@@ -673,7 +679,7 @@ class Hopper:
             stance,
             *_integrator(rtol, atol, max_steps, method),
             thread_count(n_threads),
-            progress_callback(progress, vf.size * 1000),
+            progress_callback(progress, vf.size, weight=1000),
         )
         if scalar:
             return LyapunovResult(float(exp[0]), int(its[0]), Status(int(st[0])))
@@ -811,6 +817,188 @@ class Hopper:
             (v_min, v_max, stance, scan, grid),
             (rtol, atol, max_steps, method),
         )
+
+    def branch(
+        self,
+        delta: float,
+        at: float,
+        range: tuple[float, float],
+        *,
+        parameter: str = "v",
+        v: float | None = None,
+        stance: Stance | None = None,
+        step: float = 0.01,
+        max_points: int = 20_000,
+        rtol: float = DEFAULT_RTOL,
+        atol: float = DEFAULT_ATOL,
+        max_steps: int = DEFAULT_MAX_STEPS,
+        method: Method = DEFAULT_METHOD,
+    ) -> Branch:
+        """The branch of period-1 gaits through the one near ``delta`` at ``parameter = at``.
+
+        Pseudo-arclength continuation of P(δ; p) = δ in the (δ, p) plane, in both directions
+        over ``range``, through folds. Saddle nodes (λ = 1, (2.27)) and period doublings
+        (λ = −1) are located on the way by root finding on the exact multiplier, to about 1e-8
+        in the parameter (relative to the range); each end says why the branch stops: the
+        range's bound, δ̄ leaving (0, β) (the change of type of section 2.1.6 for the linear
+        spring's upper branch), or the map becoming undefined. ∂P/∂v̄ is exact; in other
+        parameters it is a central difference, which steers the steps but does not limit the
+        points' accuracy (each is a root of P(δ) − δ to the corrector's tolerance).
+
+        Parameters
+        ----------
+        delta : float
+            A touchdown angle near the gait at ``at`` (e.g. from :meth:`fixed_points`).
+        at : float
+            The parameter's value there, inside ``range``.
+        range : tuple of float
+            The parameter's range (p_min, p_max).
+        parameter : str, default "v"
+            ``"v"`` (the speed), ``"beta"``, ``"eta0"``, ``"m"``, ``"g"``, or the spring law's
+            constant (``"k"``, ``"c"``).
+        v : float, optional
+            The speed, required unless ``parameter="v"``.
+        stance : {"gravity-free", "gravity"}, optional
+            The map (default "gravity-free").
+        step : float, default 0.01
+            The largest step along the branch in the plane of δ and the scaled parameter
+            (p − p_min)/(p_max − p_min).
+        max_points : int, default 20000
+            The most points on the branch.
+        rtol, atol, max_steps, method
+            Integrator settings for ``stance="gravity"``, as for :meth:`return_map`.
+
+        Returns
+        -------
+        Branch
+            ``p``, ``delta``, ``multiplier``, ``stable``, ``bifurcations`` and ``ends``.
+
+        Examples
+        --------
+        >>> import slipfast
+        >>> hopper = slipfast.Hopper(slipfast.LinearSpring(50.0), eta0=1.5, beta=0.8)
+        >>> gaits = hopper.fixed_points(9.0)
+        >>> b = hopper.branch(gaits.delta[0], 9.0, (6.0, 14.0))   # Figure 8(a)
+        >>> [(x.kind, round(x.p, 3)) for x in b.bifurcations]
+        [('saddle-node', 8.139), ('period-doubling', 10.592)]
+        >>> b.ends[0].reason, round(b.ends[0].p, 6)   # change of type at v = η0 √(k/m)
+        ('touchdown-range', 10.606602)
+
+        """
+        stance = self._stance(stance)
+        name, speed = self._continuation_parameter(parameter, v)
+        raw = self._core.branch(
+            name,
+            speed,
+            _range("range", range),
+            real_parameter("at", at),
+            real_parameter("delta", delta),
+            real_parameter("step", step),
+            _positive_int("max_points", max_points),
+            stance,
+            _search_grid(stance, None),
+            *_integrator(rtol, atol, max_steps, method),
+        )
+        return branch_from_core(name, raw)
+
+    def bifurcation_diagram(
+        self,
+        range: tuple[float, float],
+        *,
+        parameter: str = "v",
+        v: float | None = None,
+        stance: Stance | None = None,
+        seeds: int = 8,
+        gap_samples: int = 101,
+        step: float = 0.01,
+        max_points: int = 20_000,
+        grid: int | None = None,
+        rtol: float = DEFAULT_RTOL,
+        atol: float = DEFAULT_ATOL,
+        max_steps: int = DEFAULT_MAX_STEPS,
+        method: Method = DEFAULT_METHOD,
+        n_threads: int | None = None,
+        progress: bool | None = None,
+    ) -> BifurcationDiagram:
+        """Every branch of period-1 gaits over ``range`` of ``parameter``, and the gap.
+
+        Gaits are searched (:meth:`fixed_points`) at ``seeds`` evenly spaced parameter values
+        and each branch is followed over the whole range as by :meth:`branch`; a gait already
+        on a branch seeds nothing, so each branch appears once (a branch that exists at none of
+        the seed values is missed: raise ``seeds``). The gap is computed at ``gap_samples``
+        values with both ends, and its onsets and closings are located by bisection.
+
+        Parameters
+        ----------
+        range : tuple of float
+            The parameter's range.
+        parameter, v, stance, step, max_points
+            As for :meth:`branch`.
+        seeds : int, default 8
+            Parameter values where gaits are searched.
+        gap_samples : int, default 101
+            Parameter values where the gap is computed (0 for none, else at least 2).
+        grid : int, optional
+            The fixed-point search grid, as for :meth:`fixed_points`.
+        rtol, atol, max_steps, method, n_threads, progress
+            As for :meth:`return_map`; the progress bar counts seed searches, branches and
+            gap slices.
+
+        Returns
+        -------
+        BifurcationDiagram
+            ``branches``, ``bifurcations``, ``saddle_nodes``, ``period_doublings``, the gap's
+            intervals and its onsets and closings.
+
+        Examples
+        --------
+        >>> import slipfast
+        >>> hopper = slipfast.Hopper(slipfast.LinearSpring(50.0), eta0=1.5, beta=0.8)
+        >>> d = hopper.bifurcation_diagram((6.0, 14.0), progress=False)   # Figure 8(a)
+        >>> len(d.branches), d.saddle_nodes.round(3).tolist()
+        (1, [8.139])
+
+        """
+        stance = self._stance(stance)
+        name, speed = self._continuation_parameter(parameter, v)
+        lo_hi = _range("range", range)
+        n_seeds = _positive_int("seeds", seeds)
+        n_gap = _count("gap_samples", gap_samples)
+        total = 2 * n_seeds + n_gap
+        raw = self._core.bifurcation_diagram(
+            name,
+            speed,
+            lo_hi,
+            real_parameter("step", step),
+            _positive_int("max_points", max_points),
+            n_seeds,
+            n_gap,
+            256,
+            stance,
+            _search_grid(stance, grid),
+            *_integrator(rtol, atol, max_steps, method),
+            thread_count(n_threads),
+            progress_callback(
+                progress, total, weight=5_000 if stance == "gravity" else 500, unit="step"
+            ),
+        )
+        return diagram_from_core(name, lo_hi, raw)
+
+    def _continuation_parameter(self, parameter: Any, v: Any) -> tuple[str, float]:
+        """The parameter's name and the speed of a continuation, checked."""
+        if not isinstance(parameter, str):
+            raise TypeError(f"parameter must be a str; got {type(parameter).__name__}")
+        if self.pitching:
+            raise InvalidParameterError(
+                "branches of the pitching map (d > 0) are not available; use d = 0"
+            )
+        if parameter == "v":
+            if v is not None:
+                raise InvalidParameterError("v must not be given when parameter='v'")
+            return parameter, 1.0
+        if v is None:
+            raise InvalidParameterError(f"v (the speed) is required when parameter={parameter!r}")
+        return parameter, real_parameter("v", v)
 
     def _speed_search(
         self,
@@ -1079,6 +1267,28 @@ def _search_grid(stance: str, grid: Any) -> int:
     if grid is None:
         return 512 if stance == "gravity-free" else 128
     return _positive_int("grid", grid)
+
+
+def _range(name: str, value: Any) -> tuple[float, float]:
+    """A (low, high) pair of finite floats with low < high."""
+    try:
+        lo, hi = value
+    except (TypeError, ValueError):
+        raise TypeError(f"{name} must be a pair (low, high); got {value!r}") from None
+    lo, hi = real_parameter(f"{name}[0]", lo), real_parameter(f"{name}[1]", hi)
+    if not (math.isfinite(lo) and math.isfinite(hi) and lo < hi):
+        raise InvalidParameterError(
+            f"{name} must be finite with {name}[0] < {name}[1]; got {value!r}"
+        )
+    return lo, hi
+
+
+def _count(name: str, value: Any) -> int:
+    if isinstance(value, bool) or not isinstance(value, numbers.Integral):
+        raise TypeError(f"{name} must be an int; got {type(value).__name__}")
+    if value < 0:
+        raise InvalidParameterError(f"{name} must be a non-negative integer; got {value}")
+    return int(value)
 
 
 def _check_method(method: Any) -> str:

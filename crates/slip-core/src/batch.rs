@@ -65,6 +65,15 @@ impl Executor {
         }
     }
 
+    /// Runs `f` in this executor's pool, so that rayon's parallel iterators inside it use the
+    /// pool's threads.
+    pub fn install<R: Send, F: FnOnce() -> R + Send>(&self, f: F) -> R {
+        match &self.pool {
+            Some(p) => p.install(f),
+            None => f(),
+        }
+    }
+
     /// `out[i] = f(offset + i)` for every i, in parallel.
     pub fn fill<R: Send, F: Fn(usize) -> R + Sync>(&self, out: &mut [R], offset: usize, f: &F) {
         // Small inputs are not worth a trip through the pool, nor is a pool of one thread.

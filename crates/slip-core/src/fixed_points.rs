@@ -14,6 +14,7 @@ use crate::gravity::{self, StanceOptions};
 use crate::gravity_free;
 use crate::hopper::Hopper;
 use crate::roots::newton_bracketed;
+use crate::scalar::{gradient, seeded};
 use crate::spring::Spring;
 use crate::status::Status;
 use num_dual::Dual64;
@@ -75,6 +76,39 @@ impl Model {
                 let j = gravity::return_map_jacobian(hopper, v, delta, opts);
                 match j.step.status {
                     Status::Ok => Ok((j.step.delta, j.map[(1, 1)])),
+                    other => Err(other),
+                }
+            }
+        }
+    }
+
+    /// One step with both partial derivatives: (P, ∂P/∂δ, ∂P/∂v), exact.
+    pub fn step_with_gradient<S: Spring>(
+        &self,
+        hopper: &Hopper<S>,
+        v: f64,
+        delta: f64,
+    ) -> Result<(f64, f64, f64), Status> {
+        match self {
+            Model::GravityFree => {
+                use nalgebra::SVector;
+                let s = gravity_free::return_map(
+                    hopper,
+                    seeded(v, SVector::from([1.0, 0.0])),
+                    seeded(delta, SVector::from([0.0, 1.0])),
+                );
+                match s.status {
+                    Status::Ok => {
+                        let d = gradient(&s.delta);
+                        Ok((s.delta.re, d[1], d[0]))
+                    }
+                    other => Err(other),
+                }
+            }
+            Model::Gravity(opts) => {
+                let j = gravity::return_map_jacobian(hopper, v, delta, opts);
+                match j.step.status {
+                    Status::Ok => Ok((j.step.delta, j.map[(1, 1)], j.map[(1, 0)])),
                     other => Err(other),
                 }
             }
@@ -407,7 +441,12 @@ pub fn periodic_orbits<S: Spring>(
 /// and, for an upward liftoff below the touchdown height, the discriminant of (2.26) (its
 /// apex's excess over the touchdown height, times 2g) in units of v², which passes zero where
 /// the gap opens. `None` where the stance itself is undefined.
-fn stumble_margin<S: Spring>(hopper: &Hopper<S>, v: f64, delta: f64, model: &Model) -> Option<f64> {
+pub(crate) fn stumble_margin<S: Spring>(
+    hopper: &Hopper<S>,
+    v: f64,
+    delta: f64,
+    model: &Model,
+) -> Option<f64> {
     let p = hopper.params();
     match model {
         Model::GravityFree => {
@@ -448,7 +487,7 @@ fn stumble_margin<S: Spring>(hopper: &Hopper<S>, v: f64, delta: f64, model: &Mod
 
 /// The smallest stumble margin over the touchdown range at speed v: a grid of `n` points
 /// clustered at both ends, refined around its smallest value by golden-section search.
-fn least_margin<S: Spring>(hopper: &Hopper<S>, v: f64, model: &Model, n: usize) -> f64 {
+pub(crate) fn least_margin<S: Spring>(hopper: &Hopper<S>, v: f64, model: &Model, n: usize) -> f64 {
     let beta = hopper.params().beta;
     let lo = beta - std::f64::consts::FRAC_PI_2;
     let at = |u: f64| lo + (beta - lo) * u * u * (3.0 - 2.0 * u);

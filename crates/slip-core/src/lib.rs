@@ -15,6 +15,7 @@
 
 pub mod basins;
 pub mod batch;
+pub mod continuation;
 pub mod eft;
 pub mod error;
 pub mod evaluate;

@@ -58,6 +58,21 @@ pub trait Spring: Send + Sync + std::fmt::Debug {
         x + y - k.eps * self.w_divided_difference(x, sx, y, sy, eta0)
     }
 
+    /// The value of the law's constant `name` (`"k"`, `"c"`, ...), or `None` if it has none
+    /// of that name: what continuation in a spring parameter reads.
+    fn constant(&self, _name: &str) -> Option<f64> {
+        None
+    }
+
+    /// The same law with its constant `name` set to `value` (validated), or `None` if it has
+    /// no constant of that name.
+    fn with_constant(&self, _name: &str, _value: f64) -> Option<Result<Self, Error>>
+    where
+        Self: Sized,
+    {
+        None
+    }
+
     /// The divided difference W[x, y] = (W(x) − W(y)) / (x − y) of W(η) = η² V(η).
     ///
     /// The default is exact in exact arithmetic for every law: a direct difference when x and y
@@ -108,6 +123,14 @@ impl LinearSpring {
 }
 
 impl Spring for LinearSpring {
+    fn constant(&self, name: &str) -> Option<f64> {
+        (name == "k").then_some(self.k)
+    }
+
+    fn with_constant(&self, name: &str, value: f64) -> Option<Result<Self, Error>> {
+        (name == "k").then(|| Self::new(value))
+    }
+
     #[inline]
     fn potential<T: Scalar>(&self, _eta: T, s: T, _eta0: f64) -> T {
         s * s * (0.5 * self.k)
@@ -193,6 +216,14 @@ impl AirSpring {
 }
 
 impl Spring for AirSpring {
+    fn constant(&self, name: &str) -> Option<f64> {
+        (name == "c").then_some(self.c)
+    }
+
+    fn with_constant(&self, name: &str, value: f64) -> Option<Result<Self, Error>> {
+        (name == "c").then(|| Self::new(value))
+    }
+
     #[inline]
     fn potential<T: Scalar>(&self, eta: T, s: T, eta0: f64) -> T {
         // (1/η² − 1/η0²) = s (η0 + η) / (η² η0²)
@@ -234,6 +265,14 @@ impl AirSpringLls {
 }
 
 impl Spring for AirSpringLls {
+    fn constant(&self, name: &str) -> Option<f64> {
+        (name == "c").then_some(self.c)
+    }
+
+    fn with_constant(&self, name: &str, value: f64) -> Option<Result<Self, Error>> {
+        (name == "c").then(|| Self::new(value))
+    }
+
     #[inline]
     fn potential<T: Scalar>(&self, eta: T, s: T, eta0: f64) -> T {
         // (1/η − 1/η0) = s / (η η0)
@@ -282,6 +321,22 @@ macro_rules! dispatch {
 }
 
 impl Spring for SpringLaw {
+    fn constant(&self, name: &str) -> Option<f64> {
+        dispatch!(self, l => l.constant(name))
+    }
+
+    fn with_constant(&self, name: &str, value: f64) -> Option<Result<Self, Error>> {
+        match self {
+            SpringLaw::Linear(l) => l
+                .with_constant(name, value)
+                .map(|r| r.map(SpringLaw::Linear)),
+            SpringLaw::Air(l) => l.with_constant(name, value).map(|r| r.map(SpringLaw::Air)),
+            SpringLaw::AirLls(l) => l
+                .with_constant(name, value)
+                .map(|r| r.map(SpringLaw::AirLls)),
+        }
+    }
+
     #[inline]
     fn potential<T: Scalar>(&self, eta: T, s: T, eta0: f64) -> T {
         dispatch!(self, l => l.potential(eta, s, eta0))

@@ -2,6 +2,7 @@
 //!
 //! The public API is `python/slipfast`; this module is its private `slipfast._core`.
 
+mod branches;
 mod errors;
 mod model;
 mod run;

@@ -1,5 +1,6 @@
 //! Spring laws and hoppers as immutable Python objects.
 
+use crate::branches::{BranchTuple, DiagramTuple, branch_tuple, diagram_tuple};
 use crate::errors::{IntegrationError, to_py};
 use crate::run::run_detached;
 use numpy::{PyArray1, PyArrayMethods, PyReadonlyArray1};
@@ -7,6 +8,7 @@ use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 use slip_core::basins::{self, Fate, Settling};
+use slip_core::continuation::{self, Parameter, Sampling, Settings};
 use slip_core::evaluate::{self, Stage, StepColumns};
 use slip_core::exact::{
     ExactColumns, ExactInputs, check_exact, exact_batch, exact_point, state_dimension,
@@ -614,6 +616,89 @@ impl PyHopper {
             .into_iter()
             .map(|o| (o.points, o.multiplier))
             .collect())
+    }
+
+    /// The branch of fixed points through `delta` at parameter value `at`, over `range`.
+    #[pyo3(signature = (parameter, v, range, at, delta, step, max_points, stance, grid, rtol, atol, max_steps, method))]
+    #[allow(clippy::too_many_arguments)]
+    fn branch(
+        &self,
+        py: Python<'_>,
+        parameter: &str,
+        v: f64,
+        range: (f64, f64),
+        at: f64,
+        delta: f64,
+        step: f64,
+        max_points: usize,
+        stance: &str,
+        grid: usize,
+        rtol: f64,
+        atol: f64,
+        max_steps: usize,
+        method: &str,
+    ) -> PyResult<BranchTuple> {
+        let model = fixed_point_model(stance, rtol, atol, max_steps, method)?;
+        let parameter = Parameter::parse(parameter);
+        let settings = Settings {
+            step,
+            max_points,
+            grid,
+        };
+        let b = py
+            .detach(|| {
+                for_law!(self.hopper, h => continuation::branch(
+                    h, v, &parameter, &model, range, at, delta, &settings
+                ))
+            })
+            .map_err(to_py)?;
+        Ok(branch_tuple(&b))
+    }
+
+    /// The bifurcation diagram of period-1 gaits over `range` of `parameter`.
+    #[pyo3(signature = (parameter, v, range, step, max_points, seeds, gap_samples, gap_grid, stance, grid, rtol, atol, max_steps, method, n_threads=None, progress=None))]
+    #[allow(clippy::too_many_arguments)]
+    fn bifurcation_diagram<'py>(
+        &self,
+        py: Python<'py>,
+        parameter: &str,
+        v: f64,
+        range: (f64, f64),
+        step: f64,
+        max_points: usize,
+        seeds: usize,
+        gap_samples: usize,
+        gap_grid: usize,
+        stance: &str,
+        grid: usize,
+        rtol: f64,
+        atol: f64,
+        max_steps: usize,
+        method: &str,
+        n_threads: Option<usize>,
+        progress: Option<Bound<'py, PyAny>>,
+    ) -> PyResult<DiagramTuple> {
+        let model = fixed_point_model(stance, rtol, atol, max_steps, method)?;
+        let parameter = Parameter::parse(parameter);
+        let settings = Settings {
+            step,
+            max_points,
+            grid,
+        };
+        let sampling = Sampling {
+            seeds,
+            gap_samples,
+            gap_grid,
+        };
+        let exec = executor(n_threads)?;
+        let mut out = None;
+        run_detached(py, progress.as_ref(), |between| {
+            out = Some(for_law!(self.hopper, h => continuation::diagram(
+                h, v, &parameter, &model, range, &settings, &sampling, &exec, between
+            ))?);
+            Ok(())
+        })?;
+        Ok(out.as_ref().map(diagram_tuple).unwrap_or_default())
     }
 
     /// The saddle-node speed in [v_lo, v_hi], or None.
