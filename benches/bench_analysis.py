@@ -105,6 +105,28 @@ def main() -> int:
     rows.append(("200 × 200 basin grid, gravity-free (Figure 13's parameters)",
                  f"{t_basin:.2f} s", "", ""))  # fmt: skip
 
+    fig8a = slipfast.Hopper(slipfast.LinearSpring(50.0), eta0=1.5, beta=0.8)
+    for stance in ("gravity-free", "gravity"):
+        t_bd = timed(
+            lambda stance=stance: fig8a.bifurcation_diagram(
+                (6.0, 14.0), stance=stance, progress=False
+            ),
+            args.repeats,
+        )
+        rows.append((f"Figure 8(a) bifurcation diagram over v̄ ∈ [6, 14], {stance} "
+                     "(branches, fold, doubling, change of type, 101 gap slices)",
+                     f"{t_bd:.2f} s", "", ""))  # fmt: skip
+    g_tilde = np.linspace(0.01, 1.0, 40)
+    t_sheet = timed(lambda: slipfast.sheet(slipfast.LinearSpring, 1.25, (0.3, 20.0), g_tilde,
+                                           progress=False), 1)  # fmt: skip
+    rows.append(("Figure 14(a) sheet, β = 1.25, k̃ ∈ [0.3, 20], 40 slices of g̃, gravity in "
+                 "stance", f"{t_sheet:.1f} s", "", ""))  # fmt: skip
+    fig7k10 = slipfast.Hopper(slipfast.LinearSpring(10.0), eta0=1.5, beta=np.pi / 4)
+    t_od = timed(lambda: fig7k10.orbit_diagram(np.linspace(3.8, 3.98, 1000), progress=False),
+                 args.repeats)  # fmt: skip
+    rows.append(("orbit diagram, Figure 7's cascade, 1000 speeds × (1000 + 200) strides, "
+                 "gravity-free", f"{t_od:.2f} s", "", ""))  # fmt: skip
+
     header = ("benchmark", "slipfast", "SciPy reference", "ratio")
     if args.markdown:
         print("| " + " | ".join(header) + " |")

@@ -16,7 +16,13 @@ Examples
 """
 
 from slipfast._core import __version__
-from slipfast.bifurcation import BifurcationDiagram, BifurcationPoint, Branch, BranchEnd
+from slipfast.bifurcation import (
+    BifurcationDiagram,
+    BifurcationPoint,
+    Branch,
+    BranchEnd,
+    OrbitDiagram,
+)
 from slipfast.exceptions import IntegrationError, InvalidParameterError, SlipError
 from slipfast.hopper import Hopper
 from slipfast.nondimensional import Groups
@@ -28,6 +34,7 @@ from slipfast.results import (
     Orbit,
     StanceResult,
 )
+from slipfast.sheets import Sheet, sheet
 from slipfast.springs import AirSpring, AirSpringLLS, LinearSpring, Spring
 from slipfast.status import Status
 from slipfast.trajectory import Phase, Samples, Trajectory
@@ -49,12 +56,15 @@ __all__ = [
     "LyapunovResult",
     "MapResult",
     "Orbit",
+    "OrbitDiagram",
     "Phase",
     "Samples",
+    "Sheet",
     "SlipError",
     "Spring",
     "StanceResult",
     "Status",
     "Trajectory",
     "__version__",
+    "sheet",
 ]

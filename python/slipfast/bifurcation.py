@@ -159,6 +159,33 @@ class BifurcationDiagram:
         return np.array([b.p for b in self.bifurcations if b.kind == "period-doubling"])
 
 
+@dataclass(frozen=True)
+class OrbitDiagram:
+    """The attractor of δ ↦ P(v̄, δ) sampled speed by speed, after a transient.
+
+    Attributes
+    ----------
+    v : ndarray
+        The speeds, shape (n,).
+    points : ndarray
+        Shape (n, keep): the touchdown angles of the strides after the transient, NaN from
+        the stride where the orbit left the map's domain.
+    status : ndarray of int8
+        Per speed: ``Status.OK``, or why the orbit ended (a stumble into the gap, ...).
+
+    """
+
+    v: Array
+    points: Array
+    status: npt.NDArray[np.int8]
+
+    def scatter(self) -> tuple[Array, Array]:
+        """The defined points as flat (v, δ) arrays, ready for a scatter plot."""
+        vv = np.broadcast_to(self.v[:, None], self.points.shape)
+        ok = np.isfinite(self.points)
+        return vv[ok], self.points[ok]
+
+
 def branch_from_core(parameter: str, raw: Any) -> Branch:
     """A :class:`Branch` from the core's tuple."""
     p, delta, mult, special, ends = raw

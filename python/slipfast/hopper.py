@@ -15,6 +15,7 @@ from slipfast._validate import broadcast_points, real_parameter, thread_count
 from slipfast.bifurcation import (
     BifurcationDiagram,
     Branch,
+    OrbitDiagram,
     branch_from_core,
     diagram_from_core,
 )
@@ -684,6 +685,70 @@ class Hopper:
         if scalar:
             return LyapunovResult(float(exp[0]), int(its[0]), Status(int(st[0])))
         return LyapunovResult(exp.reshape(shape), its.reshape(shape), st.reshape(shape))
+
+    def orbit_diagram(
+        self,
+        v: ArrayLike,
+        *,
+        delta0: ArrayLike | None = None,
+        transient: int = 1000,
+        keep: int = 200,
+        stance: Stance | None = None,
+        rtol: float = DEFAULT_RTOL,
+        atol: float = DEFAULT_ATOL,
+        max_steps: int = DEFAULT_MAX_STEPS,
+        method: Method = DEFAULT_METHOD,
+        n_threads: int | None = None,
+        progress: bool | None = None,
+    ) -> OrbitDiagram:
+        """The orbit diagram: ``keep`` touchdown angles per speed after ``transient`` strides.
+
+        Period-k attractors show as k points per speed, chaos as a band; an orbit that falls
+        into the gap ends with ``Status.STUMBLE`` and NaN points. Speeds run in parallel.
+
+        Parameters
+        ----------
+        v : array_like
+            Speeds v̄ (finite, > 0), one-dimensional.
+        delta0 : float or array_like, optional
+            Starting touchdown angles (default β/2), broadcast against ``v``.
+        transient, keep : int, default 1000, 200
+            Strides discarded, then kept.
+        stance, rtol, atol, max_steps, method, n_threads, progress
+            As for :meth:`return_map`.
+
+        Returns
+        -------
+        OrbitDiagram
+            ``v``, ``points`` (n, keep), ``status``; ``scatter()`` gives flat (v, δ) arrays.
+
+        Examples
+        --------
+        >>> import math, numpy as np, slipfast
+        >>> hopper = slipfast.Hopper(slipfast.LinearSpring(10.0), eta0=1.5, beta=math.pi / 4)
+        >>> od = hopper.orbit_diagram(np.array([3.80, 3.90]), keep=8, progress=False)  # Fig. 7
+        >>> [len(np.unique(row.round(8))) for row in od.points]   # period 1, then period 2
+        [1, 2]
+
+        """
+        stance = self._stance(stance)
+        d0 = 0.5 * self.beta if delta0 is None else delta0
+        shape, _scalar, (vf, df) = broadcast_points(v=v, delta0=d0)
+        if len(shape) > 1:
+            raise InvalidParameterError(f"v must be one-dimensional; got shape {shape}")
+        n_transient = _count("transient", transient)
+        n_keep = _positive_int("keep", keep)
+        points, status = self._core.orbit_diagram(
+            vf,
+            df,
+            n_transient,
+            n_keep,
+            stance,
+            *_integrator(rtol, atol, max_steps, method),
+            thread_count(n_threads),
+            progress_callback(progress, vf.size, weight=n_transient + n_keep),
+        )
+        return OrbitDiagram(vf.copy(), points.reshape(vf.size, n_keep), status)
 
     def periodic_orbits(
         self,

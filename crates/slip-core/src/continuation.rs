@@ -1004,6 +1004,71 @@ pub fn diagram<S: Spring + Clone>(
     })
 }
 
+/// A two-parameter sheet (Figures 14, 15): the bifurcation diagram in `parameter` over
+/// `range` at each gravitational acceleration of `g_values`, for the unit hopper of the
+/// nondimensional form (4.3) (m = η0 = 1 at v̄ = 1, so that the spring constant is k̃ or c̃
+/// and g is g̃). Slices run in parallel, a pool's width at a time; `between` is called after
+/// each batch with the number of slices done.
+#[allow(clippy::too_many_arguments)]
+pub fn sheet<S: Spring + Clone>(
+    hopper: &Hopper<S>,
+    v: f64,
+    parameter: &Parameter,
+    model: &Model,
+    range: (f64, f64),
+    g_values: &[f64],
+    settings: &Settings,
+    sampling: &Sampling,
+    exec: &Executor,
+    between: Between<'_>,
+) -> Result<Vec<Diagram>, Error> {
+    if *parameter == Parameter::Gravity {
+        return Err(Error::InvalidInput(
+            "a sheet's parameter must not be g, which varies across its slices",
+        ));
+    }
+    let slices: Vec<Hopper<S>> = g_values
+        .iter()
+        .map(|&g| Parameter::Gravity.apply(hopper, v, g).map(|(h, _)| h))
+        .collect::<Result<_, _>>()?;
+    check_range(hopper, v, parameter, range)?;
+    let width = exec.threads().max(1);
+    let mut out: Vec<Diagram> = Vec::with_capacity(slices.len());
+    let mut failed: Option<Error> = None;
+    let mut start = 0;
+    while start < slices.len() {
+        let end = (start + width).min(slices.len());
+        let mut work = || {
+            let part: Vec<Result<Diagram, Error>> = exec.install(|| {
+                slices[start..end]
+                    .par_iter()
+                    .map(|h| {
+                        let mut quiet = |work: &mut (dyn FnMut() + Send), _: usize| {
+                            work();
+                            Ok(())
+                        };
+                        diagram(
+                            h, v, parameter, model, range, settings, sampling, exec, &mut quiet,
+                        )
+                    })
+                    .collect()
+            });
+            for d in part {
+                match d {
+                    Ok(d) => out.push(d),
+                    Err(e) => failed = Some(e),
+                }
+            }
+        };
+        between(&mut work, end)?;
+        if let Some(e) = failed.take() {
+            return Err(e);
+        }
+        start = end;
+    }
+    Ok(out)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

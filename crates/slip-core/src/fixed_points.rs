@@ -167,10 +167,12 @@ fn value<S: Spring>(
     Some(x - delta)
 }
 
-/// The search grid on (0, β): δ = β s(u) with s the smoothstep 3u² − 2u³ of uniform u, so the
-/// spacing shrinks quadratically towards both ends.
+/// The search grid on [0, β): δ = β s(u) with s the smoothstep 3u² − 2u³ of uniform u, so the
+/// spacing shrinks quadratically towards both ends. δ = 0 is included: it is inside the
+/// touchdown range and never a root (P(0) > 0), and it brackets the gaits below the first
+/// interior point, where a lower branch meets the gap's edge at δ̄ → 0.
 fn grid(beta: f64, n: usize) -> impl Iterator<Item = f64> {
-    (1..n).map(move |i| {
+    (0..n).map(move |i| {
         let u = i as f64 / n as f64;
         beta * u * u * (3.0 - 2.0 * u)
     })

@@ -27,6 +27,7 @@ pub mod hopper;
 pub mod hybrid;
 pub mod lyapunov;
 pub mod ode;
+pub mod orbit_diagram;
 pub mod pitch;
 pub mod quadrature;
 pub mod roots;

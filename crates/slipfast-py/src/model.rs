@@ -17,6 +17,7 @@ use slip_core::fixed_points::{self, Model as FixedPointModel};
 use slip_core::gravity::StanceOptions;
 use slip_core::lyapunov::{self, Exponent, Rule as LyapunovRule};
 use slip_core::ode::{Limits, Method, Tolerances};
+use slip_core::orbit_diagram;
 use slip_core::pitch::Touchdown;
 use slip_core::simulate::{self, Sample, StanceModel};
 use slip_core::{
@@ -71,6 +72,9 @@ impl PySpring {
 pub struct PyHopper {
     hopper: Hopper<SpringLaw>,
 }
+
+/// Orbit-diagram points (row-major) and a status per speed.
+type OrbitArrays<'py> = (Bound<'py, PyArray1<f64>>, Bound<'py, PyArray1<i8>>);
 
 /// Periods, statuses, strides and orbit points of a basin batch.
 type FateArrays<'py> = (
@@ -701,6 +705,53 @@ impl PyHopper {
         Ok(out.as_ref().map(diagram_tuple).unwrap_or_default())
     }
 
+    /// A two-parameter sheet: one bifurcation diagram in `parameter` per value of g.
+    #[pyo3(signature = (parameter, v, range, g_values, step, max_points, seeds, gap_samples, gap_grid, stance, grid, rtol, atol, max_steps, method, n_threads=None, progress=None))]
+    #[allow(clippy::too_many_arguments)]
+    fn sheet<'py>(
+        &self,
+        py: Python<'py>,
+        parameter: &str,
+        v: f64,
+        range: (f64, f64),
+        g_values: Vec<f64>,
+        step: f64,
+        max_points: usize,
+        seeds: usize,
+        gap_samples: usize,
+        gap_grid: usize,
+        stance: &str,
+        grid: usize,
+        rtol: f64,
+        atol: f64,
+        max_steps: usize,
+        method: &str,
+        n_threads: Option<usize>,
+        progress: Option<Bound<'py, PyAny>>,
+    ) -> PyResult<Vec<DiagramTuple>> {
+        let model = fixed_point_model(stance, rtol, atol, max_steps, method)?;
+        let parameter = Parameter::parse(parameter);
+        let settings = Settings {
+            step,
+            max_points,
+            grid,
+        };
+        let sampling = Sampling {
+            seeds,
+            gap_samples,
+            gap_grid,
+        };
+        let exec = executor(n_threads)?;
+        let mut out = Vec::new();
+        run_detached(py, progress.as_ref(), |between| {
+            out = for_law!(self.hopper, h => continuation::sheet(
+                h, v, &parameter, &model, range, &g_values, &settings, &sampling, &exec, between
+            ))?;
+            Ok(())
+        })?;
+        Ok(out.iter().map(diagram_tuple).collect())
+    }
+
     /// The saddle-node speed in [v_lo, v_hi], or None.
     #[pyo3(signature = (v_lo, v_hi, scan, stance, grid, rtol, atol, max_steps, method))]
     #[allow(clippy::too_many_arguments)]
@@ -775,6 +826,42 @@ impl PyHopper {
             PyArray1::from_iter(py, out.iter().map(|e| e.exponent)),
             PyArray1::from_iter(py, out.iter().map(|e| e.iterations as u64)),
             PyArray1::from_iter(py, out.iter().map(|e| e.status.code())),
+        ))
+    }
+
+    /// Orbit-diagram points: `keep` per speed after `transient` strides (row-major), and a
+    /// status per speed.
+    #[pyo3(signature = (v, delta0, transient, keep, stance, rtol, atol, max_steps, method, n_threads=None, progress=None))]
+    #[allow(clippy::too_many_arguments)]
+    fn orbit_diagram<'py>(
+        &self,
+        py: Python<'py>,
+        v: PyReadonlyArray1<'py, f64>,
+        delta0: PyReadonlyArray1<'py, f64>,
+        transient: usize,
+        keep: usize,
+        stance: &str,
+        rtol: f64,
+        atol: f64,
+        max_steps: usize,
+        method: &str,
+        n_threads: Option<usize>,
+        progress: Option<Bound<'py, PyAny>>,
+    ) -> PyResult<OrbitArrays<'py>> {
+        let model = fixed_point_model(stance, rtol, atol, max_steps, method)?;
+        let sampling = orbit_diagram::Sampling { transient, keep };
+        let (v, delta0) = (v.as_slice()?, delta0.as_slice()?);
+        let exec = executor(n_threads)?;
+        let mut points = vec![f64::NAN; v.len().saturating_mul(keep.min(1_000_000))];
+        let mut status = vec![slip_core::Status::NanInput; v.len()];
+        run_detached(py, progress.as_ref(), |between| {
+            for_law!(self.hopper, h => orbit_diagram::orbits(
+                h, v, delta0, &model, &sampling, &exec, &mut points, &mut status, between
+            ))
+        })?;
+        Ok((
+            PyArray1::from_vec(py, points),
+            PyArray1::from_iter(py, status.iter().map(|s| s.code())),
         ))
     }
 

@@ -1,0 +1,190 @@
+"""Two-parameter sheets of period-1 gaits over the nondimensional groups (section 4, (4.3)).
+
+Figures 14 and 15 show the fixed points δ̄ over (k̃, g̃) (linear spring) or (c̃, g̃) (air
+spring) at a given β, with gravity in stance. :func:`sheet` computes them as one bifurcation
+diagram in the stiffness group per value of g̃, for the unit hopper of the nondimensional form
+(m = η0 = 1 at v̄ = 1, where the spring's constant is k̃ or c̃ and g is g̃).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from dataclasses import dataclass
+
+import numpy as np
+import numpy.typing as npt
+
+from slipfast._progress import progress_callback
+from slipfast._validate import float_array, real_parameter, thread_count
+from slipfast.bifurcation import BifurcationDiagram, diagram_from_core
+from slipfast.exceptions import InvalidParameterError
+from slipfast.springs import AirSpring, AirSpringLLS, LinearSpring, Spring
+
+Array = npt.NDArray[np.float64]
+
+
+@dataclass(frozen=True)
+class Sheet:
+    """Period-1 gaits over (stiffness group, g̃) at one β: a bifurcation diagram per g̃.
+
+    Attributes
+    ----------
+    law : {"linear", "air", "air_lls"}
+        The spring law.
+    stiffness : str
+        ``"k_tilde"`` (k̃ = kη0²/(m v̄²)) or ``"c_tilde"`` (c̃ = c/(m v̄² η0²)).
+    beta : float
+        The touchdown angle β.
+    stance : str
+        The stance model.
+    g_tilde : ndarray
+        The slices' g̃ = g η0 / v̄².
+    slices : list of BifurcationDiagram
+        One per g̃, in the stiffness group (its ``parameter`` is the spring's constant of the
+        unit hopper, ``"k"`` or ``"c"``).
+
+    """
+
+    law: str
+    stiffness: str
+    beta: float
+    stance: str
+    g_tilde: Array
+    slices: list[BifurcationDiagram]
+
+    def _curve(self, pick: str) -> tuple[Array, Array]:
+        g: list[float] = []
+        s: list[float] = []
+        for gt, d in zip(self.g_tilde, self.slices, strict=True):
+            values = getattr(d, pick)
+            g.extend([float(gt)] * len(values))
+            s.extend(float(x) for x in values)
+        return np.array(g), np.array(s)
+
+    @property
+    def saddle_nodes(self) -> tuple[Array, Array]:
+        """The saddle-node boundary as points (g̃, stiffness), slice by slice."""
+        return self._curve("saddle_nodes")
+
+    @property
+    def period_doublings(self) -> tuple[Array, Array]:
+        """The period-doubling boundary as points (g̃, stiffness)."""
+        return self._curve("period_doublings")
+
+    @property
+    def gap_onsets(self) -> tuple[Array, Array]:
+        """Where the gap opens with increasing stiffness group, as points (g̃, stiffness)."""
+        return self._curve("gap_onsets")
+
+    @property
+    def gap_closings(self) -> tuple[Array, Array]:
+        """Where the gap closes with increasing stiffness group, as points (g̃, stiffness)."""
+        return self._curve("gap_closings")
+
+    def points(self) -> tuple[Array, Array, Array, Array]:
+        """Every branch point as flat arrays (stiffness, g̃, δ̄, multiplier), for a surface."""
+        cols: list[list[Array]] = [[], [], [], []]
+        for gt, d in zip(self.g_tilde, self.slices, strict=True):
+            for br in d.branches:
+                cols[0].append(br.p)
+                cols[1].append(np.full(br.p.size, float(gt)))
+                cols[2].append(br.delta)
+                cols[3].append(br.multiplier)
+        flat = [np.concatenate(c) if c else np.empty(0) for c in cols]
+        return flat[0], flat[1], flat[2], flat[3]
+
+
+def sheet(
+    spring: type[Spring],
+    beta: float,
+    stiffness: tuple[float, float],
+    g_tilde: Sequence[float] | npt.ArrayLike,
+    *,
+    stance: str = "gravity",
+    seeds: int = 8,
+    gap_samples: int = 41,
+    step: float = 0.01,
+    max_points: int = 20_000,
+    grid: int | None = None,
+    rtol: float = 1e-10,
+    atol: float = 1e-12,
+    max_steps: int = 100_000,
+    method: str = "dop853",
+    n_threads: int | None = None,
+    progress: bool | None = None,
+) -> Sheet:
+    """The sheet of period-1 gaits over (k̃ or c̃, g̃) at ``beta`` (Figures 14, 15).
+
+    Each slice is :meth:`slipfast.Hopper.bifurcation_diagram` of the unit hopper in its
+    spring constant over ``stiffness``, at g = g̃; slices run in parallel. The saddle-node,
+    period-doubling and gap boundaries come out as points (g̃, stiffness) per slice
+    (:attr:`Sheet.saddle_nodes`, ...), located to about 1e-8 of the range.
+
+    Parameters
+    ----------
+    spring : type
+        ``slipfast.LinearSpring`` (stiffness k̃), ``AirSpring`` or ``AirSpringLLS`` (c̃).
+    beta : float
+        The touchdown angle β, in (0, π/2).
+    stiffness : tuple of float
+        The range of k̃ or c̃, both > 0.
+    g_tilde : array_like
+        The slices' g̃ ≥ 0, one-dimensional.
+    stance : {"gravity", "gravity-free"}, default "gravity"
+        The stance model; the paper includes gravity in stance here (section 4).
+    seeds, gap_samples, step, max_points, grid
+        As for :meth:`slipfast.Hopper.bifurcation_diagram`, per slice.
+    rtol, atol, max_steps, method, n_threads, progress
+        As for :meth:`slipfast.Hopper.return_map`; the bar counts slices.
+
+    Returns
+    -------
+    Sheet
+
+    Examples
+    --------
+    >>> import slipfast
+    >>> s = slipfast.sheet(slipfast.LinearSpring, 1.25, (0.3, 20.0), [0.1, 0.5],
+    ...                    gap_samples=0, progress=False)   # Figure 14(a)'s β
+    >>> s.saddle_nodes[1].round(2).tolist()   # k̃_SN at g̃ = 0.1 and 0.5
+    [13.5, 17.57]
+
+    """
+    from slipfast.hopper import Hopper, _count, _integrator, _positive_int, _range, _search_grid
+
+    kinds = {LinearSpring: ("linear", "k_tilde", "k"), AirSpring: ("air", "c_tilde", "c")}
+    kinds[AirSpringLLS] = ("air_lls", "c_tilde", "c")
+    if spring not in kinds:
+        raise InvalidParameterError(
+            "spring must be slipfast.LinearSpring, AirSpring or AirSpringLLS (the class)"
+        )
+    law, group, constant = kinds[spring]
+    g = float_array("g_tilde", g_tilde)
+    if g.ndim != 1 or g.size == 0:
+        raise InvalidParameterError("g_tilde must be a non-empty one-dimensional array")
+    lo, hi = _range("stiffness", stiffness)
+    if stance not in ("gravity", "gravity-free"):
+        raise InvalidParameterError(f"stance must be 'gravity' or 'gravity-free'; got {stance!r}")
+    unit = Hopper(spring(lo), m=1.0, eta0=1.0, beta=real_parameter("beta", beta), g=float(g[0]))
+
+    raw = unit._core.sheet(
+        constant,
+        1.0,
+        (lo, hi),
+        [float(x) for x in g],
+        real_parameter("step", step),
+        _positive_int("max_points", max_points),
+        _positive_int("seeds", seeds),
+        _count("gap_samples", gap_samples),
+        256,
+        stance,
+        _search_grid(stance, grid),
+        *_integrator(rtol, atol, max_steps, method),
+        thread_count(n_threads),
+        progress_callback(progress, g.size, weight=100_000 if stance == "gravity" else 5_000),
+    )
+    slices = [diagram_from_core(constant, (lo, hi), d) for d in raw]
+    return Sheet(law, group, float(beta), stance, g.copy(), slices)
+
+
+__all__ = ["Sheet", "sheet"]
