@@ -78,6 +78,8 @@ def test_with_gravity_in_stance():
         (dict(v=[3.9], transient=-1), ValueError),
         (dict(v=[-1.0]), ValueError),
         (dict(v=[3.9], keep=1.5), TypeError),
+        # 2·10⁸ points would be 1.6 GB: refused before anything is allocated.
+        (dict(v=np.full(1000, 3.9), keep=200_000), ValueError),
     ],
 )
 def test_bad_arguments(kwargs, error):

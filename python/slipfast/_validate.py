@@ -2,11 +2,14 @@
 
 from __future__ import annotations
 
+import math
 import numbers
 from typing import Any
 
 import numpy as np
 import numpy.typing as npt
+
+from slipfast.exceptions import InvalidParameterError
 
 FloatArray = npt.NDArray[np.float64]
 
@@ -19,6 +22,38 @@ def real_parameter(name: str, value: Any) -> float:
     if isinstance(value, bool | np.bool_) or not isinstance(value, numbers.Real):
         raise TypeError(f"{name} must be a real number; got {type(value).__name__} {value!r}")
     return float(value)
+
+
+def _integer_at_least(name: str, value: Any, low: int, words: str) -> int:
+    if isinstance(value, bool) or not isinstance(value, numbers.Integral):
+        raise TypeError(f"{name} must be an int; got {type(value).__name__}")
+    if value < low:
+        raise InvalidParameterError(f"{name} must be a {words} integer; got {value}")
+    return int(value)
+
+
+def positive_int(name: str, value: Any) -> int:
+    """``value`` as an int ≥ 1 (``TypeError`` if not an integer, else ``InvalidParameterError``)."""
+    return _integer_at_least(name, value, 1, "positive")
+
+
+def non_negative_int(name: str, value: Any) -> int:
+    """``value`` as an int ≥ 0."""
+    return _integer_at_least(name, value, 0, "non-negative")
+
+
+def value_range(name: str, value: Any) -> tuple[float, float]:
+    """A (low, high) pair of finite floats with low < high."""
+    try:
+        lo, hi = value
+    except (TypeError, ValueError):
+        raise TypeError(f"{name} must be a pair (low, high); got {value!r}") from None
+    lo, hi = real_parameter(f"{name}[0]", lo), real_parameter(f"{name}[1]", hi)
+    if not (math.isfinite(lo) and math.isfinite(hi) and lo < hi):
+        raise InvalidParameterError(
+            f"{name} must be finite with {name}[0] < {name}[1]; got {value!r}"
+        )
+    return lo, hi
 
 
 def float_array(name: str, value: Any) -> FloatArray:

@@ -6,7 +6,7 @@ plain arrays, so that they plot, save and compare without slipfast.
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from typing import Any, Literal
 
 import numpy as np
@@ -24,9 +24,6 @@ EndReason = Literal[
     "max-points",
 ]
 BifurcationKind = Literal["saddle-node", "period-doubling"]
-
-#: The parameters a branch can be followed in, besides the spring law's constant.
-PARAMETERS = ("v", "beta", "eta0", "m", "g")
 
 
 @dataclass(frozen=True)
@@ -101,8 +98,8 @@ class Branch:
     p: Array
     delta: Array
     multiplier: Array
-    bifurcations: list[BifurcationPoint] = field(default_factory=list)
-    ends: tuple[BranchEnd, BranchEnd] | None = None
+    bifurcations: list[BifurcationPoint]
+    ends: tuple[BranchEnd, BranchEnd]
 
     @property
     def stable(self) -> npt.NDArray[np.bool_]:

@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import math
-import numbers
 from typing import Any, Literal, TypeGuard, cast, overload
 
 import numpy as np
@@ -11,7 +10,14 @@ import numpy.typing as npt
 
 from slipfast import _core as _ext
 from slipfast._progress import progress_callback
-from slipfast._validate import broadcast_points, real_parameter, thread_count
+from slipfast._validate import (
+    broadcast_points,
+    non_negative_int,
+    positive_int,
+    real_parameter,
+    thread_count,
+    value_range,
+)
 from slipfast.bifurcation import (
     BifurcationDiagram,
     Branch,
@@ -603,8 +609,8 @@ class Hopper:
         period, status, strides, delta = self._core.basins(
             vf,
             df,
-            _positive_int("n_max", n_max),
-            _positive_int("k_max", k_max),
+            positive_int("n_max", n_max),
+            positive_int("k_max", k_max),
             real_parameter("tol", tol),
             stance,
             *_integrator(rtol, atol, max_steps, method),
@@ -674,7 +680,7 @@ class Hopper:
         exp, its, st = self._core.lyapunov(
             vf,
             df,
-            _positive_int("n_max", n_max),
+            positive_int("n_max", n_max),
             real_parameter("tol", tol),
             full,
             stance,
@@ -736,8 +742,8 @@ class Hopper:
         shape, _scalar, (vf, df) = broadcast_points(v=v, delta0=d0)
         if len(shape) > 1:
             raise InvalidParameterError(f"v must be one-dimensional; got shape {shape}")
-        n_transient = _count("transient", transient)
-        n_keep = _positive_int("keep", keep)
+        n_transient = non_negative_int("transient", transient)
+        n_keep = positive_int("keep", keep)
         points, status = self._core.orbit_diagram(
             vf,
             df,
@@ -779,7 +785,7 @@ class Hopper:
         stance = self._stance(stance)
         found = self._core.periodic_orbits(
             real_parameter("v", v),
-            _positive_int("period", period),
+            positive_int("period", period),
             stance,
             _search_grid(stance, grid),
             *_integrator(rtol, atol, max_steps, method),
@@ -955,11 +961,11 @@ class Hopper:
         raw = self._core.branch(
             name,
             speed,
-            _range("range", range),
+            value_range("range", range),
             real_parameter("at", at),
             real_parameter("delta", delta),
             real_parameter("step", step),
-            _positive_int("max_points", max_points),
+            positive_int("max_points", max_points),
             stance,
             _search_grid(stance, None),
             *_integrator(rtol, atol, max_steps, method),
@@ -1026,19 +1032,18 @@ class Hopper:
         """
         stance = self._stance(stance)
         name, speed = self._continuation_parameter(parameter, v)
-        lo_hi = _range("range", range)
-        n_seeds = _positive_int("seeds", seeds)
-        n_gap = _count("gap_samples", gap_samples)
+        lo_hi = value_range("range", range)
+        n_seeds = positive_int("seeds", seeds)
+        n_gap = non_negative_int("gap_samples", gap_samples)
         total = 2 * n_seeds + n_gap
         raw = self._core.bifurcation_diagram(
             name,
             speed,
             lo_hi,
             real_parameter("step", step),
-            _positive_int("max_points", max_points),
+            positive_int("max_points", max_points),
             n_seeds,
             n_gap,
-            256,
             stance,
             _search_grid(stance, grid),
             *_integrator(rtol, atol, max_steps, method),
@@ -1079,7 +1084,7 @@ class Hopper:
         result: float | None = search(
             lo,
             hi,
-            _positive_int("scan", scan),
+            positive_int("scan", scan),
             stance,
             _search_grid(stance, grid),
             *_integrator(*tolerances),
@@ -1158,8 +1163,8 @@ class Hopper:
             real_parameter("delta", delta),
             0.0 if theta is None else real_parameter("theta", theta),
             0.0 if omega is None else real_parameter("omega", omega),
-            _positive_int("strides", strides),
-            _positive_int("points", points),
+            positive_int("strides", strides),
+            positive_int("points", points),
             *_integrator(rtol, atol, max_steps, method),
         )
         return trajectory_from_core(raw, self.d)
@@ -1318,7 +1323,7 @@ def _integrator(rtol: Any, atol: Any, max_steps: Any, method: Any) -> tuple[floa
     return (
         real_parameter("rtol", rtol),
         real_parameter("atol", atol),
-        _positive_int("max_steps", max_steps),
+        positive_int("max_steps", max_steps),
         _check_method(method),
     )
 
@@ -1331,43 +1336,13 @@ def _search_grid(stance: str, grid: Any) -> int:
     """
     if grid is None:
         return 512 if stance == "gravity-free" else 128
-    return _positive_int("grid", grid)
-
-
-def _range(name: str, value: Any) -> tuple[float, float]:
-    """A (low, high) pair of finite floats with low < high."""
-    try:
-        lo, hi = value
-    except (TypeError, ValueError):
-        raise TypeError(f"{name} must be a pair (low, high); got {value!r}") from None
-    lo, hi = real_parameter(f"{name}[0]", lo), real_parameter(f"{name}[1]", hi)
-    if not (math.isfinite(lo) and math.isfinite(hi) and lo < hi):
-        raise InvalidParameterError(
-            f"{name} must be finite with {name}[0] < {name}[1]; got {value!r}"
-        )
-    return lo, hi
-
-
-def _count(name: str, value: Any) -> int:
-    if isinstance(value, bool) or not isinstance(value, numbers.Integral):
-        raise TypeError(f"{name} must be an int; got {type(value).__name__}")
-    if value < 0:
-        raise InvalidParameterError(f"{name} must be a non-negative integer; got {value}")
-    return int(value)
+    return positive_int("grid", grid)
 
 
 def _check_method(method: Any) -> str:
     if method not in ("dop853", "dopri5"):
         raise InvalidParameterError(f"method must be one of 'dop853', 'dopri5'; got {method!r}")
     return str(method)
-
-
-def _positive_int(name: str, value: Any) -> int:
-    if isinstance(value, bool) or not isinstance(value, numbers.Integral):
-        raise TypeError(f"{name} must be an int; got {type(value).__name__}")
-    if value < 1:
-        raise InvalidParameterError(f"{name} must be a positive integer; got {value}")
-    return int(value)
 
 
 def _shape(values: npt.NDArray[np.float64], shape: tuple[int, ...], scalar: bool) -> FloatOrArray:

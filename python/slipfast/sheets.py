@@ -15,7 +15,14 @@ import numpy as np
 import numpy.typing as npt
 
 from slipfast._progress import progress_callback
-from slipfast._validate import float_array, real_parameter, thread_count
+from slipfast._validate import (
+    float_array,
+    non_negative_int,
+    positive_int,
+    real_parameter,
+    thread_count,
+    value_range,
+)
 from slipfast.bifurcation import BifurcationDiagram, diagram_from_core
 from slipfast.exceptions import InvalidParameterError
 from slipfast.springs import AirSpring, AirSpringLLS, LinearSpring, Spring
@@ -150,7 +157,7 @@ def sheet(
     [13.5, 17.57]
 
     """
-    from slipfast.hopper import Hopper, _count, _integrator, _positive_int, _range, _search_grid
+    from slipfast.hopper import Hopper, _integrator, _search_grid
 
     kinds = {LinearSpring: ("linear", "k_tilde", "k"), AirSpring: ("air", "c_tilde", "c")}
     kinds[AirSpringLLS] = ("air_lls", "c_tilde", "c")
@@ -162,7 +169,7 @@ def sheet(
     g = float_array("g_tilde", g_tilde)
     if g.ndim != 1 or g.size == 0:
         raise InvalidParameterError("g_tilde must be a non-empty one-dimensional array")
-    lo, hi = _range("stiffness", stiffness)
+    lo, hi = value_range("stiffness", stiffness)
     if stance not in ("gravity", "gravity-free"):
         raise InvalidParameterError(f"stance must be 'gravity' or 'gravity-free'; got {stance!r}")
     unit = Hopper(spring(lo), m=1.0, eta0=1.0, beta=real_parameter("beta", beta), g=float(g[0]))
@@ -173,10 +180,9 @@ def sheet(
         (lo, hi),
         [float(x) for x in g],
         real_parameter("step", step),
-        _positive_int("max_points", max_points),
-        _positive_int("seeds", seeds),
-        _count("gap_samples", gap_samples),
-        256,
+        positive_int("max_points", max_points),
+        positive_int("seeds", seeds),
+        non_negative_int("gap_samples", gap_samples),
         stance,
         _search_grid(stance, grid),
         *_integrator(rtol, atol, max_steps, method),

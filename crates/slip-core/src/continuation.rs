@@ -405,7 +405,7 @@ impl<S: Spring + Clone> Problem<'_, S> {
     }
 
     /// The point between `a` (s = 0) and the accepted step's end (s = `h`) where λ = `target`,
-    /// by Illinois iterations on s with the corrector; `ga`, `gb` are λ − target at the ends.
+    /// by Illinois iterations on s with the corrector; `gb` is λ − target at s = `h`.
     fn locate(&self, a: &Node, t: [f64; 2], h: f64, target: f64, gb: f64) -> Option<Node> {
         let (mut s0, mut g0) = (0.0, a.e.multiplier() - target);
         let (mut s1, mut g1) = (h, gb);
@@ -786,10 +786,7 @@ fn stumble_intervals<S: Spring>(
 ) -> Vec<(f64, f64)> {
     let beta = hopper.params().beta;
     let lo = beta - std::f64::consts::FRAC_PI_2;
-    let at = |i: usize| {
-        let u = i as f64 / n as f64;
-        lo + (beta - lo) * u * u * (3.0 - 2.0 * u)
-    };
+    let at = |i: usize| fixed_points::clustered(lo, beta, i as f64 / n as f64);
     // NaN where the stance itself is undefined: neither gap nor gait.
     let margin = |d: f64| stumble_margin(hopper, v, d, model).unwrap_or(f64::NAN);
     let xs: Vec<f64> = (1..n).map(at).collect();

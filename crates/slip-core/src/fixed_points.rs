@@ -172,10 +172,13 @@ fn value<S: Spring>(
 /// touchdown range and never a root (P(0) > 0), and it brackets the gaits below the first
 /// interior point, where a lower branch meets the gap's edge at δ̄ → 0.
 fn grid(beta: f64, n: usize) -> impl Iterator<Item = f64> {
-    (0..n).map(move |i| {
-        let u = i as f64 / n as f64;
-        beta * u * u * (3.0 - 2.0 * u)
-    })
+    (0..n).map(move |i| clustered(0.0, beta, i as f64 / n as f64))
+}
+
+/// The point a fraction `u` ∈ [0, 1] of the way from `lo` to `hi` on the smoothstep
+/// 3u² − 2u³: uniform `u` gives points clustered quadratically towards both ends.
+pub(crate) fn clustered(lo: f64, hi: f64, u: f64) -> f64 {
+    lo + (hi - lo) * u * u * (3.0 - 2.0 * u)
 }
 
 /// Every period-1 fixed point at speed `v` with δ̄ in (0, β), in increasing δ̄, searched on a
@@ -492,7 +495,7 @@ pub(crate) fn stumble_margin<S: Spring>(
 pub(crate) fn least_margin<S: Spring>(hopper: &Hopper<S>, v: f64, model: &Model, n: usize) -> f64 {
     let beta = hopper.params().beta;
     let lo = beta - std::f64::consts::FRAC_PI_2;
-    let at = |u: f64| lo + (beta - lo) * u * u * (3.0 - 2.0 * u);
+    let at = |u: f64| clustered(lo, beta, u);
     let m = |u: f64| stumble_margin(hopper, v, at(u), model).unwrap_or(f64::INFINITY);
     let us: Vec<f64> = (1..n).map(|i| i as f64 / n as f64).collect();
     let vals: Vec<f64> = us.iter().map(|&u| m(u)).collect();

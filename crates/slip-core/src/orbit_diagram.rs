@@ -51,6 +51,30 @@ pub fn orbit<S: Spring>(
     Status::Ok
 }
 
+/// The most points an orbit diagram holds (8 bytes each).
+pub const MAX_POINTS: usize = 100_000_000;
+
+/// Checks that `n` speeds of `sampling.keep` points each fit in [`MAX_POINTS`]: callers check
+/// before they allocate the output.
+pub fn check_size(n: usize, sampling: &Sampling) -> Result<(), Error> {
+    let keep = sampling.keep;
+    if keep == 0 || keep > MAX_POINTS {
+        return Err(Error::InvalidParameter {
+            name: "keep",
+            value: keep as f64,
+            range: "an integer in [1, 100000000]",
+        });
+    }
+    if n.saturating_mul(keep) > MAX_POINTS {
+        return Err(Error::InvalidParameter {
+            name: "keep",
+            value: keep as f64,
+            range: "such that len(v) * keep <= 100000000 (split the speeds into several calls)",
+        });
+    }
+    Ok(())
+}
+
 /// The orbits at every (v[i], δ0[i]), in parallel, into the rows of `points` (row-major,
 /// `keep` per speed) and `status`.
 #[allow(clippy::too_many_arguments)]
@@ -65,14 +89,8 @@ pub fn orbits<S: Spring>(
     status: &mut [Status],
     between: Between<'_>,
 ) -> Result<(), Error> {
+    check_size(v.len(), sampling)?;
     let keep = sampling.keep;
-    if keep == 0 || keep > 1_000_000 {
-        return Err(Error::InvalidParameter {
-            name: "keep",
-            value: keep as f64,
-            range: "an integer in [1, 1000000]",
-        });
-    }
     if v.len() != delta0.len() || status.len() != v.len() || points.len() != v.len() * keep {
         return Err(Error::InvalidInput(
             "v, delta0 and the outputs must have matching lengths",

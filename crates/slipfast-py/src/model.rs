@@ -182,6 +182,28 @@ fn fixed_point_model(
     }
 }
 
+/// How the branches of a diagram or sheet are followed and sampled (the gap's grid is the
+/// core's default).
+fn continuation_settings(
+    step: f64,
+    max_points: usize,
+    grid: usize,
+    seeds: usize,
+    gap_samples: usize,
+) -> (Settings, Sampling) {
+    let settings = Settings {
+        step,
+        max_points,
+        grid,
+    };
+    let sampling = Sampling {
+        seeds,
+        gap_samples,
+        ..Sampling::default()
+    };
+    (settings, sampling)
+}
+
 /// Allocates the output columns of a map batch of `n` points as numpy arrays, lets `fill` write
 /// them (with the GIL released by the caller's helper) and returns them by name.
 fn map_columns<'py>(
@@ -660,7 +682,7 @@ impl PyHopper {
     }
 
     /// The bifurcation diagram of period-1 gaits over `range` of `parameter`.
-    #[pyo3(signature = (parameter, v, range, step, max_points, seeds, gap_samples, gap_grid, stance, grid, rtol, atol, max_steps, method, n_threads=None, progress=None))]
+    #[pyo3(signature = (parameter, v, range, step, max_points, seeds, gap_samples, stance, grid, rtol, atol, max_steps, method, n_threads=None, progress=None))]
     #[allow(clippy::too_many_arguments)]
     fn bifurcation_diagram<'py>(
         &self,
@@ -672,7 +694,6 @@ impl PyHopper {
         max_points: usize,
         seeds: usize,
         gap_samples: usize,
-        gap_grid: usize,
         stance: &str,
         grid: usize,
         rtol: f64,
@@ -684,16 +705,8 @@ impl PyHopper {
     ) -> PyResult<DiagramTuple> {
         let model = fixed_point_model(stance, rtol, atol, max_steps, method)?;
         let parameter = Parameter::parse(parameter);
-        let settings = Settings {
-            step,
-            max_points,
-            grid,
-        };
-        let sampling = Sampling {
-            seeds,
-            gap_samples,
-            gap_grid,
-        };
+        let (settings, sampling) =
+            continuation_settings(step, max_points, grid, seeds, gap_samples);
         let exec = executor(n_threads)?;
         let mut out = None;
         run_detached(py, progress.as_ref(), |between| {
@@ -706,7 +719,7 @@ impl PyHopper {
     }
 
     /// A two-parameter sheet: one bifurcation diagram in `parameter` per value of g.
-    #[pyo3(signature = (parameter, v, range, g_values, step, max_points, seeds, gap_samples, gap_grid, stance, grid, rtol, atol, max_steps, method, n_threads=None, progress=None))]
+    #[pyo3(signature = (parameter, v, range, g_values, step, max_points, seeds, gap_samples, stance, grid, rtol, atol, max_steps, method, n_threads=None, progress=None))]
     #[allow(clippy::too_many_arguments)]
     fn sheet<'py>(
         &self,
@@ -719,7 +732,6 @@ impl PyHopper {
         max_points: usize,
         seeds: usize,
         gap_samples: usize,
-        gap_grid: usize,
         stance: &str,
         grid: usize,
         rtol: f64,
@@ -731,16 +743,8 @@ impl PyHopper {
     ) -> PyResult<Vec<DiagramTuple>> {
         let model = fixed_point_model(stance, rtol, atol, max_steps, method)?;
         let parameter = Parameter::parse(parameter);
-        let settings = Settings {
-            step,
-            max_points,
-            grid,
-        };
-        let sampling = Sampling {
-            seeds,
-            gap_samples,
-            gap_grid,
-        };
+        let (settings, sampling) =
+            continuation_settings(step, max_points, grid, seeds, gap_samples);
         let exec = executor(n_threads)?;
         let mut out = Vec::new();
         run_detached(py, progress.as_ref(), |between| {
@@ -852,7 +856,8 @@ impl PyHopper {
         let sampling = orbit_diagram::Sampling { transient, keep };
         let (v, delta0) = (v.as_slice()?, delta0.as_slice()?);
         let exec = executor(n_threads)?;
-        let mut points = vec![f64::NAN; v.len().saturating_mul(keep.min(1_000_000))];
+        orbit_diagram::check_size(v.len(), &sampling).map_err(to_py)?;
+        let mut points = vec![f64::NAN; v.len() * keep];
         let mut status = vec![slip_core::Status::NanInput; v.len()];
         run_detached(py, progress.as_ref(), |between| {
             for_law!(self.hopper, h => orbit_diagram::orbits(
