@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import math
+from typing import ClassVar
 
 import slipfast
 
@@ -21,3 +22,19 @@ def make_hopper(law: str, p: float, m: float, eta0: float, beta: float, g: float
 def inside(beta: float, frac: float) -> float:
     """The touchdown angle a fraction ``frac`` of the way across (β − π/2, β)."""
     return beta - math.pi / 2 + frac * (math.pi / 2)
+
+
+class RecordingBar:
+    """Stands in for tqdm: records the bar's total, position and whether it was closed."""
+
+    made: ClassVar[list[RecordingBar]] = []
+
+    def __init__(self, total, **kw):
+        self.total, self.n, self.closed = total, 0, False
+        RecordingBar.made.append(self)
+
+    def update(self, k):
+        self.n += k
+
+    def close(self):
+        self.closed = True

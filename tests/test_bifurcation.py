@@ -10,7 +10,6 @@ v_c = η0 √(k/m) (SPEC §4.4) but not the air spring's (section 3.2).
 from __future__ import annotations
 
 import math
-from typing import ClassVar
 
 import numpy as np
 import pytest
@@ -19,6 +18,7 @@ from hypothesis import strategies as st
 from scipy.optimize import minimize_scalar
 
 import slipfast
+from helpers import RecordingBar
 from reference import scipy_gravity, scipy_map
 
 
@@ -224,22 +224,6 @@ def test_results_do_not_depend_on_the_thread_count():
     for a, b in zip(one.branches, two.branches, strict=True):
         assert np.array_equal(a.delta, b.delta) and np.array_equal(a.p, b.p)
     assert np.array_equal(one.gap_lower, two.gap_lower)
-
-
-class RecordingBar:
-    """Stands in for tqdm: records the bar's total, position and whether it was closed."""
-
-    made: ClassVar[list[RecordingBar]] = []
-
-    def __init__(self, total, **kw):
-        self.total, self.n, self.closed = total, 0, False
-        RecordingBar.made.append(self)
-
-    def update(self, k):
-        self.n += k
-
-    def close(self):
-        self.closed = True
 
 
 def test_progress_bars_reach_their_totals_and_close(monkeypatch):

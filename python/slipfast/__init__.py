@@ -26,6 +26,7 @@ from slipfast.bifurcation import (
 from slipfast.exceptions import IntegrationError, InvalidParameterError, SlipError
 from slipfast.hopper import Hopper
 from slipfast.nondimensional import Groups
+from slipfast.pitching import PitchingFixedPoints, PitchingOrbit
 from slipfast.results import (
     Basins,
     FixedPoints,
@@ -58,6 +59,8 @@ __all__ = [
     "Orbit",
     "OrbitDiagram",
     "Phase",
+    "PitchingFixedPoints",
+    "PitchingOrbit",
     "Samples",
     "Sheet",
     "SlipError",

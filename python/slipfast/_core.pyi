@@ -147,6 +147,24 @@ class Hopper:
         max_steps: int,
         method: str,
     ) -> float | None: ...
+    def pitch_orbits(
+        self,
+        level: str,
+        value: float,
+        period: int,
+        rates: int,
+        guesses: list[list[float]],
+        rtol: float,
+        atol: float,
+        max_steps: int,
+        method: str,
+        n_threads: int | None = None,
+        progress: Callable[[int], Callable[[int], object] | None] | None = None,
+    ) -> list[
+        tuple[list[list[float]], int, float, list[tuple[float, float]], list[tuple[float, float]]]
+    ]: ...
+    def touchdown_energy(self, v: float, theta: float, omega: float) -> float: ...
+    def touchdown_speed(self, energy: float, theta: float, omega: float) -> float | None: ...
     def periodic_orbits(
         self,
         v: float,

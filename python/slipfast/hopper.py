@@ -27,6 +27,12 @@ from slipfast.bifurcation import (
 )
 from slipfast.exceptions import InvalidParameterError
 from slipfast.nondimensional import Groups, groups_of, unit_hopper
+from slipfast.pitching import (
+    PitchingFixedPoints,
+    PitchingOrbit,
+    fixed_points_from_core,
+    orbits_from_core,
+)
 from slipfast.results import (
     Basins,
     FixedPoints,
@@ -512,38 +518,68 @@ class Hopper:
 
     def fixed_points(
         self,
-        v: float,
+        v: float | None = None,
         *,
+        energy: float | None = None,
         stance: Stance | None = None,
         grid: int | None = None,
+        guess: npt.ArrayLike | None = None,
         rtol: float = DEFAULT_RTOL,
         atol: float = DEFAULT_ATOL,
         max_steps: int = DEFAULT_MAX_STEPS,
         method: Method = DEFAULT_METHOD,
-    ) -> FixedPoints:
-        """Every period-1 gait at speed ``v``: the fixed points δ̄ ∈ (0, β) of δ ↦ P(v, δ).
+        n_threads: int | None = None,
+        progress: bool | None = None,
+    ) -> FixedPoints | PitchingFixedPoints:
+        """Every period-1 gait at speed ``v`` (or at total energy ``energy``).
 
-        The roots of P(δ) − δ are bracketed on a grid clustered towards both ends of (0, β),
-        with the extrema of P(δ) − δ located between grid points so that the close pairs near a
+        For a point mass (d = 0) these are the fixed points δ̄ ∈ (0, β) of δ ↦ P(v, δ). The
+        roots of P(δ) − δ are bracketed on a grid clustered towards both ends of (0, β), with
+        the extrema of P(δ) − δ located between grid points so that the close pairs near a
         saddle node are not missed, and polished with the exact derivative, which also gives
         each gait's stability multiplier λ = ∂P/∂δ (2.24).
 
+        For a pitching body (d > 0, section 2.3, Figure 5) they are the fixed points of the
+        four-dimensional map (v, δ, θ, θ̇), solved on the energy level (where v is a function
+        of θ and θ̇) by a damped Newton iteration with the map's exact Jacobian. The starts are
+        the point-mass gaits at that speed combined with ``grid`` pitch rates θ̇ and the pitch
+        angle θ = θ̇ t_flight / 2 of a time-symmetric stride, a few touchdown angles at rest,
+        and ``guess``. It is a multi-start search, not a bracketing: gaits far from every
+        start can be missed (pass a ``guess`` for them). The search keeps to d |θ̇| < v, where
+        the hip moves with the fall rather than with the spin. θ is an angle: a gait may turn
+        the body by whole turns per stride (``turns``).
+
         Parameters
         ----------
-        v : float
-            The speed v̄ (the maps conserve it), finite and > 0.
+        v : float, optional
+            The speed v̄ (the point-mass maps conserve it), finite and > 0; for a pitching body,
+            the touchdown speed the gaits pass through.
+        energy : float, optional
+            Instead of ``v``: the total mechanical energy ½ m v² + ½ I θ̇² + m g y_G at touchdown
+            (see :meth:`energy`), finite and > 0.
         stance : {"gravity-free", "gravity"}, optional
-            The map, as for :meth:`return_map` (default "gravity-free"); the pitching map's
-            gaits are not available yet.
+            The map, as for :meth:`return_map` (default "gravity-free" for d = 0; a pitching
+            body has only "gravity").
         grid : int, optional
-            Search grid points (default 512 gravity-free, 128 with gravity), at least 16.
+            d = 0: search grid points (default 512 gravity-free, 128 with gravity), at least 16.
+            d > 0: pitch rates tried per point-mass gait (default 64), at least 1.
+        guess : array_like, optional
+            d > 0 only: further starts (δ, θ, θ̇), one per row.
         rtol, atol, max_steps, method
             Integrator settings for ``stance="gravity"``, as for :meth:`return_map`.
+        n_threads : int, optional
+            d > 0: threads the starts are solved on (default: all cores); the result does not
+            depend on it.
+        progress : bool, optional
+            d > 0: a progress bar over the starts (default: only for long searches).
 
         Returns
         -------
-        FixedPoints
-            ``delta``, ``multiplier`` and ``stable`` arrays (empty below the saddle node).
+        FixedPoints or PitchingFixedPoints
+            d = 0: ``delta``, ``multiplier`` and ``stable`` arrays (empty below the saddle
+            node). d > 0: the gaits' touchdown states, energies, the four eigenvalues of the
+            map's Jacobian (one is 1, from energy conservation) and the three multipliers on
+            the energy level that decide ``stable``.
 
         Examples
         --------
@@ -553,16 +589,156 @@ class Hopper:
         >>> len(gaits), bool(gaits.stable[0])
         (2, True)
 
+        Figure 5(b)'s pitching gait, which turns backwards through each flight:
+
+        >>> body = slipfast.Hopper(slipfast.LinearSpring(100.0), eta0=1.5, beta=1.0,
+        ...                        d=0.15, inertia=2.25e-4)
+        >>> gaits = body.fixed_points(8.26, progress=False)
+        >>> i = int(abs(gaits.theta + 0.32).argmin())
+        >>> round(float(gaits.omega[i]), 2)
+        -3.05
+
         """
         stance = self._stance(stance)
+        if self.pitching:
+            raw = self._pitch_orbits(
+                self._level_speed(v, energy),
+                energy,
+                1,
+                stance,
+                grid,
+                guess,
+                rtol,
+                atol,
+                max_steps,
+                method,
+                n_threads,
+                progress,
+            )
+            return fixed_points_from_core(raw)
+        if guess is not None:
+            raise InvalidParameterError("guess is for a pitching hopper (d > 0) only")
+        speed = self._point_mass_speed(v, energy)
         delta, mult = self._core.fixed_points(
-            real_parameter("v", v),
+            speed,
             stance,
             _search_grid(stance, grid),
             *_integrator(rtol, atol, max_steps, method),
         )
         return FixedPoints(
-            float(v), np.asarray(delta, dtype=np.float64), np.asarray(mult, dtype=np.float64)
+            speed, np.asarray(delta, dtype=np.float64), np.asarray(mult, dtype=np.float64)
+        )
+
+    def energy(self, v: float, theta: float = 0.0, omega: float = 0.0) -> float:
+        """The total mechanical energy at a touchdown with speed ``v`` and pitch state (θ, θ̇).
+
+        E = ½ m v² + ½ I θ̇² + m g y_G, with the potential measured from the ground (the
+        spring is at rest length at touchdown) and y_G the touchdown height of the centre of
+        mass: η0 sin β − d cos θ (inertial protocol) or η0 sin(β − θ) − d cos θ (body
+        protocol). Conserved by every map.
+
+        Examples
+        --------
+        >>> import slipfast
+        >>> hopper = slipfast.Hopper(slipfast.LinearSpring(100.0), m=2.0, eta0=1.0, beta=0.5)
+        >>> round(hopper.energy(3.0), 6)  # ½ 2 3² + 2 g sin 0.5
+        18.406329
+
+        """
+        v = real_parameter("v", v)
+        theta = real_parameter("theta", theta)
+        omega = real_parameter("omega", omega)
+        if not self.pitching and (theta != 0.0 or omega != 0.0):
+            raise InvalidParameterError(
+                "theta and omega are the pitch state of a pitching hopper (d > 0)"
+            )
+        return float(self._core.touchdown_energy(v, theta, omega))
+
+    def _level_speed(self, v: Any, energy: Any) -> float | None:
+        """The speed of a search, checked: ``v``, or for d = 0 the speed at ``energy``.
+
+        None for a pitching hopper searched at an energy: its speed varies from gait to gait.
+        """
+        if (v is None) == (energy is None):
+            raise InvalidParameterError("give exactly one of v and energy")
+        if v is not None:
+            speed = real_parameter("v", v)
+            if not (math.isfinite(speed) and speed > 0.0):
+                raise InvalidParameterError(f"v must be finite and > 0; got {speed!r}")
+            return speed
+        e = real_parameter("energy", energy)
+        if not (math.isfinite(e) and e > 0.0):
+            raise InvalidParameterError(f"energy must be finite and > 0; got {e!r}")
+        if self.pitching:
+            return None
+        reached = self._core.touchdown_speed(e, 0.0, 0.0)
+        if reached is None:
+            floor = self._core.touchdown_energy(0.0, 0.0, 0.0)
+            raise InvalidParameterError(
+                f"energy must exceed the touchdown's potential energy m g η0 sin β = {floor!r};"
+                f" got {e!r}"
+            )
+        return float(reached)
+
+    def _point_mass_speed(self, v: Any, energy: Any) -> float:
+        """The speed of a point-mass search (d = 0), from ``v`` or ``energy``, checked."""
+        speed = self._level_speed(v, energy)
+        if speed is None:  # only a pitching hopper has no single speed
+            raise InvalidParameterError("a pitching hopper's search has no single speed")
+        return speed
+
+    def _pitch_orbits(
+        self,
+        v: float | None,
+        energy: Any,
+        period: int,
+        stance: str,
+        grid: Any,
+        guess: Any,
+        rtol: Any,
+        atol: Any,
+        max_steps: Any,
+        method: Any,
+        n_threads: Any,
+        progress: bool | None,
+    ) -> list[Any]:
+        """The core's pitching orbits on the level of ``v`` or ``energy``."""
+        if stance != "gravity":
+            raise InvalidParameterError(
+                "a pitching hopper (d > 0) has only the integrated stance: use stance='gravity'"
+            )
+        rates = 64 if grid is None else positive_int("grid", grid)
+        guesses: list[list[float]] = []
+        if guess is not None:
+            g = np.asarray(guess, dtype=np.float64)
+            if g.ndim == 1:
+                g = g.reshape(1, -1)
+            if g.ndim != 2 or g.shape[1] != 3:
+                raise InvalidParameterError(
+                    f"guess must be (delta, theta, omega) rows, shape (k, 3); got {g.shape}"
+                )
+            if not np.all(np.isfinite(g)):
+                raise InvalidParameterError("guess must be finite")
+            guesses = g.tolist()
+        level, value = ("v", v) if v is not None else ("energy", real_parameter("energy", energy))
+        # A start costs ~10 Newton steps, each a stance integration with its sensitivities per
+        # stride: 1 to 25 ms for Figure 5's hoppers, the time of ~10⁴ gravity-free maps.
+        weight = 1e4 * period
+
+        def bar(total: int) -> Any:
+            return progress_callback(progress, total, weight=weight, unit="start")
+
+        return list(
+            self._core.pitch_orbits(
+                level,
+                float(value),
+                period,
+                rates,
+                guesses,
+                *_integrator(rtol, atol, max_steps, method),
+                thread_count(n_threads),
+                bar,
+            )
         )
 
     def basins(
@@ -758,21 +934,46 @@ class Hopper:
 
     def periodic_orbits(
         self,
-        v: float,
+        v: float | None,
         period: int,
         *,
+        energy: float | None = None,
         stance: Stance | None = None,
         grid: int | None = None,
+        guess: npt.ArrayLike | None = None,
         rtol: float = DEFAULT_RTOL,
         atol: float = DEFAULT_ATOL,
         max_steps: int = DEFAULT_MAX_STEPS,
         method: Method = DEFAULT_METHOD,
-    ) -> list[Orbit]:
-        """Every orbit of least period ``period`` at speed ``v`` with a point in (0, β).
+        n_threads: int | None = None,
+        progress: bool | None = None,
+    ) -> list[Orbit] | list[PitchingOrbit]:
+        """Every orbit of least period ``period`` at speed ``v`` (or at ``energy``).
 
-        The roots of Pⁿ(δ) = δ are found as by :meth:`fixed_points` on a grid ``period`` times
-        finer; orbits of a smaller period (the fixed points among them) are dropped, and each
-        orbit is reported once, with its multiplier (Pⁿ)′ = ∏ P′(δᵢ).
+        For a point mass (d = 0) the roots of Pⁿ(δ) = δ are found as by :meth:`fixed_points`
+        on a grid ``period`` times finer; orbits of a smaller period (the fixed points among
+        them) are dropped, and each orbit is reported once, with its multiplier
+        (Pⁿ)′ = ∏ P′(δᵢ), as an :class:`Orbit`.
+
+        For a pitching body (d > 0) the period-n orbits of the map (v, δ, θ, θ̇) are solved on
+        the energy level by Newton's method as for :meth:`fixed_points`, started from the
+        point-mass orbits of every period dividing n combined with ``grid`` pitch rates:
+        these include the pitch resonances, where the centre of mass repeats every stride and
+        the pitch every n. Each is a :class:`PitchingOrbit` with its four eigenvalues.
+
+        Parameters
+        ----------
+        v : float or None
+            The speed (d = 0), or the touchdown speed of the orbit's first stride (d > 0);
+            None when ``energy`` is given.
+        period : int
+            The least period n, in [1, 64].
+        energy, stance, grid, guess, rtol, atol, max_steps, method, n_threads, progress
+            As for :meth:`fixed_points`.
+
+        Returns
+        -------
+        list of Orbit or list of PitchingOrbit
 
         Examples
         --------
@@ -783,9 +984,28 @@ class Hopper:
 
         """
         stance = self._stance(stance)
+        period = positive_int("period", period)
+        if self.pitching:
+            raw = self._pitch_orbits(
+                self._level_speed(v, energy),
+                energy,
+                period,
+                stance,
+                grid,
+                guess,
+                rtol,
+                atol,
+                max_steps,
+                method,
+                n_threads,
+                progress,
+            )
+            return orbits_from_core(raw)
+        if guess is not None:
+            raise InvalidParameterError("guess is for a pitching hopper (d > 0) only")
         found = self._core.periodic_orbits(
-            real_parameter("v", v),
-            positive_int("period", period),
+            self._point_mass_speed(v, energy),
+            period,
             stance,
             _search_grid(stance, grid),
             *_integrator(rtol, atol, max_steps, method),

@@ -216,7 +216,7 @@ fn roots_of_iterate<S: Spring>(
     }
     if hopper.params().d != 0.0 {
         return Err(Error::InvalidInput(
-            "fixed points of the pitching map (d > 0) are not available yet",
+            "the pitching map (d > 0) has four dimensions: its gaits are pitch_gaits::pitch_orbits",
         ));
     }
     let beta = hopper.params().beta;

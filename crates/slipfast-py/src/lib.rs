@@ -4,6 +4,7 @@
 
 mod branches;
 mod errors;
+mod gaits;
 mod model;
 mod run;
 

@@ -2,6 +2,7 @@
 
 use crate::branches::{BranchTuple, DiagramTuple, branch_tuple, diagram_tuple};
 use crate::errors::{IntegrationError, to_py};
+use crate::gaits::{OrbitTuple, orbit_tuple};
 use crate::run::run_detached;
 use numpy::{PyArray1, PyArrayMethods, PyReadonlyArray1};
 use pyo3::exceptions::PyValueError;
@@ -19,6 +20,7 @@ use slip_core::lyapunov::{self, Exponent, Rule as LyapunovRule};
 use slip_core::ode::{Limits, Method, Tolerances};
 use slip_core::orbit_diagram;
 use slip_core::pitch::Touchdown;
+use slip_core::pitch_gaits::{self, Level, Search};
 use slip_core::simulate::{self, Sample, StanceModel};
 use slip_core::{
     AirSpring, AirSpringLls, Executor, Hopper, LinearSpring, Params, SpringLaw, for_law,
@@ -615,6 +617,75 @@ impl PyHopper {
             .detach(|| for_law!(self.hopper, h => fixed_points::fixed_points(h, v, &model, grid)))
             .map_err(to_py)?;
         Ok(fps.iter().map(|f| (f.delta, f.multiplier)).unzip())
+    }
+
+    /// The pitching body's orbits of least period `period` on a level (`level` "v" or
+    /// "energy", at `value`), searched from `rates` pitch rates per point-mass orbit and the
+    /// `guesses` (δ, θ, θ̇); see `slip_core::pitch_gaits`. `progress(total)` returns the
+    /// callback that is then called with the number of starts done (or None).
+    #[pyo3(signature = (level, value, period, rates, guesses, rtol, atol, max_steps, method, n_threads=None, progress=None))]
+    #[allow(clippy::too_many_arguments)]
+    fn pitch_orbits(
+        &self,
+        py: Python<'_>,
+        level: &str,
+        value: f64,
+        period: usize,
+        rates: usize,
+        guesses: Vec<[f64; 3]>,
+        rtol: f64,
+        atol: f64,
+        max_steps: usize,
+        method: &str,
+        n_threads: Option<usize>,
+        progress: Option<Bound<'_, PyAny>>,
+    ) -> PyResult<Vec<OrbitTuple>> {
+        let exec = executor(n_threads)?;
+        let level = match level {
+            "v" => Level::Speed(value),
+            "energy" => Level::Energy(value),
+            other => {
+                return Err(to_py(slip_core::Error::InvalidOption {
+                    name: "level",
+                    value: other.to_owned(),
+                    allowed: "'v', 'energy'",
+                }));
+            }
+        };
+        let opts = stance_options(rtol, atol, max_steps, method)?;
+        slip_core::evaluate::check_stance_options(&opts).map_err(to_py)?;
+        let search = Search { rates, guesses };
+        let starts = py
+            .detach(|| for_law!(self.hopper, h => pitch_gaits::starts(h, level, period, &opts, &search)))
+            .map_err(to_py)?;
+        // The bar's total is known only now: `progress` makes the callback from it.
+        let callback = match progress {
+            Some(make) => Some(make.call1((starts.len(),))?).filter(|cb| !cb.is_none()),
+            None => None,
+        };
+        let mut found = Vec::new();
+        run_detached(py, callback.as_ref(), |between| {
+            found = for_law!(self.hopper, h => pitch_gaits::pitch_orbits_from(h, level, period, &opts, &starts, &exec, between))?;
+            Ok(())
+        })?;
+        Ok(found.iter().map(orbit_tuple).collect())
+    }
+
+    /// The total mechanical energy at a touchdown (v, θ, θ̇), the potential from the ground.
+    fn touchdown_energy(&self, v: f64, theta: f64, omega: f64) -> f64 {
+        let td = Touchdown {
+            v,
+            delta: 0.0,
+            theta,
+            omega,
+        };
+        for_law!(self.hopper, h => pitch_gaits::energy(h, &td))
+    }
+
+    /// The touchdown speed at energy `energy` with pitch state (θ, θ̇), or None where the energy
+    /// does not reach the touchdown.
+    fn touchdown_speed(&self, energy: f64, theta: f64, omega: f64) -> Option<f64> {
+        for_law!(self.hopper, h => pitch_gaits::speed_at(h, energy, theta, omega))
     }
 
     /// The orbits of least period `period` at speed `v`: (points, multiplier) pairs.

@@ -1,0 +1,635 @@
+//! Periodic gaits of the pitching body (section 2.3, Figure 5): the orbits of least period n of
+//! the four-dimensional touchdown map (v, δ, θ, θ̇) ↦ (v, δ, θ, θ̇)′ of (2.4)–(2.5), each with
+//! its four eigenvalues.
+//!
+//! Energy is conserved, so every orbit lies on one energy level and one of its eigenvalues is 1.
+//! On a level the touchdown speed is a function of the pitch state,
+//! ½ m v² = E − ½ I θ̇² − m g y_G(θ) (y_G the height of the centre of mass at touchdown, which
+//! depends on θ through the hip and the protocol), and the map reduces to three dimensions in
+//! (δ, θ, θ̇). Its orbits are solved there by a damped Newton iteration with the exact Jacobian
+//! of [`pitch::return_map_jacobian`]; the reduced map's three multipliers are the eigenvalues
+//! other than the energy's 1, and decide stability. Solving at a given touchdown speed instead
+//! ([`Level::Speed`]) finds the gaits through that speed: the same orbits, since a state that
+//! returns in (δ, θ, θ̇) returns in v by energy conservation.
+//!
+//! θ is an angle: the maps of both protocols are 2π-periodic in it, so an orbit may turn the
+//! body by whole turns (a somersault per stride); [`PitchOrbit::turns`] counts them.
+//!
+//! The iteration starts from the point-mass gaits (d = 0, the same spring, mass, leg and g) of
+//! every period dividing n, combined with pitch rates on a grid and the pitch angle a
+//! time-symmetric stride would have at that rate (θ_TD = θ̇ t_flight / 2: the body turns through
+//! θ = 0 at the apex), from a few touchdown angles at rest, and from the caller's guesses.
+//! Gaits far from all of these can be missed: the search is a multi-start, not a bracketing.
+//!
+//! The search's domain is d |θ̇| < v at every touchdown: the hip's speed from pitching stays
+//! below the centre of mass's. Beyond it the hip's height in flight is driven by the spin, not
+//! the fall, and the map's strides shrink to touch-and-go contacts of a spinning body, where
+//! the iteration would otherwise end up (the map is then near the identity in pitch).
+
+use crate::batch::Executor;
+use crate::error::Error;
+use crate::evaluate::Between;
+use crate::fixed_points::{self, Model};
+use crate::gravity::{self, StanceOptions};
+use crate::hopper::{Hopper, Params, Protocol};
+use crate::pitch::{self, Touchdown};
+use crate::spring::Spring;
+use nalgebra::{Complex, Matrix3, Matrix4, Matrix4x3, RowVector3, Vector3};
+use rayon::prelude::*;
+use std::f64::consts::{PI, TAU};
+
+/// The level the gaits are solved on.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Level {
+    /// Gaits through the touchdown speed v.
+    Speed(f64),
+    /// Gaits of total mechanical energy E (see [`energy`]).
+    Energy(f64),
+}
+
+/// How the gaits are searched for.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Search {
+    /// Pitch rates per point-mass orbit (at least 1): a grid over ±2π / t_flight, so that the
+    /// symmetric pitch angles θ̇ t_flight / 2 cover a whole turn, and θ̇ = 0 (added when the
+    /// count is even).
+    pub rates: usize,
+    /// Further starting points (δ, θ, θ̇) for the first stride.
+    pub guesses: Vec<[f64; 3]>,
+}
+
+impl Default for Search {
+    fn default() -> Self {
+        Self {
+            rates: DEFAULT_RATES,
+            guesses: Vec::new(),
+        }
+    }
+}
+
+/// Pitch rates per point-mass orbit in the default search.
+pub const DEFAULT_RATES: usize = 64;
+
+/// Touchdown angles tried at rest (θ = θ̇ = 0), on a grid over (0, β).
+const REST_STARTS: usize = 16;
+
+/// A periodic gait of the pitching body.
+#[derive(Debug, Clone, PartialEq)]
+pub struct PitchOrbit {
+    /// Its touchdown states, one per stride, in orbit order from the one of smallest δ, with θ
+    /// in (−π, π].
+    pub points: Vec<Touchdown>,
+    /// Whole turns of the body over one period (θ returns to itself plus 2π · turns).
+    pub turns: i64,
+    /// Its total mechanical energy.
+    pub energy: f64,
+    /// Eigenvalues of the period-n map's Jacobian in (v, δ, θ, θ̇): the reduced multipliers and
+    /// the energy's 1 (to the integration's accuracy), in decreasing modulus.
+    pub eigenvalues: [Complex<f64>; 4],
+    /// Multipliers of the period-n map on the energy level, in (δ, θ, θ̇), in decreasing modulus.
+    pub multipliers: [Complex<f64>; 3],
+}
+
+impl PitchOrbit {
+    /// Asymptotically stable on its energy level: every multiplier inside the unit circle.
+    pub fn stable(&self) -> bool {
+        self.multipliers.iter().all(|m| m.norm() < 1.0)
+    }
+}
+
+/// The height of the centre of mass at a touchdown with pitch θ, and its derivative in θ.
+fn touchdown_height(p: &Params, theta: f64) -> (f64, f64) {
+    let (s, c) = theta.sin_cos();
+    match p.protocol {
+        Protocol::Inertial => (p.eta0 * p.beta.sin() - p.d * c, p.d * s),
+        Protocol::Body => {
+            let (sb, cb) = (p.beta - theta).sin_cos();
+            (p.eta0 * sb - p.d * c, -p.eta0 * cb + p.d * s)
+        }
+    }
+}
+
+/// The total mechanical energy at a touchdown: ½ m v² + ½ I θ̇² + m g y_G, the potential
+/// measured from the ground (the spring is at rest length at touchdown).
+pub fn energy<S: Spring>(hopper: &Hopper<S>, td: &Touchdown) -> f64 {
+    let p = hopper.params();
+    let inertia = p.inertia.unwrap_or(0.0);
+    let (y, _) = touchdown_height(p, td.theta);
+    0.5 * p.m * td.v * td.v + 0.5 * inertia * td.omega * td.omega + p.m * p.g * y
+}
+
+/// The touchdown speed at energy E (see [`energy`]) with pitch state (θ, θ̇); `None` where the
+/// energy does not reach the touchdown height with that pitch rate.
+pub fn speed_at<S: Spring>(hopper: &Hopper<S>, e: f64, theta: f64, omega: f64) -> Option<f64> {
+    level_speed(hopper.params(), e, theta, omega).map(|(v, _, _)| v)
+}
+
+/// The touchdown speed at energy E with pitch state (θ, θ̇), with its gradient in (θ, θ̇);
+/// `None` where the energy does not reach that state.
+fn level_speed(p: &Params, e: f64, theta: f64, omega: f64) -> Option<(f64, f64, f64)> {
+    let inertia = p.inertia.unwrap_or(0.0);
+    let (y, dy) = touchdown_height(p, theta);
+    let v2 = (2.0 * e - inertia * omega * omega) / p.m - 2.0 * p.g * y;
+    if v2.is_nan() || v2 <= 0.0 {
+        return None;
+    }
+    let v = v2.sqrt();
+    Some((v, -p.g * dy / v, -inertia * omega / (p.m * v)))
+}
+
+/// The angle in (−π, π].
+fn wrap(a: f64) -> f64 {
+    let w = a - TAU * (a / TAU).round();
+    if w <= -PI { w + TAU } else { w }
+}
+
+/// The period-n map from the first stride's (δ, θ, θ̇) on a level, with the Newton Jacobian.
+struct Evaluation {
+    residual: Vector3<f64>,
+    /// ∂residual/∂(δ, θ, θ̇) on the level.
+    jacobian: Matrix3<f64>,
+    /// The period-n map's Jacobian in (v, δ, θ, θ̇).
+    map: Matrix4<f64>,
+    points: Vec<Touchdown>,
+    turns: i64,
+}
+
+fn speed_gradient(p: &Params, level: Level, x: &Vector3<f64>) -> Option<(f64, RowVector3<f64>)> {
+    match level {
+        Level::Speed(v) => Some((v, RowVector3::zeros())),
+        Level::Energy(e) => {
+            level_speed(p, e, x[1], x[2]).map(|(v, dt, dw)| (v, RowVector3::new(0.0, dt, dw)))
+        }
+    }
+}
+
+/// ∂(v, δ, θ, θ̇)/∂(δ, θ, θ̇) of the first touchdown on a level.
+fn chart(dv: RowVector3<f64>) -> Matrix4x3<f64> {
+    let mut t = Matrix4x3::zeros();
+    t.set_row(0, &dv);
+    t.fixed_view_mut::<3, 3>(1, 0).fill_with_identity();
+    t
+}
+
+fn evaluate<S: Spring>(
+    hopper: &Hopper<S>,
+    level: Level,
+    period: usize,
+    x: &Vector3<f64>,
+    opts: &StanceOptions,
+) -> Option<Evaluation> {
+    let p = hopper.params();
+    let (v, dv) = speed_gradient(p, level, x)?;
+    let mut td = Touchdown {
+        v,
+        delta: x[0],
+        theta: x[1],
+        omega: x[2],
+    };
+    let mut map = Matrix4::identity();
+    let mut points = Vec::with_capacity(period);
+    for _ in 0..period {
+        if p.d * td.omega.abs() >= td.v {
+            return None;
+        }
+        let step = pitch::return_map_jacobian(hopper, &td, opts);
+        if !step.step.status.is_ok() {
+            return None;
+        }
+        map = step.map * map;
+        points.push(td);
+        td = step.step.next;
+    }
+    let turned = td.theta - x[1];
+    let residual = Vector3::new(td.delta - x[0], wrap(turned), td.omega - x[2]);
+    let turns = ((turned - residual[1]) / TAU).round() as i64;
+    let reduced: Matrix3<f64> = (map * chart(dv)).fixed_view::<3, 3>(1, 0).into_owned();
+    let jacobian = reduced - Matrix3::identity();
+    residual
+        .iter()
+        .all(|r| r.is_finite())
+        .then_some(Evaluation {
+            residual,
+            jacobian,
+            map,
+            points,
+            turns,
+        })
+}
+
+/// The largest component of `x` in units of the state's scale: radians for δ and θ, the rate
+/// relative to 1 + |θ̇| (a rate's error grows with it).
+fn sup(x: &Vector3<f64>, at: &Vector3<f64>) -> f64 {
+    x[0].abs()
+        .max(x[1].abs())
+        .max(x[2].abs() / (1.0 + at[2].abs()))
+}
+
+/// Newton steps at most; a start that has not converged by then is given up.
+const MAX_ITERATIONS: usize = 60;
+/// The longest Newton step, in the units of [`sup`].
+const MAX_STEP: f64 = 0.5;
+/// Step halvings per Newton step before the start is given up.
+const MAX_HALVINGS: usize = 30;
+
+/// A damped Newton iteration for the period-n orbit from `x`: the full step is taken when it
+/// lowers the residual, halved otherwise (and when it leaves the map's domain). Converged when a
+/// full step is below 1e-11 of the state's scale, or when the residual is at the integration's
+/// noise and no step lowers it further.
+fn solve<S: Spring>(
+    hopper: &Hopper<S>,
+    level: Level,
+    period: usize,
+    start: Vector3<f64>,
+    opts: &StanceOptions,
+) -> Option<(Vector3<f64>, Evaluation)> {
+    let noise = 1e3 * opts.tol.rtol.max(f64::EPSILON);
+    let mut x = start;
+    let mut here = evaluate(hopper, level, period, &x, opts)?;
+    for _ in 0..MAX_ITERATIONS {
+        let mut step = here.jacobian.lu().solve(&(-here.residual))?;
+        if !step.iter().all(|s| s.is_finite()) {
+            return None;
+        }
+        // A trust region: a near-singular Jacobian throws the iterate far from where it was
+        // linearised, and the halving below only guards the residual.
+        let length = sup(&step, &x);
+        if length > MAX_STEP {
+            step *= MAX_STEP / length;
+        }
+        let size = sup(&here.residual, &x);
+        let mut alpha = 1.0;
+        let mut accepted = None;
+        for _ in 0..MAX_HALVINGS {
+            let trial = x + step * alpha;
+            if let Some(e) = evaluate(hopper, level, period, &trial, opts)
+                && sup(&e.residual, &trial) < size.max(f64::MIN_POSITIVE) * (1.0 - 1e-4 * alpha)
+            {
+                accepted = Some((trial, e));
+                break;
+            }
+            alpha *= 0.5;
+        }
+        match accepted {
+            Some((trial, e)) => {
+                let done = alpha == 1.0 && length <= 1e-11;
+                x = trial;
+                here = e;
+                if done {
+                    return Some((x, here));
+                }
+            }
+            None if size <= noise => return Some((x, here)),
+            None => return None,
+        }
+    }
+    None
+}
+
+/// Sorted by decreasing modulus; of a conjugate pair, the positive imaginary part first.
+fn sorted<const D: usize>(ev: &[Complex<f64>]) -> [Complex<f64>; D] {
+    let mut out: [Complex<f64>; D] = std::array::from_fn(|i| ev[i]);
+    out.sort_by(|a, b| b.norm().total_cmp(&a.norm()).then(b.im.total_cmp(&a.im)));
+    out
+}
+
+/// The orbit through a converged first stride, canonical: θ wrapped, started at its smallest δ.
+fn orbit<S: Spring>(hopper: &Hopper<S>, e: Evaluation) -> PitchOrbit {
+    let p = hopper.params();
+    let first = e.points[0];
+    let level_energy = energy(hopper, &first);
+    let dv = level_speed(p, level_energy, first.theta, first.omega)
+        .map_or(RowVector3::zeros(), |(_, dt, dw)| {
+            RowVector3::new(0.0, dt, dw)
+        });
+    let reduced: Matrix3<f64> = (e.map * chart(dv)).fixed_view::<3, 3>(1, 0).into_owned();
+    let mut points: Vec<Touchdown> = e
+        .points
+        .iter()
+        .map(|t| Touchdown {
+            theta: wrap(t.theta),
+            ..*t
+        })
+        .collect();
+    let start = (0..points.len())
+        .min_by(|&a, &b| points[a].delta.total_cmp(&points[b].delta))
+        .unwrap_or(0);
+    points.rotate_left(start);
+    PitchOrbit {
+        points,
+        turns: e.turns,
+        energy: level_energy,
+        eigenvalues: sorted(e.map.complex_eigenvalues().as_slice()),
+        multipliers: sorted(reduced.complex_eigenvalues().as_slice()),
+    }
+}
+
+/// Touchdown states this close (angles in radians, rates relative to 1 + |θ̇|) are one.
+const SAME: f64 = 1e-7;
+
+fn same_state(a: &Touchdown, b: &Touchdown) -> bool {
+    (a.delta - b.delta).abs() < SAME
+        && wrap(a.theta - b.theta).abs() < SAME
+        && (a.omega - b.omega).abs() < SAME * (1.0 + a.omega.abs())
+}
+
+/// The search's starting points (δ, θ, θ̇) for the first stride, in a fixed order.
+pub fn starts<S: Spring + Clone>(
+    hopper: &Hopper<S>,
+    level: Level,
+    period: usize,
+    opts: &StanceOptions,
+    search: &Search,
+) -> Result<Vec<[f64; 3]>, Error> {
+    check(hopper, level, period, &search.guesses)?;
+    if !(1..=100_000).contains(&search.rates) {
+        return Err(Error::InvalidParameter {
+            name: "rates",
+            value: search.rates as f64,
+            range: "an integer in [1, 100000]",
+        });
+    }
+    let p = *hopper.params();
+    let point_mass = Hopper::new(
+        hopper.spring().clone(),
+        Params {
+            d: 0.0,
+            inertia: None,
+            protocol: Protocol::Inertial,
+            ..p
+        },
+    )?;
+    let v = match level {
+        Level::Speed(v) => Some(v),
+        Level::Energy(e) => level_speed(&p, e, 0.0, 0.0).map(|(v, _, _)| v),
+    };
+    let mut out: Vec<[f64; 3]> = Vec::new();
+    if let Some(v) = v {
+        let model = Model::Gravity(*opts);
+        let grid = fixed_points::DEFAULT_GRID / 4;
+        for m in (1..=period).filter(|m| period.is_multiple_of(*m)) {
+            for o in fixed_points::periodic_orbits(&point_mass, v, &model, m, grid)? {
+                let delta = o.points[0];
+                let t_flight = gravity::return_map(&point_mass, v, delta, opts).t_flight;
+                if !(t_flight.is_finite() && t_flight > 0.0) {
+                    continue;
+                }
+                let max_rate = TAU / t_flight;
+                let n = search.rates;
+                let rates = (0..n).map(|i| {
+                    if n == 1 {
+                        0.0
+                    } else {
+                        -max_rate + 2.0 * max_rate * i as f64 / (n - 1) as f64
+                    }
+                });
+                // θ̇ = 0 always: the gaits of a slightly offset hip pitch slowly.
+                let zero = n.is_multiple_of(2).then_some(0.0);
+                for rate in rates.chain(zero) {
+                    out.push([delta, wrap(0.5 * rate * t_flight), rate]);
+                }
+            }
+        }
+    }
+    for i in 1..=REST_STARTS {
+        let delta = fixed_points::clustered(0.0, p.beta, i as f64 / (REST_STARTS + 1) as f64);
+        out.push([delta, 0.0, 0.0]);
+    }
+    out.extend_from_slice(&search.guesses);
+    Ok(out)
+}
+
+fn check<S: Spring>(
+    hopper: &Hopper<S>,
+    level: Level,
+    period: usize,
+    starts: &[[f64; 3]],
+) -> Result<(), Error> {
+    let p = hopper.params();
+    if p.d <= 0.0 {
+        return Err(Error::InvalidInput(
+            "the pitching gaits need a hip offset d > 0; for d = 0 use the point-mass fixed points",
+        ));
+    }
+    let (name, value) = match level {
+        Level::Speed(v) => ("v", v),
+        Level::Energy(e) => ("energy", e),
+    };
+    if !(value.is_finite() && value > 0.0) {
+        return Err(Error::InvalidParameter {
+            name,
+            value,
+            range: "finite and > 0",
+        });
+    }
+    if !(1..=64).contains(&period) {
+        return Err(Error::InvalidParameter {
+            name: "period",
+            value: period as f64,
+            range: "an integer in [1, 64]",
+        });
+    }
+    if let Some(bad) = starts.iter().flatten().find(|g| !g.is_finite()) {
+        return Err(Error::InvalidParameter {
+            name: "guess",
+            value: *bad,
+            range: "finite (δ, θ, θ̇) rows",
+        });
+    }
+    Ok(())
+}
+
+/// Starts solved per chunk between calls of `between`.
+const CHUNK: usize = 32;
+
+/// Every orbit of least period `period` found from the search's [`starts`] on `level`, each
+/// once, ordered by its first point's (δ, θ, θ̇).
+pub fn pitch_orbits<S: Spring + Clone>(
+    hopper: &Hopper<S>,
+    level: Level,
+    period: usize,
+    opts: &StanceOptions,
+    search: &Search,
+    exec: &Executor,
+    between: Between<'_>,
+) -> Result<Vec<PitchOrbit>, Error> {
+    let starts = starts(hopper, level, period, opts, search)?;
+    pitch_orbits_from(hopper, level, period, opts, &starts, exec, between)
+}
+
+/// Every orbit of least period `period` reached from `starts` (δ, θ, θ̇) on `level`, each once,
+/// ordered by its first point's (δ, θ, θ̇). Starts are solved in parallel, in chunks; `between`
+/// is called after each chunk with the number of starts done, to honour interruption and
+/// report progress. The result does not depend on the thread count of `exec`.
+pub fn pitch_orbits_from<S: Spring>(
+    hopper: &Hopper<S>,
+    level: Level,
+    period: usize,
+    opts: &StanceOptions,
+    starts: &[[f64; 3]],
+    exec: &Executor,
+    between: Between<'_>,
+) -> Result<Vec<PitchOrbit>, Error> {
+    check(hopper, level, period, starts)?;
+    let mut solved: Vec<Option<PitchOrbit>> = Vec::with_capacity(starts.len());
+    for (k, chunk) in starts.chunks(CHUNK).enumerate() {
+        let mut work = || {
+            let part: Vec<Option<PitchOrbit>> = exec.install(|| {
+                chunk
+                    .par_iter()
+                    .map(|s| {
+                        solve(hopper, level, period, Vector3::from(*s), opts)
+                            .map(|(_, e)| orbit(hopper, e))
+                    })
+                    .collect()
+            });
+            solved.extend(part);
+        };
+        between(&mut work, k * CHUNK + chunk.len())?;
+    }
+    let mut orbits: Vec<PitchOrbit> = Vec::new();
+    for o in solved.into_iter().flatten() {
+        let lower = (1..period).any(|k| same_state(&o.points[k], &o.points[0]));
+        let seen = orbits.iter().any(|q| {
+            q.points
+                .iter()
+                .zip(&o.points)
+                .all(|(a, b)| same_state(a, b))
+        });
+        if !lower && !seen {
+            orbits.push(o);
+        }
+    }
+    orbits.sort_by(|a, b| {
+        let (x, y) = (&a.points[0], &b.points[0]);
+        x.delta
+            .total_cmp(&y.delta)
+            .then(x.theta.total_cmp(&y.theta))
+            .then(x.omega.total_cmp(&y.omega))
+    });
+    Ok(orbits)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::spring::LinearSpring;
+
+    fn figure5(d: f64, inertia: f64, protocol: Protocol) -> Hopper<LinearSpring> {
+        let p = Params {
+            d,
+            inertia: Some(inertia),
+            protocol,
+            ..Params::new(1.0, 1.5, 1.0)
+        };
+        Hopper::new(LinearSpring { k: 100.0 }, p).unwrap()
+    }
+
+    fn quiet() -> impl FnMut(&mut (dyn FnMut() + Send), usize) -> Result<(), Error> {
+        |work, _| {
+            work();
+            Ok(())
+        }
+    }
+
+    #[test]
+    fn orbits_return_to_themselves_with_an_energy_eigenvalue_of_one() {
+        // Tight tolerances: the somersaulting gaits' multipliers reach −200, and the map's error
+        // at the default rtol = 1e-10 is a few 1e-8 there.
+        let mut opts = StanceOptions::default();
+        opts.tol.rtol = 1e-12;
+        opts.tol.atol = 1e-14;
+        for (d, inertia, v) in [(0.015, 2.25e-2, 7.93), (0.15, 2.25e-4, 8.26)] {
+            let h = figure5(d, inertia, Protocol::Inertial);
+            let found = pitch_orbits(
+                &h,
+                Level::Speed(v),
+                1,
+                &opts,
+                &Search::default(),
+                &Executor::default(),
+                &mut quiet(),
+            )
+            .unwrap();
+            assert!(!found.is_empty());
+            for o in &found {
+                let td = o.points[0];
+                assert!((td.v - v).abs() < 1e-12);
+                // The map without the variational equations is another integration.
+                let next = pitch::return_map(&h, &td, &opts).next;
+                assert!((next.delta - td.delta).abs() < 1e-8, "{o:?}");
+                assert!(wrap(next.theta - td.theta).abs() < 1e-8, "{o:?} {next:?}");
+                assert!((next.omega - td.omega).abs() < 1e-8 * (1.0 + td.omega.abs()));
+                assert!((next.v - v).abs() < 1e-8);
+                let one = o
+                    .eigenvalues
+                    .iter()
+                    .map(|l| (l - Complex::new(1.0, 0.0)).norm())
+                    .fold(f64::INFINITY, f64::min);
+                assert!(one < 1e-7, "{:?}", o.eigenvalues);
+            }
+        }
+    }
+
+    #[test]
+    fn the_energy_level_finds_the_gaits_of_the_speed() {
+        let opts = StanceOptions::default();
+        let h = figure5(0.15, 2.25e-4, Protocol::Body);
+        let at_speed = pitch_orbits(
+            &h,
+            Level::Speed(8.26),
+            1,
+            &opts,
+            &Search::default(),
+            &Executor::default(),
+            &mut quiet(),
+        )
+        .unwrap();
+        for o in &at_speed {
+            let on_level = pitch_orbits(
+                &h,
+                Level::Energy(o.energy),
+                1,
+                &opts,
+                &Search {
+                    rates: 1,
+                    guesses: vec![[o.points[0].delta, o.points[0].theta, o.points[0].omega]],
+                },
+                &Executor::default(),
+                &mut quiet(),
+            )
+            .unwrap();
+            let same = on_level
+                .iter()
+                .find(|q| same_state(&q.points[0], &o.points[0]))
+                .expect("the gait on its own energy level");
+            assert!((same.points[0].v - 8.26).abs() < 1e-9);
+            for (a, b) in same.multipliers.iter().zip(&o.multipliers) {
+                assert!((a - b).norm() < 1e-9);
+            }
+        }
+    }
+
+    #[test]
+    fn wrap_is_into_the_half_open_circle() {
+        assert_eq!(wrap(PI), PI);
+        assert_eq!(wrap(-PI), PI);
+        assert!((wrap(3.0 * PI + 0.1) - (-PI + 0.1)).abs() < 1e-12);
+        assert!((wrap(-0.2) + 0.2).abs() < 1e-15);
+    }
+
+    #[test]
+    fn a_point_mass_is_refused() {
+        let h = Hopper::new(LinearSpring { k: 100.0 }, Params::new(1.0, 1.5, 1.0)).unwrap();
+        let r = pitch_orbits(
+            &h,
+            Level::Speed(8.0),
+            1,
+            &StanceOptions::default(),
+            &Search::default(),
+            &Executor::default(),
+            &mut quiet(),
+        );
+        assert!(matches!(r, Err(Error::InvalidInput(_))));
+    }
+}

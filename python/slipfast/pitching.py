@@ -1,0 +1,139 @@
+"""Periodic gaits of the pitching body (d > 0, section 2.3, Figure 5) as data."""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+import numpy.typing as npt
+
+
+@dataclass(frozen=True)
+class PitchingOrbit:
+    """A periodic orbit of the pitching body's map (v, δ, θ, θ̇) ↦ (v, δ, θ, θ̇)′.
+
+    Attributes
+    ----------
+    points : ndarray, shape (period, 4)
+        Its touchdown states (v, δ, θ, θ̇), one per stride in stride order, starting from the
+        one of smallest δ, with θ in (−π, π].
+    turns : int
+        Whole turns of the body over one period: θ returns to itself plus 2π · turns (0 for a
+        pitching gait, ±1 for a somersault per period).
+    energy : float
+        Its total mechanical energy ½ m v² + ½ I θ̇² + m g y_G at touchdown (the potential from
+        the ground; see :meth:`Hopper.energy`).
+    eigenvalues : ndarray of complex, shape (4,)
+        Eigenvalues of the period-n map's exact Jacobian in (v, δ, θ, θ̇), in decreasing
+        modulus. One is 1, from energy conservation.
+    multipliers : ndarray of complex, shape (3,)
+        The other three: eigenvalues of the period-n map restricted to the energy level, in
+        (δ, θ, θ̇). They decide stability.
+
+    """
+
+    points: npt.NDArray[np.float64]
+    turns: int
+    energy: float
+    eigenvalues: npt.NDArray[np.complex128]
+    multipliers: npt.NDArray[np.complex128]
+
+    @property
+    def period(self) -> int:
+        """n, the least period."""
+        return int(self.points.shape[0])
+
+    @property
+    def stable(self) -> bool:
+        """Asymptotically stable on its energy level: every multiplier inside the unit circle."""
+        return bool(np.all(np.abs(self.multipliers) < 1.0))
+
+
+@dataclass(frozen=True)
+class PitchingFixedPoints:
+    """The period-1 gaits of a pitching body found on one level (speed or energy).
+
+    Attributes
+    ----------
+    v, delta, theta, omega : ndarray
+        Touchdown state of each gait: speed, angle of the velocity below the horizontal, pitch
+        angle in (−π, π] and pitch rate. Ordered by δ, then θ, then θ̇.
+    turns : ndarray of int64
+        Whole turns of the body per stride (0 unless the body somersaults).
+    energy : ndarray
+        Total mechanical energy of each gait.
+    eigenvalues : ndarray of complex, shape (n, 4)
+        Eigenvalues of the map's exact Jacobian at each gait, in decreasing modulus; one is 1.
+    multipliers : ndarray of complex, shape (n, 3)
+        Eigenvalues of the map on the gait's energy level: the other three.
+
+    """
+
+    v: npt.NDArray[np.float64]
+    delta: npt.NDArray[np.float64]
+    theta: npt.NDArray[np.float64]
+    omega: npt.NDArray[np.float64]
+    turns: npt.NDArray[np.int64]
+    energy: npt.NDArray[np.float64]
+    eigenvalues: npt.NDArray[np.complex128]
+    multipliers: npt.NDArray[np.complex128]
+
+    @property
+    def stable(self) -> npt.NDArray[np.bool_]:
+        """Asymptotically stable on the energy level: all three multipliers inside the circle."""
+        return np.asarray(np.all(np.abs(self.multipliers) < 1.0, axis=-1), dtype=np.bool_)
+
+    @property
+    def states(self) -> npt.NDArray[np.float64]:
+        """The touchdown states (v, δ, θ, θ̇) as rows, shape (n, 4)."""
+        return np.stack([self.v, self.delta, self.theta, self.omega], axis=-1)
+
+    def __len__(self) -> int:
+        return int(self.delta.size)
+
+    def orbit(self, i: int) -> PitchingOrbit:
+        """Gait ``i`` as a period-1 :class:`PitchingOrbit`."""
+        return PitchingOrbit(
+            self.states[i : i + 1].copy(),
+            int(self.turns[i]),
+            float(self.energy[i]),
+            self.eigenvalues[i].copy(),
+            self.multipliers[i].copy(),
+        )
+
+
+def _complex(pairs: Sequence[tuple[float, float]]) -> npt.NDArray[np.complex128]:
+    a = np.asarray(pairs, dtype=np.float64).reshape(-1, 2)
+    return np.asarray(a[:, 0] + 1j * a[:, 1], dtype=np.complex128)
+
+
+def orbits_from_core(raw: Sequence[Any]) -> list[PitchingOrbit]:
+    """Orbits from the core's (points, turns, energy, eigenvalues, multipliers) tuples."""
+    return [
+        PitchingOrbit(
+            np.asarray(points, dtype=np.float64).reshape(-1, 4),
+            int(turns),
+            float(energy),
+            _complex(eig),
+            _complex(mult),
+        )
+        for points, turns, energy, eig, mult in raw
+    ]
+
+
+def fixed_points_from_core(raw: Sequence[Any]) -> PitchingFixedPoints:
+    """Period-1 gaits from the core's orbit tuples."""
+    orbits = orbits_from_core(raw)
+    states = np.array([o.points[0] for o in orbits], dtype=np.float64).reshape(-1, 4)
+    return PitchingFixedPoints(
+        v=states[:, 0].copy(),
+        delta=states[:, 1].copy(),
+        theta=states[:, 2].copy(),
+        omega=states[:, 3].copy(),
+        turns=np.array([o.turns for o in orbits], dtype=np.int64),
+        energy=np.array([o.energy for o in orbits], dtype=np.float64),
+        eigenvalues=np.array([o.eigenvalues for o in orbits], dtype=np.complex128).reshape(-1, 4),
+        multipliers=np.array([o.multipliers for o in orbits], dtype=np.complex128).reshape(-1, 3),
+    )

@@ -1,0 +1,244 @@
+"""Periodic gaits of the pitching body (d > 0, section 2.3, Figure 5).
+
+slipfast solves them by Newton's method on the energy level with its exact Jacobian; each
+gait is checked here against the SciPy DOP853 reference of tests/reference (which integrates
+the paper's polar equations (2.4)): the reference maps it back onto itself, and the
+eigenvalues of the reference's finite-difference Jacobian are slipfast's four eigenvalues.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+import slipfast
+from helpers import RecordingBar
+from reference import scipy_pitch
+from slipfast import InvalidParameterError
+
+# Figure 5: k = 100, m = 1, η0 = 1.5, β = 1 and the panels' offsets, inertias and speeds.
+FIGURE_5 = {
+    "a": {"d": 0.015, "inertia": 2.25e-2, "v": 7.93},
+    "b": {"d": 0.15, "inertia": 2.25e-4, "v": 8.26},
+}
+# Where the gaits of the figure are (found once with SciPy's fsolve on slipfast's map, and
+# checked against the reference in test_pitch_reference.py): (δ, θ, θ̇) to about 0.01.
+FIGURE_5_GAIT = {
+    ("a", "inertial"): (0.147, -0.010, -0.087),
+    ("a", "body"): (0.130, -0.009, -0.083),
+    ("b", "inertial"): (0.124, -0.318, -3.048),
+}
+
+
+def figure5(panel: str, protocol: str) -> slipfast.Hopper:
+    fig = FIGURE_5[panel]
+    return slipfast.Hopper(
+        slipfast.LinearSpring(100.0),
+        eta0=1.5,
+        beta=1.0,
+        d=fig["d"],
+        inertia=fig["inertia"],
+        protocol=protocol,
+    )
+
+
+def reference_step(h: slipfast.Hopper, state) -> np.ndarray:
+    r = scipy_pitch.return_map(
+        "linear", h.spring.k, h.m, h.eta0, h.beta, h.g, h.d, h.inertia, h.protocol, *state
+    )
+    assert r["status"] == 0, r
+    return np.array([r["v"], r["delta"], r["theta"], r["omega"]])
+
+
+def _central(h: slipfast.Hopper, state: np.ndarray, rel: float) -> np.ndarray:
+    jac = np.empty((4, 4))
+    for j in range(4):
+        step = rel * (1.0 + abs(state[j]))
+        e = np.zeros(4)
+        e[j] = step
+        jac[:, j] = (reference_step(h, state + e) - reference_step(h, state - e)) / (2 * step)
+    return jac
+
+
+def reference_jacobian(h: slipfast.Hopper, state) -> np.ndarray:
+    """Central differences of the reference map (rtol 1e-12), Richardson-extrapolated from
+    steps of 1e-5 and 2e-5 of each coordinate's scale. Panel (b)'s fast pitch curves the map
+    so much that a plain central difference is off by 1.6e-4 at 1e-5; the extrapolation's
+    O(h⁴) error is ~1e-8 there."""
+    state = np.asarray(state, dtype=np.float64)
+    return (4.0 * _central(h, state, 1e-5) - _central(h, state, 2e-5)) / 3.0
+
+
+def find(gaits: slipfast.PitchingFixedPoints, near) -> int:
+    d = np.max(np.abs(gaits.states[:, 1:] - np.asarray(near)), axis=1)
+    assert d.size and d.min() < 0.01, gaits.states
+    return int(d.argmin())
+
+
+@pytest.mark.parametrize("panel, protocol", sorted(FIGURE_5_GAIT))
+def test_figure_5_gaits_are_found_and_are_fixed_points_of_the_reference(panel, protocol):
+    h = figure5(panel, protocol)
+    v = FIGURE_5[panel]["v"]
+    gaits = h.fixed_points(v, progress=False)
+    i = find(gaits, FIGURE_5_GAIT[panel, protocol])
+    state = gaits.states[i]
+    assert state[0] == v and gaits.turns[i] == 0
+    # The reference at rtol 1e-12 maps it back onto itself to slipfast's integration error
+    # (rtol 1e-10: a few 1e-9 in θ̇ for panel (b)'s fast pitch).
+    back = reference_step(h, state)
+    np.testing.assert_allclose(back[1:3], state[1:3], atol=1e-8)
+    assert abs(back[3] - state[3]) < 1e-8 * (1 + abs(state[3]))
+    assert abs(back[0] - v) < 1e-9 * v
+
+
+@pytest.mark.parametrize("panel, protocol", [("a", "inertial"), ("b", "inertial")])
+def test_eigenvalues_are_those_of_the_reference_jacobian(panel, protocol):
+    h = figure5(panel, protocol)
+    gaits = h.fixed_points(FIGURE_5[panel]["v"], progress=False)
+    i = find(gaits, FIGURE_5_GAIT[panel, protocol])
+    ref = np.linalg.eigvals(reference_jacobian(h, gaits.states[i]))
+    ours = gaits.eigenvalues[i]
+    for lam in ours:
+        # The extrapolated differences agree to 3e-8 (panel b) and 1e-10 (panel a).
+        assert np.min(np.abs(ref - lam)) < 1e-6 * max(1.0, abs(lam)), (ours, ref)
+    # One eigenvalue is energy's 1; the multipliers on the level are the other three.
+    k = int(np.argmin(np.abs(ours - 1.0)))
+    assert abs(ours[k] - 1.0) < 1e-8
+    rest = np.delete(ours, k)
+    for mu in gaits.multipliers[i]:
+        assert np.min(np.abs(rest - mu)) < 1e-8 * max(1.0, abs(mu))
+    assert bool(gaits.stable[i]) == bool(np.all(np.abs(gaits.multipliers[i]) < 1.0))
+
+
+def test_figure_5b_inertial_gait_is_unstable_and_figure_5a_is_weakly_so():
+    """What the multipliers say of Figure 5's gaits (the paper shows them without their
+    stability): (b) has two real multipliers outside the unit circle; (a)'s pitch pair lies
+    just outside it, |μ| ≈ 1.0003, with the point-mass multiplier −0.225 inside."""
+    a = figure5("a", "inertial").fixed_points(7.93, progress=False)
+    i = find(a, FIGURE_5_GAIT["a", "inertial"])
+    mods = np.sort(np.abs(a.multipliers[i]))
+    assert abs(mods[0] - 0.2253) < 1e-3
+    assert 1.0 < mods[1] < 1.001 and abs(mods[2] - mods[1]) < 1e-9
+    b = figure5("b", "inertial").fixed_points(8.26, progress=False)
+    j = find(b, FIGURE_5_GAIT["b", "inertial"])
+    assert np.sum(np.abs(b.multipliers[j]) > 1.0) == 2
+    assert not b.stable[j]
+
+
+def test_a_guess_finds_a_gait_the_starts_miss():
+    """Figure 5(b) with the body protocol: a gait with a multiplier of ~550, whose Newton basin
+    is too thin for the default starts. A guess near it finds it."""
+    h = figure5("b", "body")
+    near = (0.134, 0.01, 0.09)
+    gaits = h.fixed_points(8.26, guess=[near], progress=False)
+    i = find(gaits, near)
+    back = reference_step(h, gaits.states[i])
+    np.testing.assert_allclose(back[1:3], gaits.states[i, 1:3], atol=1e-8)
+    assert np.max(np.abs(gaits.multipliers[i])) > 100
+
+
+def test_energy_level_gaits_have_that_energy_and_include_the_speeds_gaits():
+    h = figure5("a", "inertial")
+    at_speed = h.fixed_points(7.93, progress=False)
+    i = find(at_speed, FIGURE_5_GAIT["a", "inertial"])
+    e = at_speed.energy[i]
+    v, _, theta, omega = at_speed.states[i]
+    assert e == pytest.approx(h.energy(v, theta, omega), rel=1e-15)
+    assert e == pytest.approx(
+        scipy_pitch.touchdown_energy(h.m, h.eta0, h.beta, h.g, h.d, h.inertia, h.protocol,
+                                     v, 0.0, theta, omega), rel=1e-14)  # fmt: skip
+    on_level = h.fixed_points(energy=e, progress=False)
+    assert len(on_level) >= 1
+    for k in range(len(on_level)):
+        vk, _, tk, wk = on_level.states[k]
+        assert h.energy(vk, tk, wk) == pytest.approx(e, rel=1e-12)
+    j = find(on_level, at_speed.states[i, 1:])
+    np.testing.assert_allclose(on_level.states[j], at_speed.states[i], atol=1e-9)
+    np.testing.assert_allclose(on_level.multipliers[j], at_speed.multipliers[i], atol=1e-8)
+
+
+def test_period_two_orbits_return_after_two_strides_not_one():
+    h = figure5("a", "inertial")
+    orbits = h.periodic_orbits(7.93, 2, progress=False)
+    assert orbits
+    for o in orbits[:4]:
+        assert o.period == 2 and o.points.shape == (2, 4)
+        first, second = o.points
+        one = reference_step(h, first)
+        two = reference_step(h, one)
+        turn = 2 * math.pi * o.turns
+        assert abs(two[1] - first[1]) < 1e-8
+        assert abs(two[2] - turn - first[2]) < 1e-7
+        assert abs(two[3] - first[3]) < 1e-7 * (1 + abs(first[3]))
+        # The second stride is another state (least period 2), the orbit's other point.
+        assert np.max(np.abs(one[1:] - first[1:])) > 1e-6
+        assert abs(one[1] - second[1]) < 1e-8
+        k = int(np.argmin(np.abs(o.eigenvalues - 1.0)))
+        assert abs(o.eigenvalues[k] - 1.0) < 1e-7
+
+
+def test_the_search_does_not_depend_on_the_thread_count():
+    h = figure5("a", "body")
+    one = h.fixed_points(7.93, n_threads=1, progress=False)
+    two = h.fixed_points(7.93, n_threads=2, progress=False)
+    np.testing.assert_array_equal(one.states, two.states)
+    np.testing.assert_array_equal(one.multipliers, two.multipliers)
+
+
+def test_progress_bar_counts_the_starts_and_closes(monkeypatch):
+    import tqdm.auto
+
+    monkeypatch.setattr(tqdm.auto, "tqdm", RecordingBar)
+    RecordingBar.made.clear()
+    figure5("a", "body").fixed_points(7.93, grid=5, progress=True)
+    # Two point-mass gaits times five rates and θ̇ = 0 (five is odd: 0 is among them), and
+    # 16 touchdown angles at rest.
+    assert [(b.total, b.n, b.closed) for b in RecordingBar.made] == [(26, 26, True)]
+    RecordingBar.made.clear()
+    figure5("a", "body").fixed_points(7.93, grid=5, progress=False)
+    assert RecordingBar.made == []
+
+
+def test_energy_of_a_point_mass_and_its_gaits_at_an_energy():
+    h = slipfast.Hopper(slipfast.LinearSpring(100.0), eta0=1.5, beta=1.25)
+    e = h.energy(5.0)
+    assert e == pytest.approx(0.5 * 25.0 + 9.81 * 1.5 * math.sin(1.25), rel=1e-15)
+    by_energy = h.fixed_points(energy=e)
+    by_speed = h.fixed_points(5.0)
+    assert by_energy.v == pytest.approx(5.0, rel=1e-15)
+    np.testing.assert_allclose(by_energy.delta, by_speed.delta, rtol=1e-12)
+    orbits = h.periodic_orbits(None, 1, energy=e)
+    np.testing.assert_allclose([o.points[0] for o in orbits], by_speed.delta, rtol=1e-12)
+
+
+@pytest.mark.parametrize(
+    "call, match",
+    [
+        (lambda h: h.fixed_points(), "exactly one of v and energy"),
+        (lambda h: h.fixed_points(7.9, energy=50.0), "exactly one of v and energy"),
+        (lambda h: h.fixed_points(-1.0), "v must be finite and > 0"),
+        (lambda h: h.fixed_points(energy=math.nan), "energy must be finite and > 0"),
+        (lambda h: h.fixed_points(7.9, stance="gravity-free"), "only the integrated stance"),
+        (lambda h: h.fixed_points(7.9, guess=[0.1, 0.0]), r"shape \(k, 3\)"),
+        (lambda h: h.fixed_points(7.9, guess=[0.1, math.inf, 0.0]), "guess must be finite"),
+        (lambda h: h.fixed_points(7.9, grid=0), "grid"),
+        (lambda h: h.periodic_orbits(7.9, 0), "period"),
+        (lambda h: h.periodic_orbits(7.9, 65), "period"),
+        (lambda h: h.fixed_points(7.9, n_threads=0), "n_threads"),
+    ],
+)
+def test_bad_arguments_name_the_parameter(call, match):
+    with pytest.raises(InvalidParameterError, match=match):
+        call(figure5("a", "inertial"))
+
+
+def test_point_mass_arguments_are_checked():
+    h = slipfast.Hopper(slipfast.LinearSpring(100.0), eta0=1.5, beta=1.25)
+    with pytest.raises(InvalidParameterError, match="guess is for a pitching hopper"):
+        h.fixed_points(5.0, guess=[0.1, 0.0, 0.0])
+    with pytest.raises(InvalidParameterError, match="potential energy"):
+        h.fixed_points(energy=1.0)
+    with pytest.raises(InvalidParameterError, match="pitch state"):
+        h.energy(5.0, theta=0.1)
