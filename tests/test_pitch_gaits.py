@@ -242,3 +242,84 @@ def test_point_mass_arguments_are_checked():
         h.fixed_points(energy=1.0)
     with pytest.raises(InvalidParameterError, match="pitch state"):
         h.energy(5.0, theta=0.1)
+
+
+FIGURE_5A_GAIT = (0.147, -0.0103, -0.0871)
+
+
+def test_speed_branch_points_are_reference_gaits_and_bifurcations_are_located():
+    """Figure 5(a)'s gait continued in v over [6, 12]: the branch folds back onto the upper
+    branch. Its points are fixed points of the reference, its bifurcations have a multiplier at
+    1 or −1 or a complex pair on the unit circle, and at the saddle node the energy along the
+    branch turns (μ = 1 is a fold in energy)."""
+    h = figure5("a", "inertial")
+    b = h.branch(FIGURE_5A_GAIT, 7.93, (6.0, 12.0))
+    assert len(b) > 20
+    assert [e.reason for e in b.ends] == ["bound", "bound"]
+    for k in np.linspace(0, len(b) - 1, 5).astype(int):
+        state = b.states[k]
+        assert state[0] == pytest.approx(b.p[k], rel=1e-14)
+        back = reference_step(h, state)
+        np.testing.assert_allclose(back[1:], state[1:], atol=1e-8)
+    kinds = [x.kind for x in b.bifurcations]
+    assert "saddle-node" in kinds and "torus" in kinds and "period-doubling" in kinds
+    for x in b.bifurcations:
+        mu = x.multipliers
+        if x.kind == "saddle-node":
+            assert np.min(np.abs(mu - 1.0)) < 1e-8
+        elif x.kind == "period-doubling":
+            assert np.min(np.abs(mu + 1.0)) < 1e-8
+        else:
+            pair = mu[np.abs(mu.imag) > 1e-6]
+            assert pair.size == 2 and np.all(np.abs(np.abs(pair) - 1.0) < 1e-8)
+    sn = next(x for x in b.bifurcations if x.kind == "saddle-node")
+    energies = np.array([h.energy(s[0], s[2], s[3]) for s in b.states])
+    e_sn = h.energy(sn.state[0], sn.state[2], sn.state[3])
+    near = np.abs(b.p - sn.p) < 0.3
+    side = np.sign(energies[near] - e_sn)
+    assert np.all(side == side[0])
+
+
+def test_the_torus_bifurcation_is_one_of_the_reference_map():
+    h = figure5("a", "inertial")
+    b = h.branch(FIGURE_5A_GAIT, 7.93, (6.0, 12.0))
+    torus = next(x for x in b.bifurcations if x.kind == "torus")
+    ref = np.linalg.eigvals(reference_jacobian(h, torus.state))
+    pair = ref[np.abs(ref.imag) > 1e-6]
+    assert pair.size == 2
+    # The extrapolated differences are good to ~1e-8 here (see reference_jacobian).
+    assert np.all(np.abs(np.abs(pair) - 1.0) < 1e-6), ref
+
+
+def test_energy_and_stiffness_branches_are_gaits_of_their_level_and_hopper():
+    h = figure5("a", "body")
+    gaits = h.fixed_points(7.93, progress=False)
+    i = find(gaits, FIGURE_5_GAIT["a", "body"])
+    start = gaits.states[i, 1:]
+    e0 = float(gaits.energy[i])
+    by_energy = h.branch(start, e0, (e0 - 3.0, e0 + 3.0), parameter="energy")
+    for k in np.linspace(0, len(by_energy) - 1, 4).astype(int):
+        v, _, theta, omega = by_energy.states[k]
+        assert h.energy(v, theta, omega) == pytest.approx(by_energy.p[k], rel=1e-12)
+    by_k = h.branch(start, 100.0, (90.0, 110.0), parameter="k", v=7.93)
+    for k in np.linspace(0, len(by_k) - 1, 3).astype(int):
+        stiff = h.replace(spring=slipfast.LinearSpring(float(by_k.p[k])))
+        state = by_k.states[k]
+        assert state[0] == 7.93
+        back = reference_step(stiff, state)
+        np.testing.assert_allclose(back[1:], state[1:], atol=1e-8)
+
+
+def test_pitching_branch_arguments_are_checked():
+    h = figure5("a", "inertial")
+    with pytest.raises(InvalidParameterError, match=r"\(delta, theta, omega\)"):
+        h.branch(0.147, 7.93, (6.0, 12.0))
+    with pytest.raises(InvalidParameterError, match="v must not be given"):
+        h.branch(FIGURE_5A_GAIT, 50.0, (40.0, 60.0), parameter="energy", v=7.9)
+    with pytest.raises(InvalidParameterError, match="at"):
+        h.branch(FIGURE_5A_GAIT, 13.0, (6.0, 12.0))
+    with pytest.raises(InvalidParameterError, match="pitching"):
+        h.bifurcation_diagram((6.0, 12.0))
+    point = slipfast.Hopper(slipfast.LinearSpring(100.0), eta0=1.5, beta=1.25)
+    with pytest.raises(InvalidParameterError, match="energy"):
+        point.branch(0.3, 50.0, (40.0, 60.0), parameter="energy")

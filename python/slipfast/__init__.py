@@ -26,7 +26,13 @@ from slipfast.bifurcation import (
 from slipfast.exceptions import IntegrationError, InvalidParameterError, SlipError
 from slipfast.hopper import Hopper
 from slipfast.nondimensional import Groups
-from slipfast.pitching import PitchingFixedPoints, PitchingOrbit
+from slipfast.pitching import (
+    PitchingBifurcation,
+    PitchingBranch,
+    PitchingBranchEnd,
+    PitchingFixedPoints,
+    PitchingOrbit,
+)
 from slipfast.results import (
     Basins,
     FixedPoints,
@@ -59,6 +65,9 @@ __all__ = [
     "Orbit",
     "OrbitDiagram",
     "Phase",
+    "PitchingBifurcation",
+    "PitchingBranch",
+    "PitchingBranchEnd",
     "PitchingFixedPoints",
     "PitchingOrbit",
     "Samples",

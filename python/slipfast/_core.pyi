@@ -192,6 +192,24 @@ class Hopper:
         max_steps: int,
         method: str,
     ) -> _Branch: ...
+    def pitch_branch(
+        self,
+        parameter: str,
+        v: float,
+        range: tuple[float, float],
+        at: float,
+        start: list[float],
+        step: float,
+        max_points: int,
+        rtol: float,
+        atol: float,
+        max_steps: int,
+        method: str,
+    ) -> tuple[
+        list[tuple[float, list[float], list[tuple[float, float]]]],
+        list[tuple[str, tuple[float, list[float], list[tuple[float, float]]]]],
+        list[tuple[str, int, float]],
+    ]: ...
     def bifurcation_diagram(
         self,
         parameter: str,

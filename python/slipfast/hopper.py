@@ -28,11 +28,13 @@ from slipfast.bifurcation import (
 from slipfast.exceptions import InvalidParameterError
 from slipfast.nondimensional import Groups, groups_of, unit_hopper
 from slipfast.pitching import (
+    PitchingBranch,
     PitchingFixedPoints,
     PitchingOrbit,
     fixed_points_from_core,
     orbits_from_core,
 )
+from slipfast.pitching import branch_from_core as pitching_branch_from_core
 from slipfast.results import (
     Basins,
     FixedPoints,
@@ -1111,7 +1113,7 @@ class Hopper:
 
     def branch(
         self,
-        delta: float,
+        delta: float | npt.ArrayLike,
         at: float,
         range: tuple[float, float],
         *,
@@ -1124,7 +1126,7 @@ class Hopper:
         atol: float = DEFAULT_ATOL,
         max_steps: int = DEFAULT_MAX_STEPS,
         method: Method = DEFAULT_METHOD,
-    ) -> Branch:
+    ) -> Branch | PitchingBranch:
         """The branch of period-1 gaits through the one near ``delta`` at ``parameter = at``.
 
         Pseudo-arclength continuation of P(δ; p) = δ in the (δ, p) plane, in both directions
@@ -1136,19 +1138,28 @@ class Hopper:
         parameters it is a central difference, which steers the steps but does not limit the
         points' accuracy (each is a root of P(δ) − δ to the corrector's tolerance).
 
+        For a pitching hopper (d > 0) the branch is a curve of gaits (δ, θ, θ̇) of the
+        four-dimensional map, continued the same way in the speed, the energy
+        (``parameter="energy"``) or a parameter of the hopper at speed ``v``. Located on it are
+        the bifurcations of the map on the energy level: saddle nodes (a multiplier through 1),
+        period doublings (through −1), and torus bifurcations, where a complex pair of
+        multipliers crosses the unit circle and quasi-periodic pitching motions are born
+        (section 2.3).
+
         Parameters
         ----------
-        delta : float
-            A touchdown angle near the gait at ``at`` (e.g. from :meth:`fixed_points`).
+        delta : float or array_like
+            A touchdown angle near the gait at ``at`` (e.g. from :meth:`fixed_points`); for a
+            pitching hopper the gait's (δ, θ, θ̇).
         at : float
             The parameter's value there, inside ``range``.
         range : tuple of float
             The parameter's range (p_min, p_max).
         parameter : str, default "v"
             ``"v"`` (the speed), ``"beta"``, ``"eta0"``, ``"m"``, ``"g"``, or the spring law's
-            constant (``"k"``, ``"c"``).
+            constant (``"k"``, ``"c"``); for a pitching hopper also ``"energy"``.
         v : float, optional
-            The speed, required unless ``parameter="v"``.
+            The speed, required unless ``parameter`` is ``"v"`` or ``"energy"``.
         stance : {"gravity-free", "gravity"}, optional
             The map (default "gravity-free").
         step : float, default 0.01
@@ -1161,8 +1172,10 @@ class Hopper:
 
         Returns
         -------
-        Branch
-            ``p``, ``delta``, ``multiplier``, ``stable``, ``bifurcations`` and ``ends``.
+        Branch or PitchingBranch
+            ``p``, ``delta``, ``multiplier``, ``stable``, ``bifurcations`` and ``ends``; for a
+            pitching hopper ``p``, ``states``, ``multipliers``, ``stable``, ``bifurcations``
+            and ``ends``.
 
         Examples
         --------
@@ -1178,6 +1191,32 @@ class Hopper:
         """
         stance = self._stance(stance)
         name, speed = self._continuation_parameter(parameter, v)
+        if self.pitching:
+            if stance != "gravity":
+                raise InvalidParameterError(
+                    "a pitching hopper (d > 0) has only the integrated stance: use stance='gravity'"
+                )
+            start = np.asarray(delta, dtype=np.float64)
+            if start.shape != (3,) or not np.all(np.isfinite(start)):
+                raise InvalidParameterError(
+                    "delta must be a pitching gait's finite (delta, theta, omega) "
+                    f"for a pitching hopper; got {delta!r}"
+                )
+            pitch_raw = self._core.pitch_branch(
+                name,
+                speed,
+                value_range("range", range),
+                real_parameter("at", at),
+                [float(x) for x in start],
+                real_parameter("step", step),
+                positive_int("max_points", max_points),
+                *_integrator(rtol, atol, max_steps, method),
+            )
+            return pitching_branch_from_core(name, pitch_raw)
+        if name == "energy":
+            raise InvalidParameterError(
+                "parameter='energy' is for a pitching hopper; a point mass's energy is its speed"
+            )
         raw = self._core.branch(
             name,
             speed,
@@ -1251,6 +1290,11 @@ class Hopper:
 
         """
         stance = self._stance(stance)
+        if self.pitching:
+            raise InvalidParameterError(
+                "bifurcation diagrams of the pitching map (d > 0) are not available; "
+                "follow its gaits with branch()"
+            )
         name, speed = self._continuation_parameter(parameter, v)
         lo_hi = value_range("range", range)
         n_seeds = positive_int("seeds", seeds)
@@ -1278,13 +1322,9 @@ class Hopper:
         """The parameter's name and the speed of a continuation, checked."""
         if not isinstance(parameter, str):
             raise TypeError(f"parameter must be a str; got {type(parameter).__name__}")
-        if self.pitching:
-            raise InvalidParameterError(
-                "branches of the pitching map (d > 0) are not available; use d = 0"
-            )
-        if parameter == "v":
+        if parameter in ("v", "energy") and (parameter == "v" or self.pitching):
             if v is not None:
-                raise InvalidParameterError("v must not be given when parameter='v'")
+                raise InvalidParameterError(f"v must not be given when parameter={parameter!r}")
             return parameter, 1.0
         if v is None:
             raise InvalidParameterError(f"v (the speed) is required when parameter={parameter!r}")

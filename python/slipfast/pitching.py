@@ -4,10 +4,12 @@ from __future__ import annotations
 
 from collections.abc import Sequence
 from dataclasses import dataclass
-from typing import Any
+from typing import Any, Literal
 
 import numpy as np
 import numpy.typing as npt
+
+from slipfast.status import Status
 
 
 @dataclass(frozen=True)
@@ -136,4 +138,115 @@ def fixed_points_from_core(raw: Sequence[Any]) -> PitchingFixedPoints:
         energy=np.array([o.energy for o in orbits], dtype=np.float64),
         eigenvalues=np.array([o.eigenvalues for o in orbits], dtype=np.complex128).reshape(-1, 4),
         multipliers=np.array([o.multipliers for o in orbits], dtype=np.complex128).reshape(-1, 3),
+    )
+
+
+PitchingBifurcationKind = Literal["saddle-node", "period-doubling", "torus"]
+
+
+@dataclass(frozen=True)
+class PitchingBifurcation:
+    """A located bifurcation on a branch of pitching gaits.
+
+    Attributes
+    ----------
+    kind : {"saddle-node", "period-doubling", "torus"}
+        A multiplier on the energy level passes through 1 (the gaits fold in energy) or −1
+        (a period-2 orbit is born), or a complex pair crosses the unit circle (a torus, or
+        Neimark–Sacker, bifurcation: quasi-periodic pitching motions are born).
+    p : float
+        The parameter's value there.
+    state : ndarray, shape (4,)
+        The gait's touchdown state (v, δ, θ, θ̇) there.
+    multipliers : ndarray of complex, shape (3,)
+        Its multipliers there.
+
+    """
+
+    kind: PitchingBifurcationKind
+    p: float
+    state: npt.NDArray[np.float64]
+    multipliers: npt.NDArray[np.complex128]
+
+
+@dataclass(frozen=True)
+class PitchingBranchEnd:
+    """Why a branch of pitching gaits ends where it does.
+
+    Attributes
+    ----------
+    reason : str
+        ``"bound"``: the parameter range ends; ``"undefined"``: the map is undefined next to
+        the branch (``status`` says why); ``"invalid-parameter"``: the parameter leaves its
+        valid range; ``"no-convergence"``: the corrector stopped converging;
+        ``"max-points"``: the branch has ``max_points``.
+    status : Status
+        The map's status for ``"undefined"``, ``Status.OK`` otherwise.
+    p : float
+        The parameter at the branch's first or last point.
+
+    """
+
+    reason: str
+    status: Status
+    p: float
+
+
+@dataclass(frozen=True)
+class PitchingBranch:
+    """A branch of period-1 pitching gaits, ordered along its arclength.
+
+    Attributes
+    ----------
+    parameter : str
+        What it was continued in.
+    p : ndarray
+        The parameter at each point.
+    states : ndarray, shape (n, 4)
+        The gaits' touchdown states (v, δ, θ, θ̇), θ in (−π, π].
+    multipliers : ndarray of complex, shape (n, 3)
+        Their multipliers on the energy level, in decreasing modulus.
+    bifurcations : list of PitchingBifurcation
+        Located on the way, in branch order.
+    ends : tuple of PitchingBranchEnd
+        Why the branch ends before its first point and after its last.
+
+    """
+
+    parameter: str
+    p: npt.NDArray[np.float64]
+    states: npt.NDArray[np.float64]
+    multipliers: npt.NDArray[np.complex128]
+    bifurcations: list[PitchingBifurcation]
+    ends: tuple[PitchingBranchEnd, PitchingBranchEnd]
+
+    @property
+    def stable(self) -> npt.NDArray[np.bool_]:
+        """Asymptotically stable on the energy level at each point."""
+        return np.asarray(np.all(np.abs(self.multipliers) < 1.0, axis=-1), dtype=np.bool_)
+
+    def __len__(self) -> int:
+        return int(self.p.size)
+
+
+def branch_from_core(parameter: str, raw: Any) -> PitchingBranch:
+    """A branch from the core's (points, bifurcations, ends) tuple."""
+    points, special, ends = raw
+    return PitchingBranch(
+        parameter=parameter,
+        p=np.array([pt[0] for pt in points], dtype=np.float64),
+        states=np.array([pt[1] for pt in points], dtype=np.float64).reshape(-1, 4),
+        multipliers=np.array([_complex(pt[2]) for pt in points], dtype=np.complex128).reshape(
+            -1, 3
+        ),
+        bifurcations=[
+            PitchingBifurcation(
+                kind, float(pt[0]), np.asarray(pt[1], dtype=np.float64), _complex(pt[2])
+            )
+            for kind, pt in special
+        ],
+        ends=(
+            PitchingBranchEnd(ends[0][0], Status(ends[0][1]), float(ends[0][2])),
+            PitchingBranchEnd(ends[1][0], Status(ends[1][1]), float(ends[1][2])),
+        ),
     )

@@ -29,6 +29,7 @@ pub mod lyapunov;
 pub mod ode;
 pub mod orbit_diagram;
 pub mod pitch;
+pub mod pitch_branches;
 pub mod pitch_gaits;
 pub mod quadrature;
 pub mod roots;

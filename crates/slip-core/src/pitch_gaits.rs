@@ -34,6 +34,7 @@ use crate::gravity::{self, StanceOptions};
 use crate::hopper::{Hopper, Params, Protocol};
 use crate::pitch::{self, Touchdown};
 use crate::spring::Spring;
+use crate::status::Status;
 use nalgebra::{Complex, Matrix3, Matrix4, Matrix4x3, RowVector3, Vector3};
 use rayon::prelude::*;
 use std::f64::consts::{PI, TAU};
@@ -144,14 +145,23 @@ fn wrap(a: f64) -> f64 {
 }
 
 /// The period-n map from the first stride's (δ, θ, θ̇) on a level, with the Newton Jacobian.
-struct Evaluation {
-    residual: Vector3<f64>,
+pub(crate) struct Evaluation {
+    pub(crate) residual: Vector3<f64>,
     /// ∂residual/∂(δ, θ, θ̇) on the level.
-    jacobian: Matrix3<f64>,
+    pub(crate) jacobian: Matrix3<f64>,
     /// The period-n map's Jacobian in (v, δ, θ, θ̇).
-    map: Matrix4<f64>,
-    points: Vec<Touchdown>,
-    turns: i64,
+    pub(crate) map: Matrix4<f64>,
+    /// The period-n map's Jacobian on the first point's energy level, in (δ, θ, θ̇).
+    pub(crate) on_level: Matrix3<f64>,
+    pub(crate) points: Vec<Touchdown>,
+    pub(crate) turns: i64,
+}
+
+impl Evaluation {
+    /// ∂residual/∂v at fixed (δ, θ, θ̇): the map's dependence on the first touchdown speed.
+    pub(crate) fn speed_column(&self) -> Vector3<f64> {
+        self.map.fixed_view::<3, 1>(1, 0).into_owned()
+    }
 }
 
 fn speed_gradient(p: &Params, level: Level, x: &Vector3<f64>) -> Option<(f64, RowVector3<f64>)> {
@@ -171,30 +181,32 @@ fn chart(dv: RowVector3<f64>) -> Matrix4x3<f64> {
     t
 }
 
-fn evaluate<S: Spring>(
+pub(crate) fn evaluate<S: Spring>(
     hopper: &Hopper<S>,
     level: Level,
     period: usize,
     x: &Vector3<f64>,
     opts: &StanceOptions,
-) -> Option<Evaluation> {
+) -> Result<Evaluation, Status> {
     let p = hopper.params();
-    let (v, dv) = speed_gradient(p, level, x)?;
-    let mut td = Touchdown {
+    // No touchdown on this level with this pitch rate: the energy does not reach it.
+    let (v, dv) = speed_gradient(p, level, x).ok_or(Status::TouchdownOutOfRange)?;
+    let first = Touchdown {
         v,
         delta: x[0],
         theta: x[1],
         omega: x[2],
     };
+    let mut td = first;
     let mut map = Matrix4::identity();
     let mut points = Vec::with_capacity(period);
     for _ in 0..period {
         if p.d * td.omega.abs() >= td.v {
-            return None;
+            return Err(Status::TouchdownOutOfRange);
         }
         let step = pitch::return_map_jacobian(hopper, &td, opts);
         if !step.step.status.is_ok() {
-            return None;
+            return Err(step.step.status);
         }
         map = step.map * map;
         points.push(td);
@@ -202,19 +214,27 @@ fn evaluate<S: Spring>(
     }
     let turned = td.theta - x[1];
     let residual = Vector3::new(td.delta - x[0], wrap(turned), td.omega - x[2]);
+    if !residual.iter().all(|r| r.is_finite()) {
+        return Err(Status::NumericalFailure);
+    }
     let turns = ((turned - residual[1]) / TAU).round() as i64;
-    let reduced: Matrix3<f64> = (map * chart(dv)).fixed_view::<3, 3>(1, 0).into_owned();
-    let jacobian = reduced - Matrix3::identity();
-    residual
-        .iter()
-        .all(|r| r.is_finite())
-        .then_some(Evaluation {
-            residual,
-            jacobian,
-            map,
-            points,
-            turns,
-        })
+    let reduced = |dv: RowVector3<f64>| -> Matrix3<f64> {
+        (map * chart(dv)).fixed_view::<3, 3>(1, 0).into_owned()
+    };
+    let jacobian = reduced(dv) - Matrix3::identity();
+    let e = energy(hopper, &first);
+    let level_dv = level_speed(p, e, first.theta, first.omega)
+        .map_or(RowVector3::zeros(), |(_, dt, dw)| {
+            RowVector3::new(0.0, dt, dw)
+        });
+    Ok(Evaluation {
+        residual,
+        jacobian,
+        map,
+        on_level: reduced(level_dv),
+        points,
+        turns,
+    })
 }
 
 /// The largest component of `x` in units of the state's scale: radians for δ and θ, the rate
@@ -236,7 +256,7 @@ const MAX_HALVINGS: usize = 30;
 /// lowers the residual, halved otherwise (and when it leaves the map's domain). Converged when a
 /// full step is below 1e-11 of the state's scale, or when the residual is at the integration's
 /// noise and no step lowers it further.
-fn solve<S: Spring>(
+pub(crate) fn solve<S: Spring>(
     hopper: &Hopper<S>,
     level: Level,
     period: usize,
@@ -245,7 +265,7 @@ fn solve<S: Spring>(
 ) -> Option<(Vector3<f64>, Evaluation)> {
     let noise = 1e3 * opts.tol.rtol.max(f64::EPSILON);
     let mut x = start;
-    let mut here = evaluate(hopper, level, period, &x, opts)?;
+    let mut here = evaluate(hopper, level, period, &x, opts).ok()?;
     for _ in 0..MAX_ITERATIONS {
         let mut step = here.jacobian.lu().solve(&(-here.residual))?;
         if !step.iter().all(|s| s.is_finite()) {
@@ -262,7 +282,7 @@ fn solve<S: Spring>(
         let mut accepted = None;
         for _ in 0..MAX_HALVINGS {
             let trial = x + step * alpha;
-            if let Some(e) = evaluate(hopper, level, period, &trial, opts)
+            if let Ok(e) = evaluate(hopper, level, period, &trial, opts)
                 && sup(&e.residual, &trial) < size.max(f64::MIN_POSITIVE) * (1.0 - 1e-4 * alpha)
             {
                 accepted = Some((trial, e));
@@ -287,22 +307,15 @@ fn solve<S: Spring>(
 }
 
 /// Sorted by decreasing modulus; of a conjugate pair, the positive imaginary part first.
-fn sorted<const D: usize>(ev: &[Complex<f64>]) -> [Complex<f64>; D] {
+pub(crate) fn sorted<const D: usize>(ev: &[Complex<f64>]) -> [Complex<f64>; D] {
     let mut out: [Complex<f64>; D] = std::array::from_fn(|i| ev[i]);
     out.sort_by(|a, b| b.norm().total_cmp(&a.norm()).then(b.im.total_cmp(&a.im)));
     out
 }
 
 /// The orbit through a converged first stride, canonical: θ wrapped, started at its smallest δ.
-fn orbit<S: Spring>(hopper: &Hopper<S>, e: Evaluation) -> PitchOrbit {
-    let p = hopper.params();
-    let first = e.points[0];
-    let level_energy = energy(hopper, &first);
-    let dv = level_speed(p, level_energy, first.theta, first.omega)
-        .map_or(RowVector3::zeros(), |(_, dt, dw)| {
-            RowVector3::new(0.0, dt, dw)
-        });
-    let reduced: Matrix3<f64> = (e.map * chart(dv)).fixed_view::<3, 3>(1, 0).into_owned();
+pub(crate) fn orbit<S: Spring>(hopper: &Hopper<S>, e: Evaluation) -> PitchOrbit {
+    let level_energy = energy(hopper, &e.points[0]);
     let mut points: Vec<Touchdown> = e
         .points
         .iter()
@@ -320,7 +333,7 @@ fn orbit<S: Spring>(hopper: &Hopper<S>, e: Evaluation) -> PitchOrbit {
         turns: e.turns,
         energy: level_energy,
         eigenvalues: sorted(e.map.complex_eigenvalues().as_slice()),
-        multipliers: sorted(reduced.complex_eigenvalues().as_slice()),
+        multipliers: sorted(e.on_level.complex_eigenvalues().as_slice()),
     }
 }
 
@@ -539,14 +552,25 @@ mod tests {
         let mut opts = StanceOptions::default();
         opts.tol.rtol = 1e-12;
         opts.tol.atol = 1e-14;
-        for (d, inertia, v) in [(0.015, 2.25e-2, 7.93), (0.15, 2.25e-4, 8.26)] {
+        // Figure 5(a) with the whole search, 5(b) (stiff pitch, slow in a debug build) from its
+        // gait's neighbourhood only.
+        let cases = [
+            (0.015, 2.25e-2, 7.93, None),
+            (0.15, 2.25e-4, 8.26, Some([0.124, -0.3184, -3.048])),
+        ];
+        for (d, inertia, v, guess) in cases {
             let h = figure5(d, inertia, Protocol::Inertial);
-            let found = pitch_orbits(
+            let level = Level::Speed(v);
+            let starts = match guess {
+                Some(g) => vec![g],
+                None => starts(&h, level, 1, &opts, &Search::default()).unwrap(),
+            };
+            let found = pitch_orbits_from(
                 &h,
-                Level::Speed(v),
+                level,
                 1,
                 &opts,
-                &Search::default(),
+                &starts,
                 &Executor::default(),
                 &mut quiet(),
             )
@@ -574,10 +598,10 @@ mod tests {
     #[test]
     fn the_energy_level_finds_the_gaits_of_the_speed() {
         let opts = StanceOptions::default();
-        let h = figure5(0.15, 2.25e-4, Protocol::Body);
+        let h = figure5(0.015, 2.25e-2, Protocol::Body);
         let at_speed = pitch_orbits(
             &h,
-            Level::Speed(8.26),
+            Level::Speed(7.93),
             1,
             &opts,
             &Search::default(),
@@ -603,7 +627,7 @@ mod tests {
                 .iter()
                 .find(|q| same_state(&q.points[0], &o.points[0]))
                 .expect("the gait on its own energy level");
-            assert!((same.points[0].v - 8.26).abs() < 1e-9);
+            assert!((same.points[0].v - 7.93).abs() < 1e-9);
             for (a, b) in same.multipliers.iter().zip(&o.multipliers) {
                 assert!((a - b).norm() < 1e-9);
             }

@@ -1,5 +1,7 @@
-//! Conversion of the pitching body's periodic gaits into plain Python values.
+//! Conversion of the pitching body's periodic gaits and their branches into plain Python
+//! values.
 
+use slip_core::pitch_branches::{PitchBranch, PitchBranchPoint, PitchKind};
 use slip_core::pitch_gaits::PitchOrbit;
 
 /// A gait as (touchdown states (v, δ, θ, θ̇) per stride, turns, energy, eigenvalues (re, im),
@@ -16,5 +18,40 @@ pub fn orbit_tuple(o: &PitchOrbit) -> OrbitTuple {
         o.energy,
         o.eigenvalues.iter().map(|z| (z.re, z.im)).collect(),
         o.multipliers.iter().map(|z| (z.re, z.im)).collect(),
+    )
+}
+
+/// A pitching branch point as (p, (v, δ, θ, θ̇), multipliers (re, im)).
+pub type PitchPointTuple = (f64, [f64; 4], Vec<(f64, f64)>);
+
+/// A pitching branch as (points, [(kind, point)], [(end, status code, p); 2]).
+pub type PitchBranchTuple = (
+    Vec<PitchPointTuple>,
+    Vec<(&'static str, PitchPointTuple)>,
+    [(&'static str, i8, f64); 2],
+);
+
+fn point_tuple(p: &PitchBranchPoint) -> PitchPointTuple {
+    let s = p.state;
+    (
+        p.p,
+        [s.v, s.delta, s.theta, s.omega],
+        p.multipliers.iter().map(|z| (z.re, z.im)).collect(),
+    )
+}
+
+pub fn pitch_branch_tuple(b: &PitchBranch) -> PitchBranchTuple {
+    let kind = |k: PitchKind| match k {
+        PitchKind::SaddleNode => "saddle-node",
+        PitchKind::PeriodDoubling => "period-doubling",
+        PitchKind::Torus => "torus",
+    };
+    (
+        b.points.iter().map(point_tuple).collect(),
+        b.special
+            .iter()
+            .map(|s| (kind(s.kind), point_tuple(&s.at)))
+            .collect(),
+        b.ends.map(|e| (e.why.name(), e.why.status().code(), e.p)),
     )
 }

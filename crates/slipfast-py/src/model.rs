@@ -2,7 +2,7 @@
 
 use crate::branches::{BranchTuple, DiagramTuple, branch_tuple, diagram_tuple};
 use crate::errors::{IntegrationError, to_py};
-use crate::gaits::{OrbitTuple, orbit_tuple};
+use crate::gaits::{OrbitTuple, PitchBranchTuple, orbit_tuple, pitch_branch_tuple};
 use crate::run::run_detached;
 use numpy::{PyArray1, PyArrayMethods, PyReadonlyArray1};
 use pyo3::exceptions::PyValueError;
@@ -20,6 +20,7 @@ use slip_core::lyapunov::{self, Exponent, Rule as LyapunovRule};
 use slip_core::ode::{Limits, Method, Tolerances};
 use slip_core::orbit_diagram;
 use slip_core::pitch::Touchdown;
+use slip_core::pitch_branches::{self, PitchParameter};
 use slip_core::pitch_gaits::{self, Level, Search};
 use slip_core::simulate::{self, Sample, StanceModel};
 use slip_core::{
@@ -750,6 +751,47 @@ impl PyHopper {
             })
             .map_err(to_py)?;
         Ok(branch_tuple(&b))
+    }
+
+    /// The branch of pitching gaits through the one near `start` (δ, θ, θ̇) at `at`, over
+    /// `range` of `parameter` ("v", "energy", or a hopper parameter at speed `v`).
+    #[pyo3(signature = (parameter, v, range, at, start, step, max_points, rtol, atol, max_steps, method))]
+    #[allow(clippy::too_many_arguments)]
+    fn pitch_branch(
+        &self,
+        py: Python<'_>,
+        parameter: &str,
+        v: f64,
+        range: (f64, f64),
+        at: f64,
+        start: [f64; 3],
+        step: f64,
+        max_points: usize,
+        rtol: f64,
+        atol: f64,
+        max_steps: usize,
+        method: &str,
+    ) -> PyResult<PitchBranchTuple> {
+        let opts = stance_options(rtol, atol, max_steps, method)?;
+        slip_core::evaluate::check_stance_options(&opts).map_err(to_py)?;
+        let parameter = match parameter {
+            "v" => PitchParameter::Speed,
+            "energy" => PitchParameter::Energy,
+            other => PitchParameter::Hopper(Parameter::parse(other)),
+        };
+        let settings = Settings {
+            step,
+            max_points,
+            ..Settings::default()
+        };
+        let mut found = None;
+        run_detached(py, None, |between| {
+            found = Some(for_law!(self.hopper, h => pitch_branches::pitch_branch(
+                h, &parameter, v, start, at, range, &opts, &settings, between
+            ))?);
+            Ok(())
+        })?;
+        Ok(found.as_ref().map(pitch_branch_tuple).unwrap_or_default())
     }
 
     /// The bifurcation diagram of period-1 gaits over `range` of `parameter`.
