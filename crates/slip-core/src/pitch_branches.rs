@@ -259,7 +259,7 @@ fn null_vector(a: &Matrix3x4<f64>) -> Option<Vector4<f64>> {
 }
 
 /// The three test functions at a point: det(M − I), det(M + I), ∏_{i<j}(μ_i μ_j − 1).
-fn tests(e: &Evaluation) -> [f64; 3] {
+fn test_functions(e: &Evaluation) -> [f64; 3] {
     let m = e.on_level;
     let mu = m.complex_eigenvalues();
     let one = Complex::new(1.0, 0.0);
@@ -366,13 +366,16 @@ fn locate<S: Spring + Clone>(pb: &Problem<'_, S>, a: &Here, b: &Here, k: usize) 
     let t = null_vector(&a.a)?;
     let t = if t.dot(&(b.u - a.u)) < 0.0 { -t } else { t };
     let (mut s0, mut s1) = (0.0, t.dot(&(b.u - a.u)));
-    let (mut f0, mut f1) = (tests(&a.eval)[k], tests(&b.eval)[k]);
+    let (mut f0, mut f1) = (test_functions(&a.eval)[k], test_functions(&b.eval)[k]);
     let mut side = 0;
     let mut best = None;
     for _ in 0..60 {
+        if f1 == f0 {
+            break;
+        }
         let s = (s0 * f1 - s1 * f0) / (f1 - f0);
         let here = pb.correct(a.u + t * s, &t, &a.u, s).ok()?;
-        let f = tests(&here.eval)[k];
+        let f = test_functions(&here.eval)[k];
         let done = (s1 - s0).abs() < 1e-13 || f == 0.0;
         if (f < 0.0) == (f0 < 0.0) {
             (s0, f0) = (s, f);
@@ -489,7 +492,7 @@ pub fn pitch_branch<S: Spring + Clone>(
     chain.extend(fwd);
     let mut special = Vec::new();
     for w in chain.windows(2) {
-        let (ta, tb) = (tests(&w[0].eval), tests(&w[1].eval));
+        let (ta, tb) = (test_functions(&w[0].eval), test_functions(&w[1].eval));
         for k in 0..3 {
             if (ta[k] < 0.0) == (tb[k] < 0.0) || !ta[k].is_finite() || !tb[k].is_finite() {
                 continue;
