@@ -115,11 +115,15 @@ def test_eigenvalues_are_those_of_the_reference_jacobian(panel, protocol):
 def test_figure_5b_inertial_gait_is_unstable_and_figure_5a_is_weakly_so():
     """What the multipliers say of Figure 5's gaits (the paper shows them without their
     stability): (b) has two real multipliers outside the unit circle; (a)'s pitch pair lies
-    just outside it, |μ| ≈ 1.0003, with the point-mass multiplier −0.225 inside."""
+    just outside it, |μ| ≈ 1.0003, with the point mass's multiplier inside, moved by the hip
+    offset's order d/η0 = 0.01."""
     a = figure5("a", "inertial").fixed_points(7.93, progress=False)
     i = find(a, FIGURE_5_GAIT["a", "inertial"])
     mods = np.sort(np.abs(a.multipliers[i]))
-    assert abs(mods[0] - 0.2253) < 1e-3
+    point = slipfast.Hopper(slipfast.LinearSpring(100.0), eta0=1.5, beta=1.0)
+    lam = point.fixed_points(7.93, stance="gravity").multiplier[0]
+    real = a.multipliers[i][np.abs(a.multipliers[i].imag) < 1e-12]
+    assert real.size == 1 and abs(real[0].real - lam) < 2 * 0.01 * abs(lam)
     assert 1.0 < mods[1] < 1.001 and abs(mods[2] - mods[1]) < 1e-9
     b = figure5("b", "inertial").fixed_points(8.26, progress=False)
     j = find(b, FIGURE_5_GAIT["b", "inertial"])

@@ -136,13 +136,7 @@ pub fn fates<S: Spring>(
             "v, delta0 and the output must have the same length",
         ));
     }
-    if !(1..=64).contains(&how.k_max) {
-        return Err(Error::InvalidParameter {
-            name: "k_max",
-            value: how.k_max as f64,
-            range: "an integer in [1, 64]",
-        });
-    }
+    crate::fixed_points::check_period("k_max", how.k_max)?;
     if !(how.tol.is_finite() && how.tol > 0.0) {
         return Err(Error::InvalidParameter {
             name: "tol",

@@ -647,12 +647,8 @@ impl<S: Spring + Clone> Problem<'_, S> {
     }
 }
 
-fn check_range<S: Spring + Clone>(
-    hopper: &Hopper<S>,
-    v: f64,
-    parameter: &Parameter,
-    range: (f64, f64),
-) -> Result<(), Error> {
+/// A finite parameter range (lo, hi) with lo < hi, and `at` inside it.
+pub(crate) fn check_interval(range: (f64, f64), at: f64) -> Result<(), Error> {
     let (lo, hi) = range;
     if !(lo.is_finite() && hi.is_finite() && lo < hi) {
         return Err(Error::InvalidParameter {
@@ -661,13 +657,32 @@ fn check_range<S: Spring + Clone>(
             range: "finite, with range[0] < range[1]",
         });
     }
+    if !(at >= lo && at <= hi) {
+        return Err(Error::InvalidParameter {
+            name: "at",
+            value: at,
+            range: "inside the range",
+        });
+    }
+    Ok(())
+}
+
+/// The range checked, and the parameter valid at both its ends.
+pub(crate) fn check_range<S: Spring + Clone>(
+    hopper: &Hopper<S>,
+    v: f64,
+    parameter: &Parameter,
+    range: (f64, f64),
+) -> Result<(), Error> {
+    let (lo, hi) = range;
+    check_interval(range, lo)?;
     parameter.value(hopper, v)?;
     parameter.apply(hopper, v, lo)?;
     parameter.apply(hopper, v, hi)?;
     Ok(())
 }
 
-fn check_settings(s: &Settings) -> Result<(), Error> {
+pub(crate) fn check_settings(s: &Settings) -> Result<(), Error> {
     if !(s.step.is_finite() && s.step > 0.0 && s.step <= 0.5) {
         return Err(Error::InvalidParameter {
             name: "step",
@@ -702,13 +717,7 @@ pub fn branch<S: Spring + Clone>(
 ) -> Result<Branch, Error> {
     check_range(hopper, v, parameter, range)?;
     check_settings(settings)?;
-    if !(at >= range.0 && at <= range.1) {
-        return Err(Error::InvalidParameter {
-            name: "at",
-            value: at,
-            range: "inside the range",
-        });
-    }
+    check_interval(range, at)?;
     let problem = Problem {
         hopper,
         v,

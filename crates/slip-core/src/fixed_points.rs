@@ -386,6 +386,21 @@ pub struct PeriodicOrbit {
     pub multiplier: f64,
 }
 
+/// The longest period searched for: orbit searches, basins and the pitching gaits.
+pub(crate) const MAX_PERIOD: usize = 64;
+
+/// A period (or period bound) `name` in [1, [`MAX_PERIOD`]].
+pub(crate) fn check_period(name: &'static str, period: usize) -> Result<(), Error> {
+    if (1..=MAX_PERIOD).contains(&period) {
+        return Ok(());
+    }
+    Err(Error::InvalidParameter {
+        name,
+        value: period as f64,
+        range: "an integer in [1, 64]",
+    })
+}
+
 /// Every orbit of least period `period` (≥ 1) at speed `v` with a point in (0, β), each once,
 /// ordered by its smallest point. The roots of Pⁿ(δ) = δ are searched on a grid of
 /// `n · period` points (Pⁿ oscillates n times as fast); those of a smaller period are dropped.
@@ -396,13 +411,7 @@ pub fn periodic_orbits<S: Spring>(
     period: usize,
     n: usize,
 ) -> Result<Vec<PeriodicOrbit>, Error> {
-    if !(1..=64).contains(&period) {
-        return Err(Error::InvalidParameter {
-            name: "period",
-            value: period as f64,
-            range: "an integer in [1, 64]",
-        });
-    }
+    check_period("period", period)?;
     let roots = roots_of_iterate(hopper, v, model, n.saturating_mul(period), period)?;
     let mut orbits: Vec<PeriodicOrbit> = Vec::new();
     for root in roots {

@@ -18,7 +18,7 @@
 //! neutral saddle, not a bifurcation, and is skipped). Each is located by Illinois iteration on
 //! the arclength between the two branch points it lies between.
 
-use crate::continuation::{End, Parameter, Settings};
+use crate::continuation::{self, End, Parameter, Settings};
 use crate::error::Error;
 use crate::evaluate::Between;
 use crate::gravity::StanceOptions;
@@ -227,23 +227,12 @@ impl<S: Spring + Clone> Problem<'_, S> {
     }
 
     fn point(&self, here: &Here) -> PitchBranchPoint {
-        let o = pitch_gaits::orbit(self.hopper, clone_eval(&here.eval));
+        let o = pitch_gaits::orbit(self.hopper, here.eval.clone());
         PitchBranchPoint {
             p: self.p(here.u[3]),
             state: o.points[0],
             multipliers: o.multipliers,
         }
-    }
-}
-
-fn clone_eval(e: &Evaluation) -> Evaluation {
-    Evaluation {
-        residual: e.residual,
-        jacobian: e.jacobian,
-        map: e.map,
-        on_level: e.on_level,
-        points: e.points.clone(),
-        turns: e.turns,
     }
 }
 
@@ -414,26 +403,14 @@ pub fn pitch_branch<S: Spring + Clone>(
     between: Between<'_>,
 ) -> Result<PitchBranch, Error> {
     let (lo, hi) = range;
-    if !(lo.is_finite() && hi.is_finite() && lo < hi) {
-        return Err(Error::InvalidParameter {
-            name: "range",
-            value: hi - lo,
-            range: "a finite (low, high) pair with low < high",
-        });
-    }
-    if !(at >= lo && at <= hi) {
-        return Err(Error::InvalidParameter {
-            name: "at",
-            value: at,
-            range: "inside the range",
-        });
-    }
-    if !(settings.step.is_finite() && settings.step > 0.0) {
-        return Err(Error::InvalidParameter {
-            name: "step",
-            value: settings.step,
-            range: "finite and > 0",
-        });
+    continuation::check_interval(range, at)?;
+    continuation::check_settings(settings)?;
+    match parameter {
+        PitchParameter::Speed => {
+            continuation::check_range(hopper, at, &Parameter::Speed, range)?;
+        }
+        PitchParameter::Energy => {}
+        PitchParameter::Hopper(par) => continuation::check_range(hopper, v, par, range)?,
     }
     // The start: the gait near `start` at `at`, solved at the parameter's value.
     let (level_hopper, level) = match parameter {
@@ -483,7 +460,7 @@ pub fn pitch_branch<S: Spring + Clone>(
             u0[3],
         )
         .map_err(|_| Error::InvalidInput("the start gait does not converge at `at`"))?;
-    let budget = settings.max_points.max(2);
+    let budget = settings.max_points;
     let mut count = |n: usize| between(&mut || {}, n);
     let (back, back_end) = follow(&pb, &first, -1.0, settings, budget / 2, &mut count)?;
     let (fwd, fwd_end) = follow(&pb, &first, 1.0, settings, budget / 2, &mut count)?;

@@ -145,6 +145,7 @@ fn wrap(a: f64) -> f64 {
 }
 
 /// The period-n map from the first stride's (δ, θ, θ̇) on a level, with the Newton Jacobian.
+#[derive(Clone)]
 pub(crate) struct Evaluation {
     pub(crate) residual: Vector3<f64>,
     /// ∂residual/∂(δ, θ, θ̇) on the level.
@@ -435,13 +436,7 @@ fn check<S: Spring>(
             range: "finite and > 0",
         });
     }
-    if !(1..=64).contains(&period) {
-        return Err(Error::InvalidParameter {
-            name: "period",
-            value: period as f64,
-            range: "an integer in [1, 64]",
-        });
-    }
+    fixed_points::check_period("period", period)?;
     if let Some(bad) = starts.iter().flatten().find(|g| !g.is_finite()) {
         return Err(Error::InvalidParameter {
             name: "guess",
