@@ -29,8 +29,8 @@ class RecordingBar:
 
     made: ClassVar[list[RecordingBar]] = []
 
-    def __init__(self, total, **kw):
-        self.total, self.n, self.closed = total, 0, False
+    def __init__(self, total, unit="it", **kw):
+        self.total, self.n, self.closed, self.unit = total, 0, False, unit
         RecordingBar.made.append(self)
 
     def update(self, k):

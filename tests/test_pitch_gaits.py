@@ -131,16 +131,96 @@ def test_figure_5b_inertial_gait_is_unstable_and_figure_5a_is_weakly_so():
     assert not b.stable[j]
 
 
-def test_a_guess_finds_a_gait_the_starts_miss():
-    """Figure 5(b) with the body protocol: a gait with a multiplier of ~550, whose Newton basin
-    is too thin for the default starts. A guess near it finds it."""
+# Figure 5(b) with the body protocol: a symmetric gait with a multiplier of ~550, whose Newton
+# basin is too thin for the multi-start; the symmetric scan brackets it.
+FIGURE_5B_BODY_GAIT = (0.1335, 0.0102, 0.0914)
+
+
+def test_the_scan_finds_a_gait_the_multistart_misses():
     h = figure5("b", "body")
-    near = (0.134, 0.01, 0.09)
-    gaits = h.fixed_points(8.26, guess=[near], progress=False)
-    i = find(gaits, near)
+    gaits = h.fixed_points(8.26, progress=False)
+    i = find(gaits, FIGURE_5B_BODY_GAIT)
     back = reference_step(h, gaits.states[i])
     np.testing.assert_allclose(back[1:3], gaits.states[i, 1:3], atol=1e-8)
+    assert abs(back[3] - gaits.states[i, 3]) < 1e-8 * (1 + abs(gaits.states[i, 3]))
     assert np.max(np.abs(gaits.multipliers[i])) > 100
+    without = h.fixed_points(8.26, scan=0, progress=False)
+    near = np.max(np.abs(without.states[:, 1:] - FIGURE_5B_BODY_GAIT), axis=1)
+    assert near.min() > 0.01
+    # A guess near it is the way without the scan.
+    guessed = h.fixed_points(8.26, scan=0, guess=[(0.134, 0.01, 0.09)], progress=False)
+    np.testing.assert_allclose(
+        guessed.states[find(guessed, FIGURE_5B_BODY_GAIT)], gaits.states[i], atol=1e-9
+    )
+
+
+def apex_pitch(h: slipfast.Hopper, state) -> tuple[float, float]:
+    """The pitch at the apex before a touchdown (v, δ, θ, θ̇), wrapped to (−π, π], and the pitch
+    s turned from there to the touchdown."""
+    v, delta, theta, omega = state
+    s = omega * v * math.sin(delta) / h.g
+    return math.remainder(theta - s, 2 * math.pi), s
+
+
+def symmetric_in_window(h: slipfast.Hopper, states) -> np.ndarray:
+    """The gaits with an apex pitch of 0 or π and |s| ≤ π: those the scan brackets."""
+    keep = []
+    for state in states:
+        a, s = apex_pitch(h, state)
+        keep.append(min(abs(a), math.pi - abs(a)) < 1e-6 and abs(s) <= math.pi)
+    return np.asarray(states)[np.asarray(keep, dtype=bool)]
+
+
+def reference_symmetry_defect(h: slipfast.Hopper, state) -> float:
+    """How far the reference's stance from `state` is from its own mirror image: the liftoff
+    state against the touchdown's reflection (x, y, θ, ẋ, ẏ, θ̇) → (−x, y, −θ, ẋ, −ẏ, θ̇)."""
+    td = scipy_pitch.touchdown_state(h.eta0, h.beta, h.d, h.protocol, *state)
+    lo = scipy_pitch.stance(
+        "linear", h.spring.k, h.m, h.eta0, h.beta, h.g, h.d, h.inertia, h.protocol, *state
+    )
+    assert lo["status"] == 0, lo
+    return max(
+        abs(lo["x_lo"] + td["x"]),
+        abs(lo["y_lo"] - td["y"]),
+        abs(math.remainder(lo["theta_lo"] + td["theta"], 2 * math.pi)),
+        abs(lo["vx_lo"] - td["vx"]) / state[0],
+        abs(lo["vy_lo"] + td["vy"]) / state[0],
+        abs(lo["omega_lo"] - td["omega"]) / (1 + abs(td["omega"])),
+    )
+
+
+@pytest.mark.parametrize("panel, protocol", [("a", "inertial"), ("b", "body")])
+def test_gaits_with_a_symmetric_apex_have_a_symmetric_stance_in_the_reference(panel, protocol):
+    """The scan's gaits are those whose apex pitch is 0 or π; the reference's stance from each
+    is its own mirror image in time, as the reversibility argument says (section 2.3)."""
+    h = figure5(panel, protocol)
+    gaits = h.fixed_points(FIGURE_5[panel]["v"], progress=False)
+    symmetric = symmetric_in_window(h, gaits.states)
+    assert len(symmetric) >= 8
+    for s in symmetric:
+        assert reference_symmetry_defect(h, s) < 1e-7, s
+
+
+def test_the_scan_is_converged_for_figure_5a():
+    """Figure 5(a)'s residuals are smooth on the grid: a coarse and a fine scan bracket the same
+    symmetric gaits, fourteen in the window."""
+    h = figure5("a", "inertial")
+    coarse = h.fixed_points(7.93, scan=24, progress=False)
+    fine = h.fixed_points(7.93, scan=(96, 128), progress=False)
+    a, b = symmetric_in_window(h, coarse.states), symmetric_in_window(h, fine.states)
+    assert len(a) == 14
+    np.testing.assert_allclose(a, b, atol=1e-8)
+
+
+def test_the_energy_level_scan_finds_the_gait_of_its_energy():
+    """The energy-level scan solves a quadratic in v² per touchdown: Figure 5(b)'s body gait is
+    bracketed on its own energy level too, at its speed."""
+    h = figure5("b", "body")
+    at_speed = h.fixed_points(8.26, progress=False)
+    i = find(at_speed, FIGURE_5B_BODY_GAIT)
+    on_level = h.fixed_points(energy=float(at_speed.energy[i]), scan=(64, 64), progress=False)
+    j = find(on_level, FIGURE_5B_BODY_GAIT)
+    np.testing.assert_allclose(on_level.states[j], at_speed.states[i], atol=1e-8)
 
 
 def test_energy_level_gaits_have_that_energy_and_include_the_speeds_gaits():
@@ -196,9 +276,16 @@ def test_progress_bar_counts_the_starts_and_closes(monkeypatch):
 
     monkeypatch.setattr(tqdm.auto, "tqdm", RecordingBar)
     RecordingBar.made.clear()
-    figure5("a", "body").fixed_points(7.93, grid=5, progress=True)
-    # Two point-mass gaits times five rates and θ̇ = 0 (five is odd: 0 is among them), and
-    # 16 touchdown angles at rest.
+    figure5("a", "body").fixed_points(7.93, grid=5, scan=(8, 6), progress=True)
+    # The scan: eight touchdown angles on each of the two apex pitches. Then the starts: the
+    # scan's, two point-mass gaits times five rates and θ̇ = 0 (five is odd: 0 is among them),
+    # and 16 touchdown angles at rest.
+    scan, starts = RecordingBar.made
+    assert (scan.total, scan.n, scan.closed, scan.unit) == (16, 16, True, "row")
+    assert starts.total >= 26 and starts.n == starts.total and starts.closed
+    assert starts.unit == "start"
+    RecordingBar.made.clear()
+    figure5("a", "body").fixed_points(7.93, grid=5, scan=0, progress=True)
     assert [(b.total, b.n, b.closed) for b in RecordingBar.made] == [(26, 26, True)]
     RecordingBar.made.clear()
     figure5("a", "body").fixed_points(7.93, grid=5, progress=False)
@@ -231,6 +318,11 @@ def test_energy_of_a_point_mass_and_its_gaits_at_an_energy():
         (lambda h: h.periodic_orbits(7.9, 0), "period"),
         (lambda h: h.periodic_orbits(7.9, 65), "period"),
         (lambda h: h.fixed_points(7.9, n_threads=0), "n_threads"),
+        (lambda h: h.fixed_points(7.9, scan=3), r"scan must be 0 or have nodes in \[4, 4096\]"),
+        (lambda h: h.fixed_points(7.9, scan=(64, 5000)), r"\[4, 4096\]"),
+        (lambda h: h.fixed_points(7.9, scan=(64,)), "scan must be an int or a pair"),
+        (lambda h: h.fixed_points(7.9, scan=2.5), "scan must be an int or a pair"),
+        (lambda h: h.fixed_points(7.9, scan=True), "scan must be an int or a pair"),
     ],
 )
 def test_bad_arguments_name_the_parameter(call, match):
@@ -242,6 +334,8 @@ def test_point_mass_arguments_are_checked():
     h = slipfast.Hopper(slipfast.LinearSpring(100.0), eta0=1.5, beta=1.25)
     with pytest.raises(InvalidParameterError, match="guess is for a pitching hopper"):
         h.fixed_points(5.0, guess=[0.1, 0.0, 0.0])
+    with pytest.raises(InvalidParameterError, match="scan is for a pitching hopper"):
+        h.fixed_points(5.0, scan=32)
     with pytest.raises(InvalidParameterError, match="potential energy"):
         h.fixed_points(energy=1.0)
     with pytest.raises(InvalidParameterError, match="pitch state"):

@@ -154,12 +154,13 @@ class Hopper:
         period: int,
         rates: int,
         guesses: list[list[float]],
+        scan: tuple[int, int] | None,
         rtol: float,
         atol: float,
         max_steps: int,
         method: str,
         n_threads: int | None = None,
-        progress: Callable[[int], Callable[[int], object] | None] | None = None,
+        progress: Callable[[int, str], Callable[[int], object] | None] | None = None,
     ) -> list[
         tuple[list[list[float]], int, float, list[tuple[float, float]], list[tuple[float, float]]]
     ]: ...

@@ -526,6 +526,7 @@ class Hopper:
         stance: Stance | None = None,
         grid: int | None = None,
         guess: npt.ArrayLike | None = None,
+        scan: int | tuple[int, int] = 64,
         rtol: float = DEFAULT_RTOL,
         atol: float = DEFAULT_ATOL,
         max_steps: int = DEFAULT_MAX_STEPS,
@@ -543,13 +544,25 @@ class Hopper:
 
         For a pitching body (d > 0, section 2.3, Figure 5) they are the fixed points of the
         four-dimensional map (v, δ, θ, θ̇), solved on the energy level (where v is a function
-        of θ and θ̇) by a damped Newton iteration with the map's exact Jacobian. The starts are
-        the point-mass gaits at that speed combined with ``grid`` pitch rates θ̇ and the pitch
-        angle θ = θ̇ t_flight / 2 of a time-symmetric stride, a few touchdown angles at rest,
-        and ``guess``. It is a multi-start search, not a bracketing: gaits far from every
-        start can be missed (pass a ``guess`` for them). The search keeps to d |θ̇| < v, where
-        the hip moves with the fall rather than with the spin. θ is an angle: a gait may turn
-        the body by whole turns per stride (``turns``).
+        of θ and θ̇) by a damped Newton iteration with the map's exact Jacobian.
+
+        - Symmetric gaits (Figure 5's "symmetric 1:1 motions": θ ∈ {0, π} at the apex and as
+          the centre of mass passes over the foot, where also ẏ = 0) are bracketed. A touchdown
+          after a symmetric apex is fixed by δ and the pitch s turned since the apex; the two
+          residuals at the passage over the foot are scanned on a ``scan`` grid over
+          δ ∈ (0, β) × s ∈ [−π, π] (a turn per flight either way), and each cell where both
+          change sign is refined and solved. None in that window is missed unless the residuals
+          vary faster than the grid resolves: a stiff pitch (small I, large d) makes them
+          oscillate, and a finer ``scan`` then finds more, strongly unstable gaits.
+        - Asymmetric gaits are searched from the point-mass gaits at that speed combined with
+          ``grid`` pitch rates θ̇ and the pitch angle θ = θ̇ t_flight / 2, a few touchdown
+          angles at rest, and ``guess``: a multi-start search, not a bracketing (pass a
+          ``guess`` for a gait it misses).
+
+        The search keeps to d |θ̇| < v, where the hip moves with the fall rather than with the
+        spin. θ is an angle: a gait may turn the body by whole turns per stride (``turns``).
+        Infinitely many gaits accumulate at grazing touchdowns (δ → 0, with ever faster spin)
+        and at ever more turns per stride; no finite search finds them all.
 
         Parameters
         ----------
@@ -567,13 +580,17 @@ class Hopper:
             d > 0: pitch rates tried per point-mass gait (default 64), at least 1.
         guess : array_like, optional
             d > 0 only: further starts (δ, θ, θ̇), one per row.
+        scan : int or (int, int), optional
+            d > 0 only: nodes of the symmetric gaits' grid in δ and in s (one number for
+            both; default 64), each in [4, 4096]; 0 turns the scan off.
         rtol, atol, max_steps, method
             Integrator settings for ``stance="gravity"``, as for :meth:`return_map`.
         n_threads : int, optional
             d > 0: threads the starts are solved on (default: all cores); the result does not
             depend on it.
         progress : bool, optional
-            d > 0: a progress bar over the starts (default: only for long searches).
+            d > 0: progress bars over the scan's rows and the starts (default: only for long
+            searches).
 
         Returns
         -------
@@ -610,6 +627,7 @@ class Hopper:
                 stance,
                 grid,
                 guess,
+                _scan_nodes(scan),
                 rtol,
                 atol,
                 max_steps,
@@ -620,6 +638,8 @@ class Hopper:
             return fixed_points_from_core(raw)
         if guess is not None:
             raise InvalidParameterError("guess is for a pitching hopper (d > 0) only")
+        if scan != 64:
+            raise InvalidParameterError("scan is for a pitching hopper (d > 0) only")
         speed = self._point_mass_speed(v, energy)
         delta, mult = self._core.fixed_points(
             speed,
@@ -697,6 +717,7 @@ class Hopper:
         stance: str,
         grid: Any,
         guess: Any,
+        scan: tuple[int, int] | None,
         rtol: Any,
         atol: Any,
         max_steps: Any,
@@ -727,8 +748,12 @@ class Hopper:
         # stride: 1 to 25 ms for Figure 5's hoppers, the time of ~10⁴ gravity-free maps.
         weight = 1e4 * period
 
-        def bar(total: int) -> Any:
-            return progress_callback(progress, total, weight=weight, unit="start")
+        # A scan row is a half stance at each of its nodes.
+        row_weight = 0.5 * (scan[1] if scan else 0)
+
+        def bar(total: int, unit: str) -> Any:
+            w = row_weight if unit == "row" else weight
+            return progress_callback(progress, total, weight=w, unit=unit)
 
         return list(
             self._core.pitch_orbits(
@@ -737,6 +762,7 @@ class Hopper:
                 period,
                 rates,
                 guesses,
+                scan,
                 *_integrator(rtol, atol, max_steps, method),
                 thread_count(n_threads),
                 bar,
@@ -995,6 +1021,8 @@ class Hopper:
                 stance,
                 grid,
                 guess,
+                # Period 1 is a fixed-point search: the symmetric gaits are bracketed as there.
+                _scan_nodes(64) if period == 1 else None,
                 rtol,
                 atol,
                 max_steps,
@@ -1597,6 +1625,29 @@ def _search_grid(stance: str, grid: Any) -> int:
     if grid is None:
         return 512 if stance == "gravity-free" else 128
     return positive_int("grid", grid)
+
+
+def _scan_nodes(scan: Any) -> tuple[int, int] | None:
+    """The symmetric scan's nodes (in δ, in s), checked; None when ``scan`` is 0."""
+    if isinstance(scan, bool):
+        raise InvalidParameterError(f"scan must be an int or a pair of ints; got {scan!r}")
+    try:
+        pair = (scan, scan) if isinstance(scan, (int, np.integer)) else tuple(scan)
+    except TypeError:
+        raise InvalidParameterError(
+            f"scan must be an int or a pair of ints; got {scan!r}"
+        ) from None
+    if pair == (0, 0):
+        return None
+    if len(pair) != 2 or not all(
+        isinstance(n, (int, np.integer)) and not isinstance(n, bool) for n in pair
+    ):
+        raise InvalidParameterError(f"scan must be an int or a pair of ints; got {scan!r}")
+    if not all(4 <= n <= 4096 for n in pair):
+        raise InvalidParameterError(
+            f"scan must be 0 or have nodes in [4, 4096] in δ and in s; got {scan!r}"
+        )
+    return int(pair[0]), int(pair[1])
 
 
 def _check_method(method: Any) -> str:

@@ -31,6 +31,7 @@ pub mod orbit_diagram;
 pub mod pitch;
 pub mod pitch_branches;
 pub mod pitch_gaits;
+pub mod pitch_symmetric;
 pub mod quadrature;
 pub mod roots;
 pub mod scalar;

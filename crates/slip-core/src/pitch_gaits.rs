@@ -15,11 +15,14 @@
 //! θ is an angle: the maps of both protocols are 2π-periodic in it, so an orbit may turn the
 //! body by whole turns (a somersault per stride); [`PitchOrbit::turns`] counts them.
 //!
-//! The iteration starts from the point-mass gaits (d = 0, the same spring, mass, leg and g) of
-//! every period dividing n, combined with pitch rates on a grid and the pitch angle a
+//! The iteration starts from the symmetric gaits bracketed by [`crate::pitch_symmetric`]'s scan
+//! (period 1: every gait symmetric under the stance's and flight's reversibility, within the
+//! scan's window and resolution), from the point-mass gaits (d = 0, the same spring, mass, leg
+//! and g) of every period dividing n, combined with pitch rates on a grid and the pitch angle a
 //! time-symmetric stride would have at that rate (θ_TD = θ̇ t_flight / 2: the body turns through
 //! θ = 0 at the apex), from a few touchdown angles at rest, and from the caller's guesses.
-//! Gaits far from all of these can be missed: the search is a multi-start, not a bracketing.
+//! Asymmetric gaits, and gaits of period n > 1, far from all of these can be missed: for them
+//! the search is a multi-start, not a bracketing.
 //!
 //! The search's domain is d |θ̇| < v at every touchdown: the hip's speed from pitching stays
 //! below the centre of mass's. Beyond it the hip's height in flight is driven by the spin, not
@@ -33,6 +36,7 @@ use crate::fixed_points::{self, Model};
 use crate::gravity::{self, StanceOptions};
 use crate::hopper::{Hopper, Params, Protocol};
 use crate::pitch::{self, Touchdown};
+use crate::pitch_symmetric::{Scan, symmetric_starts};
 use crate::spring::Spring;
 use crate::status::Status;
 use nalgebra::{Complex, Matrix3, Matrix4, Matrix4x3, RowVector3, Vector3};
@@ -57,6 +61,9 @@ pub struct Search {
     pub rates: usize,
     /// Further starting points (δ, θ, θ̇) for the first stride.
     pub guesses: Vec<[f64; 3]>,
+    /// The grid bracketing the symmetric gaits (period 1 only; see [`crate::pitch_symmetric`]),
+    /// or `None` to search from the other starts alone.
+    pub scan: Option<Scan>,
 }
 
 impl Default for Search {
@@ -64,6 +71,7 @@ impl Default for Search {
         Self {
             rates: DEFAULT_RATES,
             guesses: Vec::new(),
+            scan: Some(Scan::default()),
         }
     }
 }
@@ -99,7 +107,7 @@ impl PitchOrbit {
 }
 
 /// The height of the centre of mass at a touchdown with pitch θ, and its derivative in θ.
-fn touchdown_height(p: &Params, theta: f64) -> (f64, f64) {
+pub(crate) fn touchdown_height(p: &Params, theta: f64) -> (f64, f64) {
     let (s, c) = theta.sin_cos();
     match p.protocol {
         Protocol::Inertial => (p.eta0 * p.beta.sin() - p.d * c, p.d * s),
@@ -139,7 +147,7 @@ fn level_speed(p: &Params, e: f64, theta: f64, omega: f64) -> Option<(f64, f64, 
 }
 
 /// The angle in (−π, π].
-fn wrap(a: f64) -> f64 {
+pub(crate) fn wrap(a: f64) -> f64 {
     let w = a - TAU * (a / TAU).round();
     if w <= -PI { w + TAU } else { w }
 }
@@ -356,6 +364,9 @@ pub fn starts<S: Spring + Clone>(
     search: &Search,
 ) -> Result<Vec<[f64; 3]>, Error> {
     check(hopper, level, period, &search.guesses)?;
+    if let Some(scan) = &search.scan {
+        crate::pitch_symmetric::check_scan(scan)?;
+    }
     if !(1..=100_000).contains(&search.rates) {
         return Err(Error::InvalidParameter {
             name: "rates",
@@ -450,8 +461,9 @@ fn check<S: Spring>(
 /// Starts solved per chunk between calls of `between`.
 const CHUNK: usize = 32;
 
-/// Every orbit of least period `period` found from the search's [`starts`] on `level`, each
-/// once, ordered by its first point's (δ, θ, θ̇).
+/// Every orbit of least period `period` found from the search's [`starts`] on `level` and, for
+/// period 1, the [`symmetric_starts`] of its scan, each once, ordered by its first point's
+/// (δ, θ, θ̇). `between` sees the solving of the starts (the scan runs without it).
 pub fn pitch_orbits<S: Spring + Clone>(
     hopper: &Hopper<S>,
     level: Level,
@@ -461,8 +473,18 @@ pub fn pitch_orbits<S: Spring + Clone>(
     exec: &Executor,
     between: Between<'_>,
 ) -> Result<Vec<PitchOrbit>, Error> {
-    let starts = starts(hopper, level, period, opts, search)?;
-    pitch_orbits_from(hopper, level, period, opts, &starts, exec, between)
+    let mut all = match search.scan {
+        Some(scan) if period == 1 => {
+            check(hopper, level, period, &search.guesses)?;
+            symmetric_starts(hopper, level, opts, &scan, exec, &mut |work, _| {
+                work();
+                Ok(())
+            })?
+        }
+        _ => Vec::new(),
+    };
+    all.extend(starts(hopper, level, period, opts, search)?);
+    pitch_orbits_from(hopper, level, period, opts, &all, exec, between)
 }
 
 /// Every orbit of least period `period` reached from `starts` (δ, θ, θ̇) on `level`, each once,
@@ -613,6 +635,7 @@ mod tests {
                 &Search {
                     rates: 1,
                     guesses: vec![[o.points[0].delta, o.points[0].theta, o.points[0].omega]],
+                    scan: None,
                 },
                 &Executor::default(),
                 &mut quiet(),

@@ -22,6 +22,7 @@ use slip_core::orbit_diagram;
 use slip_core::pitch::Touchdown;
 use slip_core::pitch_branches::{self, PitchParameter};
 use slip_core::pitch_gaits::{self, Level, Search};
+use slip_core::pitch_symmetric::{self, Scan};
 use slip_core::simulate::{self, Sample, StanceModel};
 use slip_core::{
     AirSpring, AirSpringLls, Executor, Hopper, LinearSpring, Params, SpringLaw, for_law,
@@ -624,7 +625,7 @@ impl PyHopper {
     /// "energy", at `value`), searched from `rates` pitch rates per point-mass orbit and the
     /// `guesses` (δ, θ, θ̇); see `slip_core::pitch_gaits`. `progress(total)` returns the
     /// callback that is then called with the number of starts done (or None).
-    #[pyo3(signature = (level, value, period, rates, guesses, rtol, atol, max_steps, method, n_threads=None, progress=None))]
+    #[pyo3(signature = (level, value, period, rates, guesses, scan, rtol, atol, max_steps, method, n_threads=None, progress=None))]
     #[allow(clippy::too_many_arguments)]
     fn pitch_orbits(
         &self,
@@ -634,6 +635,7 @@ impl PyHopper {
         period: usize,
         rates: usize,
         guesses: Vec<[f64; 3]>,
+        scan: Option<(usize, usize)>,
         rtol: f64,
         atol: f64,
         max_steps: usize,
@@ -655,15 +657,33 @@ impl PyHopper {
         };
         let opts = stance_options(rtol, atol, max_steps, method)?;
         slip_core::evaluate::check_stance_options(&opts).map_err(to_py)?;
-        let search = Search { rates, guesses };
-        let starts = py
+        let scan = scan.map(|(deltas, turns)| Scan { deltas, turns });
+        let search = Search {
+            rates,
+            guesses,
+            scan,
+        };
+        let mut starts = py
             .detach(|| for_law!(self.hopper, h => pitch_gaits::starts(h, level, period, &opts, &search)))
             .map_err(to_py)?;
-        // The bar's total is known only now: `progress` makes the callback from it.
-        let callback = match progress {
-            Some(make) => Some(make.call1((starts.len(),))?).filter(|cb| !cb.is_none()),
-            None => None,
+        // `progress(total, unit)` makes each phase's callback once its total is known.
+        let bar = |total: usize, unit: &str| -> PyResult<Option<Bound<'_, PyAny>>> {
+            Ok(match &progress {
+                Some(make) => Some(make.call1((total, unit))?).filter(|cb| !cb.is_none()),
+                None => None,
+            })
         };
+        if let Some(scan) = scan.filter(|_| period == 1) {
+            let callback = bar(pitch_symmetric::scan_rows(level, &scan), "row")?;
+            let mut symmetric = Vec::new();
+            run_detached(py, callback.as_ref(), |between| {
+                symmetric = for_law!(self.hopper, h => pitch_symmetric::symmetric_starts(h, level, &opts, &scan, &exec, between))?;
+                Ok(())
+            })?;
+            symmetric.append(&mut starts);
+            starts = symmetric;
+        }
+        let callback = bar(starts.len(), "start")?;
         let mut found = Vec::new();
         run_detached(py, callback.as_ref(), |between| {
             found = for_law!(self.hopper, h => pitch_gaits::pitch_orbits_from(h, level, period, &opts, &starts, &exec, between))?;

@@ -1,0 +1,533 @@
+//! Symmetric period-1 gaits of the pitching body, bracketed on a grid (section 2.3: the gaits
+//! of Figure 5 are "symmetric 1:1 motions").
+//!
+//! Stance (2.4) and flight are reversible under the reflection
+//! R (x, y, θ, ẋ, ẏ, θ̇) = (−x, y, −θ, ẋ, −ẏ, θ̇) with time reversed (x from the foot in stance;
+//! the hip G + d (−sin θ, cos θ) is reflected with the centre of mass). A gait is symmetric when
+//! its flight's apex and its stance's middle are fixed by R: at the apex (ẏ = 0) θ ∈ {0, π},
+//! and as the centre of mass passes over the foot (x = 0) θ ∈ {0, π} and ẏ = 0. Flight and
+//! stance are then each the mirror image of themselves in time, the liftoff is the touchdown
+//! reflected, and the stride returns to its touchdown.
+//!
+//! A touchdown after a symmetric apex is fixed by two numbers (δ, s), s the pitch turned since
+//! the apex: θ_TD = θ_apex + s, and the fall from the apex lasts v sin δ / g, so
+//! θ̇ = s g / (v sin δ). At a given speed that is the whole touchdown; on an energy level v
+//! solves ½ m v² + ½ I θ̇² = E − m g y_G(θ_TD), a quadratic in v² with two roots. The stance
+//! from that touchdown to the passage over the foot leaves two residuals, the pitch θ there
+//! (continued from the touchdown's, not wrapped) less a multiple of π, and ẏ / v; they vanish
+//! together exactly at the symmetric gaits. They are evaluated on a grid over δ ∈ (0, β) and
+//! s ∈ [−π, π] (up to a whole turn per flight, the window of the pitch-rate starts of
+//! [`crate::pitch_gaits`]; two more cells at each end), for each apex pitch and root. Every cell
+//! where both change sign, for any multiple of π between its corners' pitches, is refined by
+//! Newton's method in (δ, s), halving cells whose refinement fails, and handed on as a start of
+//! the gait search, whose Newton iteration on the full map decides.
+//!
+//! So no symmetric gait in the window is missed where the residuals are resolved by the grid.
+//! They are not everywhere: a stiff pitch (Figure 5(b): m d² / I = 100) makes θ at the passage
+//! oscillate in s on a scale of 0.1 rad, and there a finer grid brackets more (strongly
+//! unstable) gaits; near δ = 0 gaits accumulate, with ever faster spin.
+
+use crate::batch::Executor;
+use crate::error::Error;
+use crate::evaluate::Between;
+use crate::fixed_points::clustered;
+use crate::gravity::{StanceOptions, stance_time_bound, step_capped};
+use crate::hopper::{Hopper, Params};
+use crate::hybrid::{StanceSystem, integrate};
+use crate::ode::State;
+use crate::pitch::{self, RigidBody, Touchdown};
+use crate::pitch_gaits::{Level, touchdown_height};
+use crate::spring::Spring;
+use rayon::prelude::*;
+use std::f64::consts::PI;
+
+/// The grid of the symmetric scan.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Scan {
+    /// Touchdown angles δ, clustered towards both ends of (0, β) (at least 4).
+    pub deltas: usize,
+    /// Pitch angles s turned from the apex to the touchdown, over [−π, π] (at least 4).
+    pub turns: usize,
+}
+
+impl Default for Scan {
+    fn default() -> Self {
+        Self {
+            deltas: DEFAULT_NODES,
+            turns: DEFAULT_NODES,
+        }
+    }
+}
+
+/// Grid nodes per axis of the default scan.
+pub const DEFAULT_NODES: usize = 64;
+
+/// One sheet of touchdowns after a symmetric apex: the apex pitch (0 or π) and, on an energy
+/// level, the root of the quadratic in v² (+1 the fast root, −1 the slow one).
+#[derive(Debug, Clone, Copy)]
+struct Sheet {
+    apex: f64,
+    root: f64,
+}
+
+fn sheets(level: Level) -> Vec<Sheet> {
+    let roots: &[f64] = match level {
+        Level::Speed(_) => &[1.0],
+        Level::Energy(_) => &[1.0, -1.0],
+    };
+    [0.0, PI]
+        .iter()
+        .flat_map(|&apex| roots.iter().map(move |&root| Sheet { apex, root }))
+        .collect()
+}
+
+/// The touchdown after a symmetric apex on `sheet` with touchdown angle δ and pitch s turned
+/// since the apex, or `None` where there is none on the level (or it leaves d |θ̇| < v).
+fn touchdown(p: &Params, level: Level, sheet: Sheet, delta: f64, s: f64) -> Option<Touchdown> {
+    let sd = delta.sin();
+    if sd <= 0.0 || p.g <= 0.0 {
+        return None;
+    }
+    let theta = sheet.apex + s;
+    // θ̇ v = s g / sin δ
+    let spin = s * p.g / sd;
+    let v = match level {
+        Level::Speed(v) => v,
+        Level::Energy(e) => {
+            let inertia = p.inertia?;
+            let (y, _) = touchdown_height(p, theta);
+            // ½ m u² − E′ u + ½ I spin² = 0 in u = v²
+            let ep = e - p.m * p.g * y;
+            let q = p.m * inertia * spin * spin;
+            let disc = ep * ep - q;
+            if ep <= 0.0 || disc.is_nan() || disc < 0.0 {
+                return None;
+            }
+            let fast = (ep + disc.sqrt()) / p.m;
+            // The product of the roots is q / m²: no cancellation in the slow one.
+            let u = if sheet.root > 0.0 {
+                fast
+            } else {
+                q / (p.m * p.m * fast)
+            };
+            if u.is_nan() || u <= 0.0 {
+                return None;
+            }
+            u.sqrt()
+        }
+    };
+    let omega = spin / v;
+    (p.d * omega.abs() < v).then_some(Touchdown {
+        v,
+        delta,
+        theta,
+        omega,
+    })
+}
+
+/// The stance whose "leg" event is the passage of the centre of mass over the foot: x rises
+/// through zero.
+struct MidStance<'a, S: Spring>(RigidBody<'a, S>);
+
+impl<S: Spring> StanceSystem<8> for MidStance<'_, S> {
+    fn rhs<T: crate::scalar::Scalar>(&self, y: &[T; 8]) -> [T; 8] {
+        self.0.rhs(y)
+    }
+    fn leg<T: crate::scalar::Scalar>(&self, y: &[T; 8]) -> T {
+        y[0]
+    }
+    fn height(&self, y: &[f64; 8]) -> f64 {
+        self.0.height(y)
+    }
+    fn eta0(&self) -> f64 {
+        self.0.eta0()
+    }
+}
+
+/// (θ, ẏ / v) as the centre of mass passes over the foot, in a stance from `td` (θ continued
+/// from the touchdown's, not wrapped: it is smooth in the touchdown, where sin θ oscillates
+/// faster than any grid at the spin of a grazing touchdown); `None`
+/// where the stance is not entered, or ends or turns back before that passage.
+fn residual<S: Spring>(
+    hopper: &Hopper<S>,
+    td: &Touchdown,
+    opts: &StanceOptions,
+) -> Option<[f64; 2]> {
+    let p = hopper.params();
+    let s0 = pitch::touchdown_state(hopper, [td.v, td.delta, td.theta, td.omega]);
+    if !pitch::enters_stance(hopper, td.theta, &s0) || s0[1] <= 0.0 || s0[0] >= 0.0 {
+        return None;
+    }
+    let sys = MidStance(RigidBody::new(hopper));
+    let t_end = stance_time_bound(p.eta0, p.g, td.v, opts.max_crossings);
+    let be = pitch::placement_angle(p.protocol, p.beta, td.theta);
+    let opts = step_capped(opts, hopper, td.v, td.delta, be);
+    let start = State::<8>::from(pitch::to_stance(&s0));
+    let mid = integrate(&sys, &start, t_end, &opts, None).ok()?;
+    let y: [f64; 8] = mid.y.into();
+    // Past the foot with the leg still compressed and the body moving forwards.
+    if sys.0.leg(&y) >= 0.0 || y[5] <= 0.0 {
+        return None;
+    }
+    Some([y[2], y[6] / td.v])
+}
+
+/// Nodes of the pitch turned past each end of [−π, π].
+const PAD: i64 = 2;
+
+/// The grid's nodes: δ clustered towards both ends of (0, β), s uniform over [−π, π] and
+/// [`PAD`] nodes beyond.
+fn nodes(p: &Params, scan: &Scan) -> (Vec<f64>, Vec<f64>) {
+    let n = scan.deltas;
+    let deltas = (1..=n)
+        .map(|i| clustered(0.0, p.beta, i as f64 / (n + 1) as f64))
+        .collect();
+    // Two cells past each end: a gait at the window's edge is then inside a cell, not on the
+    // grid's boundary (the body protocol's somersaults cluster at s = ±π).
+    let m = scan.turns as i64;
+    let turns = (-PAD..m + PAD)
+        .map(|j| -PI + 2.0 * PI * j as f64 / (m - 1) as f64)
+        .collect();
+    (deltas, turns)
+}
+
+/// Rows of the grid (one δ on one sheet) the scan of `level` evaluates: the unit of its progress.
+pub fn scan_rows(level: Level, scan: &Scan) -> usize {
+    sheets(level).len() * scan.deltas
+}
+
+pub(crate) fn check_scan(scan: &Scan) -> Result<(), Error> {
+    for (name, n) in [("scan deltas", scan.deltas), ("scan turns", scan.turns)] {
+        if !(4..=4096).contains(&n) {
+            return Err(Error::InvalidParameter {
+                name,
+                value: n as f64,
+                range: "an integer in [4, 4096]",
+            });
+        }
+    }
+    Ok(())
+}
+
+/// Rows evaluated between calls of `between`.
+const CHUNK: usize = 8;
+/// Newton steps of a cell's refinement.
+const REFINE_ITERATIONS: usize = 20;
+
+/// Starting points (δ, θ, θ̇) of the symmetric period-1 gaits on `level`: one per grid cell where
+/// both residuals change sign, refined in (δ, s) (see the module's documentation), in a fixed
+/// order. Rows are evaluated in parallel, in chunks; `between` is called after each chunk with
+/// the number of rows done (of [`scan_rows`]). The result does not depend on the thread count.
+pub fn symmetric_starts<S: Spring>(
+    hopper: &Hopper<S>,
+    level: Level,
+    opts: &StanceOptions,
+    scan: &Scan,
+    exec: &Executor,
+    between: Between<'_>,
+) -> Result<Vec<[f64; 3]>, Error> {
+    check_scan(scan)?;
+    let p = *hopper.params();
+    let (deltas, turns) = nodes(&p, scan);
+    let sheets = sheets(level);
+    let rows: Vec<(usize, usize)> = (0..sheets.len())
+        .flat_map(|k| (0..deltas.len()).map(move |i| (k, i)))
+        .collect();
+    let eval = |sheet: Sheet, delta: f64, s: f64| -> Option<[f64; 2]> {
+        let td = touchdown(&p, level, sheet, delta, s)?;
+        residual(hopper, &td, opts)
+    };
+    let mut values: Vec<Vec<Option<[f64; 2]>>> = Vec::with_capacity(rows.len());
+    for (k, chunk) in rows.chunks(CHUNK).enumerate() {
+        let mut work = || {
+            let part: Vec<Vec<Option<[f64; 2]>>> = exec.install(|| {
+                chunk
+                    .par_iter()
+                    .map(|&(sheet, i)| {
+                        turns
+                            .iter()
+                            .map(|&s| eval(sheets[sheet], deltas[i], s))
+                            .collect()
+                    })
+                    .collect()
+            });
+            values.extend(part);
+        };
+        between(&mut work, k * CHUNK + chunk.len())?;
+    }
+    // Cells (sheet, i, j) whose four corners bracket both residuals.
+    let at = |sheet: usize, i: usize, j: usize| values[sheet * deltas.len() + i][j];
+    let mut cells = Vec::new();
+    for sheet in 0..sheets.len() {
+        for i in 0..deltas.len() - 1 {
+            for j in 0..turns.len() - 1 {
+                let corners = [
+                    at(sheet, i, j),
+                    at(sheet, i + 1, j),
+                    at(sheet, i, j + 1),
+                    at(sheet, i + 1, j + 1),
+                ];
+                let [Some(a), Some(b), Some(c), Some(d)] = corners else {
+                    continue;
+                };
+                let corners = [a, b, c, d];
+                // The pitch at the passage is in πℤ at a symmetric gait: each multiple of π
+                // between the corners' pitches is a level to bracket.
+                let theta = corners.map(|c| c[0]);
+                let lo = theta.iter().fold(f64::INFINITY, |m, &t| m.min(t));
+                let hi = theta.iter().fold(f64::NEG_INFINITY, |m, &t| m.max(t));
+                for level in (lo / PI).ceil() as i64..=(hi / PI).floor() as i64 {
+                    let pitch = level as f64 * PI;
+                    let shifted = corners.map(|c| Some([c[0] - pitch, c[1]]));
+                    if let Some(shifted) = brackets(shifted) {
+                        let cell = [deltas[i], deltas[i + 1], turns[j], turns[j + 1]];
+                        cells.push((sheet, cell, pitch, shifted));
+                    }
+                }
+            }
+        }
+    }
+    let refined: Vec<(bool, [f64; 3])> = exec.install(|| {
+        cells
+            .par_iter()
+            .flat_map_iter(|&(sheet, cell, pitch, corners)| {
+                let sheet = sheets[sheet];
+                let f = |d: f64, s: f64| eval(sheet, d, s).map(|r| [r[0] - pitch, r[1]]);
+                let mut found = Vec::new();
+                cell_starts(&f, cell, corners, SUBDIVISIONS, &mut found);
+                found.into_iter().filter_map(move |(converged, delta, s)| {
+                    let td = touchdown(&p, level, sheet, delta, s)?;
+                    Some((converged, [td.delta, td.theta, td.omega]))
+                })
+            })
+            .collect()
+    });
+    // Neighbouring cells of one crossing refine to one gait: it is solved once.
+    let mut out: Vec<[f64; 3]> = Vec::with_capacity(refined.len());
+    for (converged, x) in refined {
+        let repeated = converged
+            && out.iter().any(|y| {
+                (x[0] - y[0]).abs() < SAME
+                    && (x[1] - y[1]).abs() < SAME
+                    && (x[2] - y[2]).abs() < SAME * (1.0 + x[2].abs())
+            });
+        if !repeated {
+            out.push(x);
+        }
+    }
+    Ok(out)
+}
+
+/// The residuals at a cell's corners (δ0 s0, δ1 s0, δ0 s1, δ1 s1), the pitch's from one level,
+/// when all are defined and both change sign among them.
+fn brackets(corners: [Option<[f64; 2]>; 4]) -> Option<[[f64; 2]; 4]> {
+    let [a, b, c, d] = corners;
+    let c = [a?, b?, c?, d?];
+    let changes = |r: usize| {
+        let lo = c.iter().map(|x| x[r]).fold(f64::INFINITY, f64::min);
+        let hi = c.iter().map(|x| x[r]).fold(f64::NEG_INFINITY, f64::max);
+        lo <= 0.0 && hi >= 0.0
+    };
+    (changes(0) && changes(1)).then_some(c)
+}
+
+/// Halvings of a cell whose refinement failed.
+const SUBDIVISIONS: usize = 4;
+
+/// Starts from a bracketing cell: its refinement when that converges. Otherwise the cell is
+/// halved in both directions and its bracketing quarters are tried, `depth` times (both
+/// residuals changing sign among the corners does not put their zero curves' crossing inside:
+/// near-parallel curves bracket a row of cells, and where the passage over the foot changes from
+/// one stance to the next the residuals jump). A smallest cell whose refinement neither
+/// converged nor left it, and whose residuals are smooth on its scale (the centre's value close
+/// to the corners' mean), hands on its centre for the full map's iteration to decide.
+fn cell_starts(
+    f: &dyn Fn(f64, f64) -> Option<[f64; 2]>,
+    cell: [f64; 4],
+    corners: [[f64; 2]; 4],
+    depth: usize,
+    out: &mut Vec<(bool, f64, f64)>,
+) {
+    let refined = refine(f, cell);
+    if let Refined::Converged(d, s) = refined {
+        out.push((true, d, s));
+        return;
+    }
+    let [d0, d1, s0, s1] = cell;
+    let (dm, sm) = (0.5 * (d0 + d1), 0.5 * (s0 + s1));
+    let Some(centre) = f(dm, sm) else {
+        return;
+    };
+    if depth == 0 {
+        let smooth = (0..2).all(|r| {
+            let values = corners.map(|c| c[r]);
+            let mean = 0.25 * values.iter().sum::<f64>();
+            let spread = values.iter().fold(0.0_f64, |m, v| m.max((v - mean).abs()));
+            (centre[r] - mean).abs() <= SMOOTH * spread
+        });
+        if smooth && refined == Refined::Stalled {
+            out.push((false, dm, sm));
+        }
+        return;
+    }
+    let [c00, c10, c01, c11] = corners.map(Some);
+    let (m0, m1) = (f(dm, s0), f(dm, s1));
+    let (l, r) = (f(d0, sm), f(d1, sm));
+    let c = Some(centre);
+    let quarters = [
+        ([d0, dm, s0, sm], [c00, m0, l, c]),
+        ([dm, d1, s0, sm], [m0, c10, c, r]),
+        ([d0, dm, sm, s1], [l, c, c01, m1]),
+        ([dm, d1, sm, s1], [c, r, m1, c11]),
+    ];
+    for (quarter, values) in quarters {
+        if let Some(values) = brackets(values) {
+            cell_starts(f, quarter, values, depth - 1, out);
+        }
+    }
+}
+
+/// How far (in units of the corners' spread about their mean) a smooth cell's centre may lie
+/// from the mean: a linear function puts it on the mean, a jump through the cell at a corner's
+/// value, a spread away.
+const SMOOTH: f64 = 0.5;
+
+/// Refined starts this close (angles in radians, rates relative to 1 + |θ̇|) are one.
+const SAME: f64 = 1e-7;
+
+/// How a cell's refinement ended.
+#[derive(Debug, Clone, Copy, PartialEq)]
+enum Refined {
+    /// At a crossing (δ, s).
+    Converged(f64, f64),
+    /// The iteration left the cell by more than its width: the crossing is not in it.
+    Left,
+    /// Not converged, or the residuals undefined on the way.
+    Stalled,
+}
+
+/// Newton's method in (δ, s) on the residuals from the centre of a cell `[δ0, δ1, s0, s1]`, with
+/// a forward-difference Jacobian.
+fn refine(f: &dyn Fn(f64, f64) -> Option<[f64; 2]>, cell: [f64; 4]) -> Refined {
+    let [d0, d1, s0, s1] = cell;
+    let (wd, ws) = (d1 - d0, s1 - s0);
+    let inside = |d: f64, s: f64| d > d0 - wd && d < d1 + wd && s > s0 - ws && s < s1 + ws;
+    let (mut d, mut s) = (0.5 * (d0 + d1), 0.5 * (s0 + s1));
+    for _ in 0..REFINE_ITERATIONS {
+        let Some(r) = f(d, s) else {
+            return Refined::Stalled;
+        };
+        if r[0].abs().max(r[1].abs()) < 1e-14 {
+            return Refined::Converged(d, s);
+        }
+        let (hd, hs) = (1e-7 * wd.max(1e-3), 1e-7 * ws.max(1e-3));
+        let (Some(rd), Some(rs)) = (f(d + hd, s), f(d, s + hs)) else {
+            return Refined::Stalled;
+        };
+        let j = [
+            [(rd[0] - r[0]) / hd, (rs[0] - r[0]) / hs],
+            [(rd[1] - r[1]) / hd, (rs[1] - r[1]) / hs],
+        ];
+        let det = j[0][0] * j[1][1] - j[0][1] * j[1][0];
+        if det == 0.0 || !det.is_finite() {
+            return Refined::Stalled;
+        }
+        let step_d = -(j[1][1] * r[0] - j[0][1] * r[1]) / det;
+        let step_s = -(-j[1][0] * r[0] + j[0][0] * r[1]) / det;
+        (d, s) = (d + step_d, s + step_s);
+        if !inside(d, s) {
+            return Refined::Left;
+        }
+        // A step a millionth of the cell: the next would be at the integration's noise, and the
+        // full map's iteration polishes the start.
+        if step_d.abs() < 1e-6 * wd && step_s.abs() < 1e-6 * ws {
+            return Refined::Converged(d, s);
+        }
+    }
+    Refined::Stalled
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::hopper::Protocol;
+    use crate::pitch_gaits::{energy, solve};
+    use crate::spring::LinearSpring;
+    use nalgebra::Vector3;
+
+    fn figure5a(protocol: Protocol) -> Hopper<LinearSpring> {
+        let p = Params {
+            d: 0.015,
+            inertia: Some(2.25e-2),
+            protocol,
+            ..Params::new(1.0, 1.5, 1.0)
+        };
+        Hopper::new(LinearSpring { k: 100.0 }, p).unwrap()
+    }
+
+    #[test]
+    fn touchdowns_on_an_energy_level_have_its_energy_and_a_symmetric_apex() {
+        for protocol in [Protocol::Inertial, Protocol::Body] {
+            let h = figure5a(protocol);
+            let p = *h.params();
+            let e = 45.0;
+            let mut checked = 0;
+            for sheet in sheets(Level::Energy(e)) {
+                for (delta, s) in [(0.1, 0.3), (0.5, -2.0), (0.9, 3.0)] {
+                    let Some(td) = touchdown(&p, Level::Energy(e), sheet, delta, s) else {
+                        continue;
+                    };
+                    assert!((energy(&h, &td) - e).abs() < 1e-12 * e, "{td:?}");
+                    // The fall from the apex lasts v sin δ / g, turning the body through s.
+                    let turned = td.omega * td.v * delta.sin() / p.g;
+                    assert!(
+                        (turned - s).abs() < 1e-12 && (td.theta - sheet.apex - s).abs() < 1e-15
+                    );
+                    checked += 1;
+                }
+            }
+            // The fast root exists at every point (the slow one may spin beyond d |θ̇| < v).
+            assert!(checked >= 6, "{checked}");
+        }
+    }
+
+    #[test]
+    fn figure_5a_gait_is_bracketed_by_a_coarse_scan() {
+        let h = figure5a(Protocol::Inertial);
+        let opts = StanceOptions::default();
+        let level = Level::Speed(7.93);
+        let (x, _) = solve(&h, level, 1, Vector3::new(0.147, -0.0103, -0.0871), &opts).unwrap();
+        let scan = Scan {
+            deltas: 16,
+            turns: 16,
+        };
+        let mut rows = 0;
+        let starts = symmetric_starts(
+            &h,
+            level,
+            &opts,
+            &scan,
+            &Executor::default(),
+            &mut |w, n| {
+                w();
+                rows = n;
+                Ok(())
+            },
+        )
+        .unwrap();
+        assert_eq!(rows, scan_rows(level, &scan));
+        // The refined start is the gait to the integration's accuracy.
+        let nearest = starts
+            .iter()
+            .map(|s| (0..3).map(|k| (s[k] - x[k]).abs()).fold(0.0, f64::max))
+            .fold(f64::INFINITY, f64::min);
+        assert!(nearest < 1e-7, "{nearest} {starts:?}");
+    }
+
+    #[test]
+    fn bad_scans_are_refused() {
+        for (deltas, turns) in [(3, 64), (64, 5000)] {
+            assert!(check_scan(&Scan { deltas, turns }).is_err());
+        }
+    }
+}
