@@ -211,6 +211,10 @@ pub(crate) fn check_scan(scan: &Scan) -> Result<(), Error> {
 
 /// Rows evaluated between calls of `between`.
 const CHUNK: usize = 8;
+/// Cells refined between calls of `between`.
+const REFINE_CHUNK: usize = 64;
+/// Multiples of π a cell's pitches may span; beyond, the cell is not resolved and is skipped.
+const MAX_LEVELS: usize = 64;
 /// Newton steps of a cell's refinement.
 const REFINE_ITERATIONS: usize = 20;
 
@@ -276,6 +280,10 @@ pub fn symmetric_starts<S: Spring>(
                 let theta = corners.map(|c| c[0]);
                 let lo = theta.iter().fold(f64::INFINITY, |m, &t| m.min(t));
                 let hi = theta.iter().fold(f64::NEG_INFINITY, |m, &t| m.max(t));
+                if hi - lo > MAX_LEVELS as f64 * PI {
+                    // The pitch is not resolved at all here: a cell would bracket every level.
+                    continue;
+                }
                 for level in (lo / PI).ceil() as i64..=(hi / PI).floor() as i64 {
                     let pitch = level as f64 * PI;
                     let shifted = corners.map(|c| Some([c[0] - pitch, c[1]]));
@@ -287,21 +295,29 @@ pub fn symmetric_starts<S: Spring>(
             }
         }
     }
-    let refined: Vec<(bool, [f64; 3])> = exec.install(|| {
-        cells
-            .par_iter()
-            .flat_map_iter(|&(sheet, cell, pitch, corners)| {
-                let sheet = sheets[sheet];
-                let f = |d: f64, s: f64| eval(sheet, d, s).map(|r| [r[0] - pitch, r[1]]);
-                let mut found = Vec::new();
-                cell_starts(&f, cell, corners, SUBDIVISIONS, &mut found);
-                found.into_iter().filter_map(move |(converged, delta, s)| {
-                    let td = touchdown(&p, level, sheet, delta, s)?;
-                    Some((converged, [td.delta, td.theta, td.omega]))
-                })
-            })
-            .collect()
-    });
+    // The refinement runs in chunks too, so that it can be interrupted; the rows are all done.
+    let mut refined: Vec<(bool, [f64; 3])> = Vec::new();
+    for chunk in cells.chunks(REFINE_CHUNK) {
+        let mut work = || {
+            let part: Vec<(bool, [f64; 3])> = exec.install(|| {
+                chunk
+                    .par_iter()
+                    .flat_map_iter(|&(sheet, cell, pitch, corners)| {
+                        let sheet = sheets[sheet];
+                        let f = |d: f64, s: f64| eval(sheet, d, s).map(|r| [r[0] - pitch, r[1]]);
+                        let mut found = Vec::new();
+                        cell_starts(&f, cell, corners, SUBDIVISIONS, &mut found);
+                        found.into_iter().filter_map(move |(converged, delta, s)| {
+                            let td = touchdown(&p, level, sheet, delta, s)?;
+                            Some((converged, [td.delta, td.theta, td.omega]))
+                        })
+                    })
+                    .collect()
+            });
+            refined.extend(part);
+        };
+        between(&mut work, rows.len())?;
+    }
     // Neighbouring cells of one crossing refine to one gait: it is solved once.
     let mut out: Vec<[f64; 3]> = Vec::with_capacity(refined.len());
     for (converged, x) in refined {
