@@ -96,7 +96,8 @@ def test_figure_5_gaits_are_found_and_are_fixed_points_of_the_reference(panel, p
 @pytest.mark.parametrize("panel, protocol", [("a", "inertial"), ("b", "inertial")])
 def test_eigenvalues_are_those_of_the_reference_jacobian(panel, protocol):
     h = figure5(panel, protocol)
-    gaits = h.fixed_points(FIGURE_5[panel]["v"], progress=False)
+    # The multi-start finds these gaits; the scan is tested on its own below.
+    gaits = h.fixed_points(FIGURE_5[panel]["v"], scan=0, progress=False)
     i = find(gaits, FIGURE_5_GAIT[panel, protocol])
     ref = np.linalg.eigvals(reference_jacobian(h, gaits.states[i]))
     ours = gaits.eigenvalues[i]
@@ -125,7 +126,7 @@ def test_figure_5b_inertial_gait_is_unstable_and_figure_5a_is_weakly_so():
     real = a.multipliers[i][np.abs(a.multipliers[i].imag) < 1e-12]
     assert real.size == 1 and abs(real[0].real - lam) < 2 * 0.01 * abs(lam)
     assert 1.0 < mods[1] < 1.001 and abs(mods[2] - mods[1]) < 1e-9
-    b = figure5("b", "inertial").fixed_points(8.26, progress=False)
+    b = figure5("b", "inertial").fixed_points(8.26, scan=0, progress=False)
     j = find(b, FIGURE_5_GAIT["b", "inertial"])
     assert np.sum(np.abs(b.multipliers[j]) > 1.0) == 2
     assert not b.stable[j]
@@ -201,14 +202,20 @@ def test_gaits_with_a_symmetric_apex_have_a_symmetric_stance_in_the_reference(pa
         assert reference_symmetry_defect(h, s) < 1e-7, s
 
 
-def test_the_scan_is_converged_for_figure_5a():
-    """Figure 5(a)'s residuals are smooth on the grid: a coarse and a fine scan bracket the same
-    symmetric gaits, fourteen in the window."""
-    h = figure5("a", "inertial")
-    coarse = h.fixed_points(7.93, scan=24, progress=False)
-    fine = h.fixed_points(7.93, scan=(96, 128), progress=False)
+@pytest.mark.parametrize(
+    "panel, protocol, count", [("a", "inertial", 14), ("a", "body", 14), ("b", "body", 11)]
+)
+def test_the_scan_is_converged(panel, protocol, count):
+    """A coarse and a fine base grid bracket the same symmetric gaits in the window: smooth
+    residuals (5(a) inertial), a grazing family of fast-spinning gaits near δ = 0 (5(a) body),
+    and a stiff pitch whose residuals oscillate on a scale finer than the coarse grid, resolved
+    by halving its cells (5(b) body, multipliers up to 3000)."""
+    h = figure5(panel, protocol)
+    v = FIGURE_5[panel]["v"]
+    coarse = h.fixed_points(v, scan=24, progress=False)
+    fine = h.fixed_points(v, scan=(48, 40), progress=False)
     a, b = symmetric_in_window(h, coarse.states), symmetric_in_window(h, fine.states)
-    assert len(a) == 14
+    assert len(a) == count
     np.testing.assert_allclose(a, b, atol=1e-8)
 
 
@@ -218,9 +225,11 @@ def test_the_energy_level_scan_finds_the_gait_of_its_energy():
     h = figure5("b", "body")
     at_speed = h.fixed_points(8.26, progress=False)
     i = find(at_speed, FIGURE_5B_BODY_GAIT)
-    on_level = h.fixed_points(energy=float(at_speed.energy[i]), scan=(64, 64), progress=False)
+    on_level = h.fixed_points(energy=float(at_speed.energy[i]), scan=16, progress=False)
     j = find(on_level, FIGURE_5B_BODY_GAIT)
     np.testing.assert_allclose(on_level.states[j], at_speed.states[i], atol=1e-8)
+    without = h.fixed_points(energy=float(at_speed.energy[i]), scan=0, progress=False)
+    assert np.max(np.abs(without.states[:, 1:] - FIGURE_5B_BODY_GAIT), axis=1).min() > 0.01
 
 
 def test_energy_level_gaits_have_that_energy_and_include_the_speeds_gaits():
@@ -277,11 +286,12 @@ def test_progress_bar_counts_the_starts_and_closes(monkeypatch):
     monkeypatch.setattr(tqdm.auto, "tqdm", RecordingBar)
     RecordingBar.made.clear()
     figure5("a", "body").fixed_points(7.93, grid=5, scan=(8, 6), progress=True)
-    # The scan: eight touchdown angles on each of the two apex pitches. Then the starts: the
+    # The scan: eight touchdown angles on each of the two apex pitches, each counted for its
+    # nodes and for its share of the cells. Then the starts: the
     # scan's, two point-mass gaits times five rates and θ̇ = 0 (five is odd: 0 is among them),
     # and 16 touchdown angles at rest.
     scan, starts = RecordingBar.made
-    assert (scan.total, scan.n, scan.closed, scan.unit) == (16, 16, True, "row")
+    assert (scan.total, scan.n, scan.closed, scan.unit) == (32, 32, True, "row")
     assert starts.total >= 26 and starts.n == starts.total and starts.closed
     assert starts.unit == "start"
     RecordingBar.made.clear()

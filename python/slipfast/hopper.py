@@ -526,7 +526,7 @@ class Hopper:
         stance: Stance | None = None,
         grid: int | None = None,
         guess: npt.ArrayLike | None = None,
-        scan: int | tuple[int, int] = 64,
+        scan: int | tuple[int, int] | None = None,
         rtol: float = DEFAULT_RTOL,
         atol: float = DEFAULT_ATOL,
         max_steps: int = DEFAULT_MAX_STEPS,
@@ -549,11 +549,13 @@ class Hopper:
         - Symmetric gaits (Figure 5's "symmetric 1:1 motions": θ ∈ {0, π} at the apex and as
           the centre of mass passes over the foot, where also ẏ = 0) are bracketed. A touchdown
           after a symmetric apex is fixed by δ and the pitch s turned since the apex; the two
-          residuals at the passage over the foot are scanned on a ``scan`` grid over
-          δ ∈ (0, β) × s ∈ [−π, π] (a turn per flight either way), and each cell where both
-          change sign is refined and solved. None in that window is missed unless the residuals
-          vary faster than the grid resolves: a stiff pitch (small I, large d) makes them
-          oscillate, and a finer ``scan`` then finds more, strongly unstable gaits.
+          residuals at the passage over the foot are scanned over δ ∈ (0, β) × s ∈ [−π, π] (a
+          turn per flight either way) on a ``scan`` grid whose cells are halved, up to six
+          times, where the residuals curve, oscillate (a stiff pitch) or fold (close pairs of
+          gaits, as near a saddle node) within them; each cell where both change sign is
+          refined and solved. Figure 5's four cases give the same symmetric gaits from base
+          grids of 24 to 48 nodes, but for gaits with multipliers above 10⁵, at the limit of
+          the integration's accuracy.
         - Asymmetric gaits are searched from the point-mass gaits at that speed combined with
           ``grid`` pitch rates θ̇ and the pitch angle θ = θ̇ t_flight / 2, a few touchdown
           angles at rest, and ``guess``: a multi-start search, not a bracketing (pass a
@@ -581,8 +583,9 @@ class Hopper:
         guess : array_like, optional
             d > 0 only: further starts (δ, θ, θ̇), one per row.
         scan : int or (int, int), optional
-            d > 0 only: nodes of the symmetric gaits' grid in δ and in s (one number for
-            both; default 64), each in [4, 4096]; 0 turns the scan off.
+            d > 0 only: nodes of the symmetric gaits' base grid in δ and in s (one number for
+            both; default 32), each in [4, 4096], before its cells are halved where the
+            residuals need it; 0 turns the scan off.
         rtol, atol, max_steps, method
             Integrator settings for ``stance="gravity"``, as for :meth:`return_map`.
         n_threads : int, optional
@@ -638,7 +641,7 @@ class Hopper:
             return fixed_points_from_core(raw)
         if guess is not None:
             raise InvalidParameterError("guess is for a pitching hopper (d > 0) only")
-        if scan != 64:
+        if scan is not None:
             raise InvalidParameterError("scan is for a pitching hopper (d > 0) only")
         speed = self._point_mass_speed(v, energy)
         delta, mult = self._core.fixed_points(
@@ -748,8 +751,9 @@ class Hopper:
         # stride: 1 to 25 ms for Figure 5's hoppers, the time of ~10⁴ gravity-free maps.
         weight = 1e4 * period
 
-        # A scan row is a half stance at each of its nodes.
-        row_weight = 0.5 * (scan[1] if scan else 0)
+        # A unit of the scan's work is a row of nodes, three half stances each, or a row's share
+        # of the cells, about as much again.
+        row_weight = 1.5 * (scan[1] if scan else 0)
 
         def bar(total: int, unit: str) -> Any:
             w = row_weight if unit == "row" else weight
@@ -1022,7 +1026,7 @@ class Hopper:
                 grid,
                 guess,
                 # Period 1 is a fixed-point search: the symmetric gaits are bracketed as there.
-                _scan_nodes(64) if period == 1 else None,
+                _scan_nodes(None) if period == 1 else None,
                 rtol,
                 atol,
                 max_steps,
@@ -1627,8 +1631,14 @@ def _search_grid(stance: str, grid: Any) -> int:
     return positive_int("grid", grid)
 
 
+# The symmetric scan's default base grid (the core halves its cells where it must).
+SCAN_NODES = 32
+
+
 def _scan_nodes(scan: Any) -> tuple[int, int] | None:
     """The symmetric scan's nodes (in δ, in s), checked; None when ``scan`` is 0."""
+    if scan is None:
+        return (SCAN_NODES, SCAN_NODES)
     if isinstance(scan, bool):
         raise InvalidParameterError(f"scan must be an int or a pair of ints; got {scan!r}")
     try:

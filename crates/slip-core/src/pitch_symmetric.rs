@@ -17,15 +17,20 @@
 //! (continued from the touchdown's, not wrapped) less a multiple of π, and ẏ / v; they vanish
 //! together exactly at the symmetric gaits. They are evaluated on a grid over δ ∈ (0, β) and
 //! s ∈ [−π, π] (up to a whole turn per flight, the window of the pitch-rate starts of
-//! [`crate::pitch_gaits`]; two more cells at each end), for each apex pitch and root. Every cell
-//! where both change sign, for any multiple of π between its corners' pitches, is refined by
-//! Newton's method in (δ, s), halving cells whose refinement fails, and handed on as a start of
-//! the gait search, whose Newton iteration on the full map decides.
+//! [`crate::pitch_gaits`]; two more cells at each end), for each apex pitch and root, with the
+//! residuals' derivatives at every node. A cell where both residuals may vanish is halved, up to
+//! [`MAX_DEPTH`] times, until they are resolved on it: linear along its edges to the trapezoid
+//! rule's accuracy, and without a fold (a sign change of their Jacobian's determinant, which
+//! can put two gaits in one cell, as near a saddle node). Every resolved cell where both change
+//! sign, for any multiple of π between its corners' pitches, is refined by Newton's method in
+//! (δ, s) and handed on as a start of the gait search, whose Newton iteration on the full map
+//! decides.
 //!
-//! So no symmetric gait in the window is missed where the residuals are resolved by the grid.
-//! They are not everywhere: a stiff pitch (Figure 5(b): m d² / I = 100) makes θ at the passage
-//! oscillate in s on a scale of 0.1 rad, and there a finer grid brackets more (strongly
-//! unstable) gaits; near δ = 0 gaits accumulate, with ever faster spin.
+//! Figure 5's four hoppers give the same symmetric gaits in the window from base grids of 24
+//! to 48 nodes per axis, but for gaits with multipliers above 10⁵ (where the integration's
+//! error of 1e-10 is amplified past the residuals' resolution). A stiff pitch (Figure 5(b):
+//! m d² / I = 100) makes θ at the passage oscillate in s on a scale of 0.1 rad: the halving
+//! resolves it. Near δ = 0 gaits accumulate, with ever faster spin; no grid finds them all.
 
 use crate::batch::Executor;
 use crate::error::Error;
@@ -60,7 +65,7 @@ impl Default for Scan {
 }
 
 /// Grid nodes per axis of the default scan.
-pub const DEFAULT_NODES: usize = 64;
+pub const DEFAULT_NODES: usize = 32;
 
 /// One sheet of touchdowns after a symmetric apex: the apex pitch (0 or π) and, on an energy
 /// level, the root of the quadratic in v² (+1 the fast root, −1 the slow one).
@@ -191,9 +196,11 @@ fn nodes(p: &Params, scan: &Scan) -> (Vec<f64>, Vec<f64>) {
     (deltas, turns)
 }
 
-/// Rows of the grid (one δ on one sheet) the scan of `level` evaluates: the unit of its progress.
+/// The scan's work in units of its progress: each row of the grid (one δ on one sheet) is
+/// counted twice, once for its nodes and once for its share of the cells refined after all
+/// rows.
 pub fn scan_rows(level: Level, scan: &Scan) -> usize {
-    sheets(level).len() * scan.deltas
+    2 * sheets(level).len() * scan.deltas
 }
 
 pub(crate) fn check_scan(scan: &Scan) -> Result<(), Error> {
@@ -218,10 +225,12 @@ const MAX_LEVELS: usize = 64;
 /// Newton steps of a cell's refinement.
 const REFINE_ITERATIONS: usize = 20;
 
-/// Starting points (δ, θ, θ̇) of the symmetric period-1 gaits on `level`: one per grid cell where
-/// both residuals change sign, refined in (δ, s) (see the module's documentation), in a fixed
-/// order. Rows are evaluated in parallel, in chunks; `between` is called after each chunk with
-/// the number of rows done (of [`scan_rows`]). The result does not depend on the thread count.
+/// Starting points (δ, θ, θ̇) of the symmetric period-1 gaits on `level`, in a fixed order: the
+/// grid's cells are halved until the residuals are resolved (see [`resolved`]), and every
+/// resolved cell where both residuals change sign is refined in (δ, s) (see the module's
+/// documentation). The grid's rows, then its cells, are evaluated in parallel, in chunks;
+/// `between` is called after each chunk with the work done (of [`scan_rows`]). The result does
+/// not depend on the thread count.
 pub fn symmetric_starts<S: Spring>(
     hopper: &Hopper<S>,
     level: Level,
@@ -241,17 +250,15 @@ pub fn symmetric_starts<S: Spring>(
         let td = touchdown(&p, level, sheet, delta, s)?;
         residual(hopper, &td, opts)
     };
-    let mut values: Vec<Vec<Option<[f64; 2]>>> = Vec::with_capacity(rows.len());
+    let mut values: Vec<Vec<Option<Node>>> = Vec::with_capacity(rows.len());
     for (k, chunk) in rows.chunks(CHUNK).enumerate() {
         let mut work = || {
-            let part: Vec<Vec<Option<[f64; 2]>>> = exec.install(|| {
+            let part: Vec<Vec<Option<Node>>> = exec.install(|| {
                 chunk
                     .par_iter()
                     .map(|&(sheet, i)| {
-                        turns
-                            .iter()
-                            .map(|&s| eval(sheets[sheet], deltas[i], s))
-                            .collect()
+                        let f = |d: f64, s: f64| eval(sheets[sheet], d, s);
+                        turns.iter().map(|&s| node(&f, deltas[i], s)).collect()
                     })
                     .collect()
             });
@@ -259,54 +266,41 @@ pub fn symmetric_starts<S: Spring>(
         };
         between(&mut work, k * CHUNK + chunk.len())?;
     }
-    // Cells (sheet, i, j) whose four corners bracket both residuals.
     let at = |sheet: usize, i: usize, j: usize| values[sheet * deltas.len() + i][j];
-    let mut cells = Vec::new();
-    for sheet in 0..sheets.len() {
-        for i in 0..deltas.len() - 1 {
-            for j in 0..turns.len() - 1 {
-                let corners = [
-                    at(sheet, i, j),
-                    at(sheet, i + 1, j),
-                    at(sheet, i, j + 1),
-                    at(sheet, i + 1, j + 1),
-                ];
-                let [Some(a), Some(b), Some(c), Some(d)] = corners else {
-                    continue;
-                };
-                let corners = [a, b, c, d];
-                // The pitch at the passage is in πℤ at a symmetric gait: each multiple of π
-                // between the corners' pitches is a level to bracket.
-                let theta = corners.map(|c| c[0]);
-                let lo = theta.iter().fold(f64::INFINITY, |m, &t| m.min(t));
-                let hi = theta.iter().fold(f64::NEG_INFINITY, |m, &t| m.max(t));
-                if hi - lo > MAX_LEVELS as f64 * PI {
-                    // The pitch is not resolved at all here: a cell would bracket every level.
-                    continue;
-                }
-                for level in (lo / PI).ceil() as i64..=(hi / PI).floor() as i64 {
-                    let pitch = level as f64 * PI;
-                    let shifted = corners.map(|c| Some([c[0] - pitch, c[1]]));
-                    if let Some(shifted) = brackets(shifted) {
-                        let cell = [deltas[i], deltas[i + 1], turns[j], turns[j + 1]];
-                        cells.push((sheet, cell, pitch, shifted));
-                    }
-                }
-            }
-        }
-    }
-    // The refinement runs in chunks too, so that it can be interrupted; the rows are all done.
+    let cells: Vec<(usize, [f64; 4], [Option<Node>; 4])> = (0..sheets.len())
+        .flat_map(|sheet| {
+            let (n, m) = (deltas.len(), turns.len());
+            (0..n - 1).flat_map(move |i| (0..m - 1).map(move |j| (sheet, i, j)))
+        })
+        .map(|(sheet, i, j)| {
+            let cell = [deltas[i], deltas[i + 1], turns[j], turns[j + 1]];
+            let corners = [
+                at(sheet, i, j),
+                at(sheet, i + 1, j),
+                at(sheet, i, j + 1),
+                at(sheet, i + 1, j + 1),
+            ];
+            (sheet, cell, corners)
+        })
+        .filter(|(_, _, corners)| corners.iter().any(|c| c.is_some()))
+        .collect();
     let mut refined: Vec<(bool, [f64; 3])> = Vec::new();
-    for chunk in cells.chunks(REFINE_CHUNK) {
+    let total_cells = cells.len().max(1);
+    for (k, chunk) in cells.chunks(REFINE_CHUNK).enumerate() {
+        let done = (k * REFINE_CHUNK + chunk.len()) * rows.len() / total_cells;
         let mut work = || {
             let part: Vec<(bool, [f64; 3])> = exec.install(|| {
                 chunk
                     .par_iter()
-                    .flat_map_iter(|&(sheet, cell, pitch, corners)| {
+                    .flat_map_iter(|&(sheet, cell, corners)| {
                         let sheet = sheets[sheet];
-                        let f = |d: f64, s: f64| eval(sheet, d, s).map(|r| [r[0] - pitch, r[1]]);
+                        let f = |d: f64, s: f64| eval(sheet, d, s);
+                        let mut leaves = Vec::new();
+                        resolve(&f, cell, corners, 0, &mut leaves);
                         let mut found = Vec::new();
-                        cell_starts(&f, cell, corners, SUBDIVISIONS, &mut found);
+                        for (leaf, values) in leaves {
+                            bracket_levels(&f, leaf, values, &mut found);
+                        }
                         found.into_iter().filter_map(move |(converged, delta, s)| {
                             let td = touchdown(&p, level, sheet, delta, s)?;
                             Some((converged, [td.delta, td.theta, td.omega]))
@@ -316,7 +310,10 @@ pub fn symmetric_starts<S: Spring>(
             });
             refined.extend(part);
         };
-        between(&mut work, rows.len())?;
+        between(&mut work, rows.len() + done)?;
+    }
+    if cells.is_empty() {
+        between(&mut || {}, 2 * rows.len())?;
     }
     // Neighbouring cells of one crossing refine to one gait: it is solved once.
     let mut out: Vec<[f64; 3]> = Vec::with_capacity(refined.len());
@@ -334,6 +331,161 @@ pub fn symmetric_starts<S: Spring>(
     Ok(out)
 }
 
+/// A grid node: the residuals and their forward-difference derivatives, `dr[k][i]` = ∂rᵢ/∂xₖ
+/// in x = (δ, s).
+#[derive(Debug, Clone, Copy)]
+struct Node {
+    r: [f64; 2],
+    dr: [[f64; 2]; 2],
+}
+
+/// The difference step of a node's derivatives: the residuals' integration error (~1e-10) over
+/// it leaves a relative error of ~1e-3, ample for judging resolution.
+const NODE_STEP: f64 = 1e-7;
+
+fn node(f: &dyn Fn(f64, f64) -> Option<[f64; 2]>, d: f64, s: f64) -> Option<Node> {
+    let r = f(d, s)?;
+    let slope = |at: Option<[f64; 2]>, h: f64| at.map(|q| [(q[0] - r[0]) / h, (q[1] - r[1]) / h]);
+    let along_d =
+        slope(f(d + NODE_STEP, s), NODE_STEP).or_else(|| slope(f(d - NODE_STEP, s), -NODE_STEP))?;
+    let along_s =
+        slope(f(d, s + NODE_STEP), NODE_STEP).or_else(|| slope(f(d, s - NODE_STEP), -NODE_STEP))?;
+    Some(Node {
+        r,
+        dr: [along_d, along_s],
+    })
+}
+
+/// Whether the residuals are resolved on a cell: along each edge the change of each residual is
+/// the trapezoid rule's of its derivatives at the ends, to [`CONSISTENCY`] of the change the
+/// derivatives span over the cell. A residual that curves or oscillates within the cell (the
+/// stiff pitch's θ at the passage, Figure 5(b)) or jumps (where the stance changes type) fails,
+/// and so does a cell with a fold inside.
+fn resolved(cell: [f64; 4], c: [Node; 4]) -> bool {
+    let [d0, d1, s0, s1] = cell;
+    let (wd, ws) = (d1 - d0, s1 - s0);
+    // A fold of (δ, s) ↦ residuals inside (the Jacobian's determinant changes sign between
+    // corners) can put two crossings in the cell, as near a saddle node, where refining it
+    // finds one.
+    let det = c.map(|n| n.dr[0][0] * n.dr[1][1] - n.dr[1][0] * n.dr[0][1]);
+    if det.iter().any(|&x| x > 0.0) && det.iter().any(|&x| x < 0.0) {
+        return false;
+    }
+    // (a, b, direction, width) of the four edges, corners in the order (00, 10, 01, 11).
+    let edges = [(0, 1, 0, wd), (2, 3, 0, wd), (0, 2, 1, ws), (1, 3, 1, ws)];
+    (0..2).all(|i| {
+        let span = c
+            .iter()
+            .map(|n| n.dr[0][i].abs() * wd + n.dr[1][i].abs() * ws)
+            .fold(0.0, f64::max);
+        edges.iter().all(|&(a, b, k, w)| {
+            let change = c[b].r[i] - c[a].r[i];
+            let trapezoid = 0.5 * (c[a].dr[k][i] + c[b].dr[k][i]) * w;
+            (change - trapezoid).abs() <= CONSISTENCY * span + 1e-9
+        })
+    })
+}
+
+/// Whether both residuals may vanish in a cell: each residual's corner values, widened by the
+/// change its derivatives span over the cell, reach zero (θ: a multiple of π). Cells where one
+/// stays away are not halved: most of the grid, where ẏ at the passage is far from zero.
+fn may_vanish(cell: [f64; 4], c: [Node; 4]) -> bool {
+    let [d0, d1, s0, s1] = cell;
+    let (wd, ws) = (d1 - d0, s1 - s0);
+    let hull = |i: usize| {
+        let span = c
+            .iter()
+            .map(|n| n.dr[0][i].abs() * wd + n.dr[1][i].abs() * ws)
+            .fold(0.0, f64::max);
+        let lo = c.iter().map(|n| n.r[i]).fold(f64::INFINITY, f64::min);
+        let hi = c.iter().map(|n| n.r[i]).fold(f64::NEG_INFINITY, f64::max);
+        (lo - span, hi + span)
+    };
+    let (t0, t1) = hull(0);
+    let (y0, y1) = hull(1);
+    (t0 / PI).ceil() <= (t1 / PI).floor() && y0 <= 0.0 && y1 >= 0.0
+}
+
+/// The trapezoid rule's allowed defect, in units of the cell's derivative span.
+const CONSISTENCY: f64 = 0.2;
+/// Halvings of a cell whose residuals are not resolved on it.
+const MAX_DEPTH: usize = 6;
+/// Halvings of a cell with corners off the map's domain (the passage over the foot not
+/// reached, or d |θ̇| ≥ v): enough to bring the grid to the domain's edge.
+const EDGE_DEPTH: usize = 2;
+
+/// The leaves of a cell's quadtree: the cell itself when its residuals are resolved on it (or it
+/// is [`MAX_DEPTH`] deep), else the leaves of its quarters. Only leaves with four defined corners
+/// are kept, with their residuals.
+fn resolve(
+    f: &dyn Fn(f64, f64) -> Option<[f64; 2]>,
+    cell: [f64; 4],
+    corners: [Option<Node>; 4],
+    depth: usize,
+    out: &mut Vec<([f64; 4], [[f64; 2]; 4])>,
+) {
+    let defined = corners.iter().filter(|c| c.is_some()).count();
+    let full = match corners {
+        [Some(a), Some(b), Some(c), Some(d)] => Some([a, b, c, d]),
+        _ => None,
+    };
+    if let Some(c) = full
+        && !may_vanish(cell, c)
+    {
+        return;
+    }
+    let leaf = match full {
+        Some(c) => depth >= MAX_DEPTH || resolved(cell, c),
+        None => depth >= EDGE_DEPTH || defined == 0,
+    };
+    if leaf {
+        if let Some(c) = full {
+            out.push((cell, c.map(|n| n.r)));
+        }
+        return;
+    }
+    let [d0, d1, s0, s1] = cell;
+    let (dm, sm) = (0.5 * (d0 + d1), 0.5 * (s0 + s1));
+    let [c00, c10, c01, c11] = corners;
+    let (m0, m1) = (node(f, dm, s0), node(f, dm, s1));
+    let (l, r, c) = (node(f, d0, sm), node(f, d1, sm), node(f, dm, sm));
+    let quarters = [
+        ([d0, dm, s0, sm], [c00, m0, l, c]),
+        ([dm, d1, s0, sm], [m0, c10, c, r]),
+        ([d0, dm, sm, s1], [l, c, c01, m1]),
+        ([dm, d1, sm, s1], [c, r, m1, c11]),
+    ];
+    for (quarter, values) in quarters {
+        resolve(f, quarter, values, depth + 1, out);
+    }
+}
+
+/// The starts of a leaf cell: for each multiple kπ between its corners' pitches (θ at the
+/// passage is in πℤ at a symmetric gait), when both θ − kπ and ẏ / v change sign among the
+/// corners, the refined crossing (see [`cell_starts`]).
+fn bracket_levels(
+    f: &dyn Fn(f64, f64) -> Option<[f64; 2]>,
+    cell: [f64; 4],
+    corners: [[f64; 2]; 4],
+    out: &mut Vec<(bool, f64, f64)>,
+) {
+    let theta = corners.map(|c| c[0]);
+    let lo = theta.iter().fold(f64::INFINITY, |m, &t| m.min(t));
+    let hi = theta.iter().fold(f64::NEG_INFINITY, |m, &t| m.max(t));
+    if hi - lo > MAX_LEVELS as f64 * PI {
+        // The pitch is not resolved at all here: a cell would bracket every level.
+        return;
+    }
+    for level in (lo / PI).ceil() as i64..=(hi / PI).floor() as i64 {
+        let pitch = level as f64 * PI;
+        let shifted = corners.map(|c| Some([c[0] - pitch, c[1]]));
+        if let Some(shifted) = brackets(shifted) {
+            let g = |d: f64, s: f64| f(d, s).map(|r| [r[0] - pitch, r[1]]);
+            cell_starts(&g, cell, shifted, SUBDIVISIONS, out);
+        }
+    }
+}
+
 /// The residuals at a cell's corners (δ0 s0, δ1 s0, δ0 s1, δ1 s1), the pitch's from one level,
 /// when all are defined and both change sign among them.
 fn brackets(corners: [Option<[f64; 2]>; 4]) -> Option<[[f64; 2]; 4]> {
@@ -348,7 +500,7 @@ fn brackets(corners: [Option<[f64; 2]>; 4]) -> Option<[[f64; 2]; 4]> {
 }
 
 /// Halvings of a cell whose refinement failed.
-const SUBDIVISIONS: usize = 4;
+const SUBDIVISIONS: usize = 2;
 
 /// Starts from a bracketing cell: its refinement when that converges. Otherwise the cell is
 /// halved in both directions and its bracketing quarters are tried, `depth` times (both
