@@ -80,3 +80,12 @@ __all__ = [
     "__version__",
     "sheet",
 ]
+
+
+def __getattr__(name: str) -> object:
+    # slipfast.plot imports matplotlib: only when it is asked for.
+    if name == "plot":
+        import importlib
+
+        return importlib.import_module("slipfast.plot")
+    raise AttributeError(f"module 'slipfast' has no attribute {name!r}")
