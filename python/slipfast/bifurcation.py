@@ -6,7 +6,7 @@ plain arrays, so that they plot, save and compare without slipfast.
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from typing import Any, Literal
 
 import numpy as np
@@ -128,6 +128,8 @@ class BifurcationDiagram:
     gap_onsets, gap_closings : ndarray
         The parameter values where the gap opens (v̄_GP for the speed) or closes as the
         parameter increases, located to a relative 1e-10 of the range.
+    attrs : dict
+        The hopper's parameters, stance and tolerances; see :meth:`to_dataset`.
 
     """
 
@@ -139,6 +141,7 @@ class BifurcationDiagram:
     gap_upper: Array
     gap_onsets: Array
     gap_closings: Array
+    attrs: dict[str, Any] = field(default_factory=dict, repr=False, compare=False)
 
     @property
     def bifurcations(self) -> list[BifurcationPoint]:
@@ -155,6 +158,19 @@ class BifurcationDiagram:
         """The parameter values of the period doublings, increasing."""
         return np.array([b.p for b in self.bifurcations if b.kind == "period-doubling"])
 
+    def to_dataset(self) -> Any:
+        """The diagram as labelled data (see :mod:`slipfast.labelled`).
+
+        Branches are ragged, so their points share one dimension ``point`` with a ``branch``
+        index: ``p`` (the parameter), ``delta``, ``multiplier``, ``stable``. The bifurcations
+        have dimension ``bifurcation`` (``bifurcation_kind``, ``bifurcation_p``, ...), the gap
+        ``gap_sample`` (``gap_p``, ``gap_lower``, ``gap_upper``), its onsets and closings their
+        own. Attributes: the parameter, its range, the hopper, the stance.
+        """
+        from slipfast.labelled import finish
+
+        return finish({}, diagram_variables(self), {**diagram_attrs(self), **self.attrs})
+
 
 @dataclass(frozen=True)
 class OrbitDiagram:
@@ -169,18 +185,74 @@ class OrbitDiagram:
         the stride where the orbit left the map's domain.
     status : ndarray of int8
         Per speed: ``Status.OK``, or why the orbit ended (a stumble into the gap, ...).
+    attrs : dict
+        The hopper's parameters, stance and tolerances; see :meth:`to_dataset`.
 
     """
 
     v: Array
     points: Array
     status: npt.NDArray[np.int8]
+    attrs: dict[str, Any] = field(default_factory=dict, repr=False, compare=False)
+
+    def to_dataset(self) -> Any:
+        """The diagram as labelled data (see :mod:`slipfast.labelled`).
+
+        ``points`` over dimensions ``v`` and ``stride``, ``status`` over ``v``; attributes: the
+        hopper, the stance, ``transient``.
+        """
+        from slipfast.labelled import finish, variable
+
+        coords = {"v": variable(("v",), self.v)}
+        data = {
+            "points": variable(("v", "stride"), self.points, long_name="delta after transient"),
+            "status": variable(("v",), self.status),
+        }
+        return finish(coords, data, self.attrs)
 
     def scatter(self) -> tuple[Array, Array]:
         """The defined points as flat (v, δ) arrays, ready for a scatter plot."""
         vv = np.broadcast_to(self.v[:, None], self.points.shape)
         ok = np.isfinite(self.points)
         return vv[ok], self.points[ok]
+
+
+def diagram_attrs(d: BifurcationDiagram) -> dict[str, Any]:
+    """The attributes every diagram has."""
+    return {"parameter": d.parameter, "range_lo": d.range[0], "range_hi": d.range[1]}
+
+
+def diagram_variables(d: BifurcationDiagram, prefix: str = "") -> dict[str, Any]:
+    """The variables of a diagram's labelled form, their names and dimensions ``prefix``-ed."""
+    from slipfast.labelled import variable
+
+    def cat(arrays: list[Array]) -> Array:
+        return np.concatenate(arrays) if arrays else np.empty(0)
+
+    point = (f"{prefix}point",)
+    br = d.branches
+    bif = d.bifurcations
+    b = (f"{prefix}bifurcation",)
+    gap = (f"{prefix}gap_sample",)
+    return {
+        f"{prefix}branch": variable(point, cat([np.full(len(x), i) for i, x in enumerate(br)])),
+        f"{prefix}p": variable(point, cat([x.p for x in br]), long_name=d.parameter),
+        f"{prefix}delta": variable(point, cat([x.delta for x in br])),
+        f"{prefix}multiplier": variable(point, cat([x.multiplier for x in br])),
+        f"{prefix}stable": variable(
+            point, np.concatenate([x.stable for x in br]) if br else np.empty(0, dtype=bool)
+        ),
+        f"{prefix}bifurcation_kind": variable(b, np.array([x.kind for x in bif], dtype=str)),
+        f"{prefix}bifurcation_p": variable(b, np.array([x.p for x in bif], dtype=np.float64)),
+        f"{prefix}bifurcation_delta": variable(
+            b, np.array([x.delta for x in bif], dtype=np.float64)
+        ),
+        f"{prefix}gap_p": variable(gap, d.gap_p),
+        f"{prefix}gap_lower": variable(gap, d.gap_lower),
+        f"{prefix}gap_upper": variable(gap, d.gap_upper),
+        f"{prefix}gap_onsets": variable((f"{prefix}gap_onset",), d.gap_onsets),
+        f"{prefix}gap_closings": variable((f"{prefix}gap_closing",), d.gap_closings),
+    }
 
 
 def branch_from_core(parameter: str, raw: Any) -> Branch:

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import dataclasses
 import math
 from typing import Any, Literal, TypeGuard, cast, overload
 
@@ -26,6 +27,7 @@ from slipfast.bifurcation import (
     diagram_from_core,
 )
 from slipfast.exceptions import InvalidParameterError
+from slipfast.labelled import hopper_attrs
 from slipfast.nondimensional import Groups, groups_of, unit_hopper
 from slipfast.pitching import (
     PitchingBranch,
@@ -825,9 +827,13 @@ class Hopper:
             thread_count(n_threads),
             progress_callback(progress, vf.size, weight=100),
         )
+        integrator = _integrator(rtol, atol, max_steps, method)
+        attrs = hopper_attrs(self, stance, integrator)
+        attrs.update(n_max=int(n_max), k_max=int(k_max), tol=float(tol))
         return Basins(
             period.reshape(shape), status.reshape(shape), strides.reshape(shape),
             delta.reshape(shape),
+            inputs={"v": vf.reshape(shape), "delta0": df.reshape(shape)}, attrs=attrs,
         )  # fmt: skip
 
     def lyapunov(
@@ -896,9 +902,16 @@ class Hopper:
             thread_count(n_threads),
             progress_callback(progress, vf.size, weight=1000),
         )
+        attrs = hopper_attrs(self, stance, _integrator(rtol, atol, max_steps, method))
+        attrs.update(n_max=int(n_max), tol=float(tol), full=int(full))
+        inputs = {"v": vf.reshape(shape), "delta0": df.reshape(shape)}
         if scalar:
-            return LyapunovResult(float(exp[0]), int(its[0]), Status(int(st[0])))
-        return LyapunovResult(exp.reshape(shape), its.reshape(shape), st.reshape(shape))
+            return LyapunovResult(
+                float(exp[0]), int(its[0]), Status(int(st[0])), inputs=inputs, attrs=attrs
+            )
+        return LyapunovResult(
+            exp.reshape(shape), its.reshape(shape), st.reshape(shape), inputs=inputs, attrs=attrs
+        )
 
     def orbit_diagram(
         self,
@@ -962,7 +975,11 @@ class Hopper:
             thread_count(n_threads),
             progress_callback(progress, vf.size, weight=n_transient + n_keep),
         )
-        return OrbitDiagram(vf.copy(), points.reshape(vf.size, n_keep), status)
+        attrs = hopper_attrs(self, stance, _integrator(rtol, atol, max_steps, method))
+        attrs.update(transient=n_transient)
+        if np.all(df == df[0]):
+            attrs["delta0"] = float(df[0])
+        return OrbitDiagram(vf.copy(), points.reshape(vf.size, n_keep), status, attrs)
 
     def periodic_orbits(
         self,
@@ -1348,7 +1365,11 @@ class Hopper:
                 progress, total, weight=5_000 if stance == "gravity" else 500, unit="step"
             ),
         )
-        return diagram_from_core(name, lo_hi, raw)
+        attrs = hopper_attrs(self, stance, _integrator(rtol, atol, max_steps, method))
+        attrs.update(seeds=n_seeds, gap_samples=n_gap)
+        if name != "v":
+            attrs["v"] = float(speed)
+        return dataclasses.replace(diagram_from_core(name, lo_hi, raw), attrs=attrs)
 
     def _continuation_parameter(self, parameter: Any, v: Any) -> tuple[str, float]:
         """The parameter's name and the speed of a continuation, checked."""

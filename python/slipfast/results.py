@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from typing import Any
 
 import numpy as np
@@ -187,12 +187,17 @@ class LyapunovResult:
         K, the iterations summed: where the rule (3.2) stopped, N̄, or where the orbit ended.
     status : Status or ndarray of int8
         ``Status.OK``, or why the orbit ended (``STUMBLE`` into the gap, ``REVERSAL``, ...).
+    inputs, attrs : dict
+        What the sweep was computed from: the broadcast inputs (``v``, ``delta0``) and the
+        hopper's parameters, stance and tolerances; see :meth:`to_dataset`.
 
     """
 
     exponent: FloatOrArray
     iterations: int | npt.NDArray[np.uint64]
     status: StatusOrArray
+    inputs: dict[str, Any] = field(default_factory=dict, repr=False, compare=False)
+    attrs: dict[str, Any] = field(default_factory=dict, repr=False, compare=False)
 
     @property
     def chaotic(self) -> bool | npt.NDArray[np.bool_]:
@@ -200,6 +205,23 @@ class LyapunovResult:
         e = np.asarray(self.exponent)
         out = np.asarray(np.nan_to_num(e, nan=-np.inf) > 0.0)
         return bool(out) if out.ndim == 0 else out
+
+    def to_dataset(self) -> Any:
+        """The exponents as labelled data (see :mod:`slipfast.labelled`).
+
+        Dimensions ``v`` (and ``delta0`` for a grid of starts); variables ``exponent``,
+        ``iterations``, ``status``; attributes: the hopper, the stance, ``n_max``, ``tol``.
+        """
+        from slipfast.labelled import finish, grid, variable
+
+        shape = np.shape(self.exponent)
+        dims, coords = grid(self.inputs, shape)
+        data = {
+            "exponent": variable(dims, self.exponent, long_name="Lyapunov exponent (3.1)"),
+            "iterations": variable(dims, self.iterations, long_name="iterations K summed"),
+            "status": variable(dims, np.asarray(self.status, dtype=np.int8)),
+        }
+        return finish(coords, data, self.attrs)
 
 
 @dataclass(frozen=True)
@@ -218,6 +240,9 @@ class Basins:
         Strides taken to settle, to fail, or the bound.
     delta : ndarray
         The smallest δ of the settled orbit (NaN otherwise): tells apart coexisting attractors.
+    inputs, attrs : dict
+        What the sweep was computed from: the broadcast inputs (``v``, ``delta0``) and the
+        hopper's parameters, stance and tolerances; see :meth:`to_dataset`.
 
     """
 
@@ -225,6 +250,26 @@ class Basins:
     status: npt.NDArray[np.int8]
     strides: npt.NDArray[np.uint32]
     delta: npt.NDArray[np.float64]
+    inputs: dict[str, Any] = field(default_factory=dict, repr=False, compare=False)
+    attrs: dict[str, Any] = field(default_factory=dict, repr=False, compare=False)
+
+    def to_dataset(self) -> Any:
+        """The basins as labelled data (see :mod:`slipfast.labelled`).
+
+        Dimensions ``v`` and ``delta0`` for a grid of starts; variables ``period``,
+        ``status``, ``strides``, ``delta`` (the settled orbit's smallest δ); attributes: the
+        hopper, the stance, ``n_max``, ``k_max``, ``tol``.
+        """
+        from slipfast.labelled import finish, grid, variable
+
+        dims, coords = grid(self.inputs, self.period.shape)
+        data = {
+            "period": variable(dims, self.period, long_name="period of the settled orbit"),
+            "status": variable(dims, self.status),
+            "strides": variable(dims, self.strides),
+            "delta": variable(dims, self.delta, long_name="smallest delta of the orbit"),
+        }
+        return finish(coords, data, self.attrs)
 
     @property
     def settled(self) -> npt.NDArray[np.bool_]:

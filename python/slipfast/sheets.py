@@ -9,7 +9,8 @@ diagram in the stiffness group per value of g̃, for the unit hopper of the nond
 from __future__ import annotations
 
 from collections.abc import Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, field
+from typing import Any
 
 import numpy as np
 import numpy.typing as npt
@@ -49,6 +50,8 @@ class Sheet:
     slices : list of BifurcationDiagram
         One per g̃, in the stiffness group (its ``parameter`` is the spring's constant of the
         unit hopper, ``"k"`` or ``"c"``).
+    attrs : dict
+        The hopper's parameters, stance and tolerances; see :meth:`to_dataset`.
 
     """
 
@@ -58,6 +61,7 @@ class Sheet:
     stance: str
     g_tilde: Array
     slices: list[BifurcationDiagram]
+    attrs: dict[str, Any] = field(default_factory=dict, repr=False, compare=False)
 
     def _curve(self, pick: str) -> tuple[Array, Array]:
         g: list[float] = []
@@ -87,6 +91,40 @@ class Sheet:
     def gap_closings(self) -> tuple[Array, Array]:
         """Where the gap closes with increasing stiffness group, as points (g̃, stiffness)."""
         return self._curve("gap_closings")
+
+    def to_dataset(self) -> Any:
+        """The sheet as labelled data (see :mod:`slipfast.labelled`).
+
+        The branch points of every slice share the dimension ``point``: the stiffness group
+        (``k_tilde`` or ``c_tilde``), ``g_tilde``, ``delta``, ``multiplier``, ``stable``. Each
+        boundary has its own dimension (``saddle_node``, ``period_doubling``, ``gap_onset``,
+        ``gap_closing``) with its points' ``<boundary>_g_tilde`` and ``<boundary>_<stiffness>``.
+        ``g_tilde`` is also the slices' coordinate. Attributes: the law, the group, β, the
+        stance and the sheet's settings.
+        """
+        from slipfast.labelled import finish, variable
+
+        k, g, delta, mult = self.points()
+        data: dict[str, Any] = {
+            self.stiffness: variable(("point",), k),
+            "point_g_tilde": variable(("point",), g),
+            "delta": variable(("point",), delta),
+            "multiplier": variable(("point",), mult),
+            "stable": variable(("point",), np.abs(mult) < 1.0),
+        }
+        for name in ("saddle_node", "period_doubling", "gap_onset", "gap_closing"):
+            bg, bk = getattr(self, name + "s")
+            data[f"{name}_g_tilde"] = variable((name,), bg)
+            data[f"{name}_{self.stiffness}"] = variable((name,), bk)
+        coords = {"g_tilde": variable(("g_tilde",), self.g_tilde)}
+        attrs = {
+            "law": self.law,
+            "stiffness": self.stiffness,
+            "beta": self.beta,
+            "stance": self.stance,
+            **self.attrs,
+        }
+        return finish(coords, data, attrs)
 
     def points(self) -> tuple[Array, Array, Array, Array]:
         """Every branch point as flat arrays (stiffness, g̃, δ̄, multiplier), for a surface."""
@@ -190,7 +228,10 @@ def sheet(
         progress_callback(progress, g.size, weight=100_000 if stance == "gravity" else 5_000),
     )
     slices = [diagram_from_core(constant, (lo, hi), d) for d in raw]
-    return Sheet(law, group, float(beta), stance, g.copy(), slices)
+    attrs: dict[str, Any] = {f"{group}_lo": lo, f"{group}_hi": hi, "seeds": seeds}
+    if stance == "gravity":
+        attrs.update(rtol=rtol, atol=atol, max_steps=max_steps, method=method)
+    return Sheet(law, group, float(beta), stance, g.copy(), slices, attrs)
 
 
 __all__ = ["Sheet", "sheet"]
