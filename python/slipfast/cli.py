@@ -1,0 +1,338 @@
+"""The ``slipfast`` command: one-off computations on a hopper given by options or a file.
+
+::
+
+    slipfast map --v 5 --delta 0.1 0.3 0.5              # return map P₂ of (2.20)
+    slipfast fixed-points --v 4 5 6 --format csv        # gaits and multipliers (2.24)
+    slipfast lyapunov --v-range 1.515 1.7162 50         # exponents (3.1)–(3.2), Figure 12
+    slipfast bifurcation --range 3 14 --format json     # branches, saddle nodes, the gap
+
+The hopper is the paper's Figure 7 one (k = 100, m = 1, η0 = 1.5, β = 1.25) unless options or
+``--hopper FILE`` (TOML or JSON with the keys of the options: ``spring``, ``k`` or ``c``, ``m``,
+``eta0``, ``beta``, ``g``, ``d``, ``inertia``, ``protocol``) say otherwise; options override the
+file. Exit codes: 0 done, 2 bad options or parameters (the message names them), 1 a failure
+to read or write a file.
+"""
+
+from __future__ import annotations
+
+import argparse
+import csv
+import io
+import json
+import math
+import sys
+import tomllib
+from collections.abc import Sequence
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from slipfast.hopper import Hopper
+from slipfast.pitching import PitchingFixedPoints
+from slipfast.springs import AirSpring, AirSpringLLS, LinearSpring, Spring
+from slipfast.status import Status
+
+# Figure 7's hopper: the defaults of every option.
+DEFAULTS: dict[str, Any] = {
+    "spring": "linear",
+    "k": 100.0,
+    "m": 1.0,
+    "eta0": 1.5,
+    "beta": 1.25,
+    "g": 9.81,
+    "d": 0.0,
+    "inertia": None,
+    "protocol": "inertial",
+}
+SPRINGS = {"linear": "k", "air": "c", "air-lls": "c"}
+HOPPER_KEYS = frozenset(DEFAULTS) | {"c"}
+
+EXIT_OK, EXIT_IO, EXIT_USAGE = 0, 1, 2
+
+
+class UsageError(Exception):
+    """A bad option, parameter or hopper file: exit code 2."""
+
+
+class FileFailure(Exception):
+    """A file that cannot be read or written: exit code 1."""
+
+
+def _hopper_options(p: argparse.ArgumentParser) -> None:
+    g = p.add_argument_group("hopper (default: Figure 7's)")
+    g.add_argument("--hopper", metavar="FILE", help="a TOML or JSON file with the hopper's keys")
+    g.add_argument("--spring", choices=sorted(SPRINGS), help="leg-spring law (default linear)")
+    g.add_argument("--k", type=float, help="linear stiffness k (default 100)")
+    g.add_argument("--c", type=float, help="air-spring constant c")
+    g.add_argument("--m", type=float, help="mass (default 1)")
+    g.add_argument("--eta0", type=float, help="leg rest length η0 (default 1.5)")
+    g.add_argument("--beta", type=float, help="touchdown angle β (default 1.25)")
+    g.add_argument("--g", type=float, help="gravity (default 9.81)")
+    g.add_argument("--d", type=float, help="hip offset d (default 0)")
+    g.add_argument("--inertia", type=float, help="pitch inertia I (needed for d > 0)")
+    g.add_argument("--protocol", choices=["inertial", "body"], help="leg placement (d > 0)")
+    o = p.add_argument_group("output")
+    o.add_argument("--stance", choices=["gravity-free", "gravity"], help="stance model")
+    o.add_argument(
+        "--format", choices=["table", "csv", "json"], default="table", help="(default table)"
+    )
+    o.add_argument("--output", "-o", metavar="FILE", help="write here instead of stdout")
+
+
+def _read_file(path: str) -> dict[str, Any]:
+    file = Path(path)
+    try:
+        text = file.read_bytes()
+    except OSError as err:
+        raise FileFailure(f"cannot read the hopper file {path}: {err.strerror}") from None
+    try:
+        data = tomllib.loads(text.decode()) if file.suffix == ".toml" else json.loads(text)
+    except (ValueError, UnicodeDecodeError) as err:
+        raise UsageError(f"the hopper file {path} is not valid TOML or JSON: {err}") from None
+    if not isinstance(data, dict):
+        raise UsageError(f"the hopper file {path} must hold a table of hopper keys")
+    unknown = set(data) - HOPPER_KEYS
+    if unknown:
+        raise UsageError(
+            f"unknown key(s) in {path}: {', '.join(sorted(unknown))}; "
+            f"known: {', '.join(sorted(HOPPER_KEYS))}"
+        )
+    return data
+
+
+def hopper_from(args: argparse.Namespace) -> Hopper:
+    """The hopper of the options and ``--hopper`` file, over Figure 7's defaults."""
+    values = dict(DEFAULTS)
+    if args.hopper:
+        values.update(_read_file(args.hopper))
+    for key in HOPPER_KEYS:
+        given = getattr(args, key, None)
+        if given is not None:
+            values[key] = given
+    law = values["spring"]
+    if law not in SPRINGS:
+        raise UsageError(f"spring must be one of {', '.join(sorted(SPRINGS))}; got {law!r}")
+    constant = SPRINGS[law]
+    if constant == "c" and values.get("c") is None:
+        raise UsageError(f"the {law} spring needs its constant: --c (or c in the hopper file)")
+    try:
+        spring: Spring
+        if law == "linear":
+            spring = LinearSpring(float(values["k"]))
+        elif law == "air":
+            spring = AirSpring(float(values["c"]))
+        else:
+            spring = AirSpringLLS(float(values["c"]))
+        return Hopper(
+            spring,
+            m=values["m"],
+            eta0=values["eta0"],
+            beta=values["beta"],
+            g=values["g"],
+            d=values["d"],
+            inertia=values["inertia"],
+            protocol=values["protocol"],
+        )
+    except (TypeError, ValueError) as err:
+        raise UsageError(str(err)) from None
+
+
+def _range(name: str, lo: float, hi: float, n: float) -> np.ndarray:
+    if not (math.isfinite(lo) and math.isfinite(hi) and lo < hi):
+        raise UsageError(f"{name} needs lo < hi, both finite; got {lo}, {hi}")
+    if n != int(n) or n < 2:
+        raise UsageError(f"{name} needs a point count ≥ 2; got {n}")
+    return np.linspace(lo, hi, int(n))
+
+
+def _speeds(args: argparse.Namespace) -> np.ndarray:
+    if args.v_range is not None:
+        return _range("--v-range", *args.v_range)
+    return np.asarray(args.v, dtype=np.float64)
+
+
+Table = tuple[list[str], list[list[Any]]]
+
+
+def cmd_map(h: Hopper, args: argparse.Namespace) -> Table:
+    """Return map rows: v, δ, δ_next, Δψ, dδ_next/dδ, status."""
+    v = _speeds(args)
+    if args.delta_range is not None:
+        delta = _range("--delta-range", *args.delta_range)
+    elif args.delta is not None:
+        delta = np.asarray(args.delta, dtype=np.float64)
+    else:
+        lo, hi = h.touchdown_range
+        delta = np.linspace(lo, hi, 12)[1:-1]
+    vv, dd = (a.ravel() for a in np.meshgrid(v, delta, indexing="ij"))
+    res = h.return_map(vv, dd, stance=args.stance, derivative=h.d == 0.0)
+    sweep = getattr(res, "sweep", None)
+    cols = ["v", "delta", "delta_next", "sweep", "ddelta", "status"]
+    rows = [
+        [float(a), float(b), float(c), _opt(sweep, i), _opt(res.ddelta, i), Status(int(s)).name]
+        for i, (a, b, c, s) in enumerate(
+            zip(vv, dd, np.asarray(res.delta), np.atleast_1d(res.status), strict=True)
+        )
+    ]
+    return cols, rows
+
+
+def _opt(a: Any, i: int) -> float | None:
+    if a is None:
+        return None
+    return float(np.asarray(a).ravel()[i])
+
+
+def cmd_fixed_points(h: Hopper, args: argparse.Namespace) -> Table:
+    """Fixed-point rows: v, δ̄, the multiplier(s), stable."""
+    rows: list[list[Any]] = []
+    for v in _speeds(args):
+        found = h.fixed_points(float(v), stance=args.stance, progress=False)
+        if isinstance(found, PitchingFixedPoints):
+            for i in range(len(found.delta)):
+                rows.append(
+                    [float(v), float(found.delta[i]), float(found.theta[i]),
+                     float(found.omega[i]), float(np.abs(found.multipliers[i]).max()),
+                     bool(found.stable[i])]
+                )  # fmt: skip
+        else:
+            for d, mu, st in zip(found.delta, found.multiplier, found.stable, strict=True):
+                rows.append([float(v), float(d), float(mu), bool(st)])
+    if h.pitching:
+        return ["v", "delta", "theta", "omega", "max_abs_multiplier", "stable"], rows
+    return ["v", "delta", "multiplier", "stable"], rows
+
+
+def cmd_lyapunov(h: Hopper, args: argparse.Namespace) -> Table:
+    """Lyapunov rows: v, λ, K, status."""
+    v = _speeds(args)
+    res = h.lyapunov(v, n_max=args.n_max, tol=args.tol, stance=args.stance, progress=False)
+    exp = np.atleast_1d(res.exponent)
+    its = np.atleast_1d(res.iterations)
+    st = np.atleast_1d(res.status)
+    rows = [
+        [float(a), float(b), int(c), Status(int(s)).name]
+        for a, b, c, s in zip(v, exp, its, st, strict=True)
+    ]
+    return ["v", "exponent", "iterations", "status"], rows
+
+
+def cmd_bifurcation(h: Hopper, args: argparse.Namespace) -> Table:
+    """Bifurcation rows: each located event (saddle node, doubling, gap onset or closing)."""
+    lo, hi = args.range
+    d = h.bifurcation_diagram((lo, hi), parameter=args.parameter, stance=args.stance,
+                              progress=False)  # fmt: skip
+    rows: list[list[Any]] = [[b.kind, b.p, b.delta, b.multiplier] for b in d.bifurcations]
+    rows += [["gap-onset", float(p), None, None] for p in d.gap_onsets]
+    rows += [["gap-closing", float(p), None, None] for p in d.gap_closings]
+    for i, br in enumerate(d.branches):
+        for end, where in zip(br.ends, ("start", "end"), strict=True):
+            rows.append([f"branch-{i}-{where}:{end.reason}", end.p, end.delta, None])
+    rows.sort(key=lambda r: float(r[1]))
+    return ["event", args.parameter, "delta", "multiplier"], rows
+
+
+def render(cols: list[str], rows: list[list[Any]], fmt: str) -> str:
+    """The rows as an aligned table, CSV or JSON (a list of records)."""
+    if fmt == "json":
+        return json.dumps([dict(zip(cols, r, strict=True)) for r in rows], indent=1) + "\n"
+    if fmt == "csv":
+        buf = io.StringIO()
+        w = csv.writer(buf, lineterminator="\n")
+        w.writerow(cols)
+        w.writerows(["" if x is None else x for x in r] for r in rows)
+        return buf.getvalue()
+
+    def cell(x: Any) -> str:
+        if x is None:
+            return "–"
+        if isinstance(x, float):
+            return f"{x:.10g}"
+        return str(x)
+
+    text = [[cell(x) for x in r] for r in rows]
+    widths = [max([len(c)] + [len(r[i]) for r in text]) for i, c in enumerate(cols)]
+    lines = ["  ".join(c.rjust(w) for c, w in zip(cols, widths, strict=True))]
+    lines += ["  ".join(x.rjust(w) for x, w in zip(r, widths, strict=True)) for r in text]
+    return "\n".join(lines) + "\n"
+
+
+def parser() -> argparse.ArgumentParser:
+    """The command line."""
+    top = argparse.ArgumentParser(
+        prog="slipfast",
+        description="SLIP running model (Ghigliazza et al. 2003): maps, gaits, exponents.",
+    )
+    sub = top.add_subparsers(dest="command", required=True, metavar="COMMAND")
+
+    def speeds(p: argparse.ArgumentParser, default: list[float] | None) -> None:
+        p.add_argument("--v", type=float, nargs="+", default=default, help="speed(s) v̄")
+        p.add_argument("--v-range", type=float, nargs=3, metavar=("LO", "HI", "N"))
+
+    p = sub.add_parser("map", help="the return map at speeds and touchdown angles")
+    speeds(p, [5.0])
+    p.add_argument("--delta", type=float, nargs="+", help="touchdown angles δ")
+    p.add_argument("--delta-range", type=float, nargs=3, metavar=("LO", "HI", "N"))
+    _hopper_options(p)
+    p.set_defaults(run=cmd_map)
+
+    p = sub.add_parser("fixed-points", help="period-1 gaits with their multipliers")
+    speeds(p, [5.0])
+    _hopper_options(p)
+    p.set_defaults(run=cmd_fixed_points)
+
+    p = sub.add_parser("lyapunov", help="Lyapunov exponents (3.1) over speeds")
+    speeds(p, None)
+    p.add_argument("--n-max", type=int, default=10_000, help="N̄ of (3.2) (default 10000)")
+    p.add_argument("--tol", type=float, default=1e-6, help="ε of (3.2) (default 1e-6)")
+    _hopper_options(p)
+    p.set_defaults(run=cmd_lyapunov)
+
+    p = sub.add_parser("bifurcation", help="saddle nodes, doublings and the gap over a range")
+    p.add_argument("--range", type=float, nargs=2, required=True, metavar=("LO", "HI"))
+    p.add_argument("--parameter", default="v", help="v (default), beta, k, c, g, m, eta0")
+    _hopper_options(p)
+    p.set_defaults(run=cmd_bifurcation)
+    return top
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    """Run the command; returns its exit code."""
+    top = parser()
+    args = top.parse_args(argv)
+    if getattr(args, "v", None) is None and getattr(args, "v_range", None) is None:
+        if args.command == "lyapunov":
+            top.exit(EXIT_USAGE, "slipfast lyapunov: give --v or --v-range\n")
+    try:
+        hopper = hopper_from(args)
+        cols, rows = args.run(hopper, args)
+        text = render(cols, rows, args.format)
+        if args.output:
+            try:
+                Path(args.output).write_text(text)
+            except OSError as err:
+                raise FileFailure(f"cannot write {args.output}: {err.strerror}") from None
+        else:
+            sys.stdout.write(text)
+    except UsageError as err:
+        print(f"slipfast {args.command}: {err}", file=sys.stderr)
+        return EXIT_USAGE
+    except FileFailure as err:
+        print(f"slipfast {args.command}: {err}", file=sys.stderr)
+        return EXIT_IO
+    except ValueError as err:
+        # The library's InvalidParameterError names the parameter and its range.
+        print(f"slipfast {args.command}: {err}", file=sys.stderr)
+        return EXIT_USAGE
+    return EXIT_OK
+
+
+def main_exit() -> None:
+    """The installed ``slipfast`` command: :func:`main`'s code as the process's exit status."""
+    sys.exit(main())
+
+
+if __name__ == "__main__":
+    main_exit()
