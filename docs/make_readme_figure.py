@@ -1,4 +1,4 @@
-"""Draw the README's picture: Figure 3's sweep angles and Figure 7's return maps.
+"""Draw the README's picture: Figure 3's sweep angles and return maps of its hopper (Figure 6's).
 
 Run after installing slipfast and matplotlib::
 
@@ -55,7 +55,7 @@ def main() -> None:
         xlabel=r"$\delta_n$ (rad)",
         ylabel=r"$\delta_{n+1}$ (rad)",
         ylim=(-0.38, 1.6),
-        title="Return map P₂ (2.20), Figure 7\n(bars: the gap, where the hopper stumbles)",
+        title="Return map P₂ (2.20) of Figure 6's hopper\n(bars: the gap, where the hopper stumbles)",
     )
     ax2.legend(fontsize=8, loc="upper left")
     fig.suptitle("slipfast: k = 100, m = 1, η0 = 1.5, β = 1.25, gravity-free stance (section 2.1)")

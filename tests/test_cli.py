@@ -16,7 +16,7 @@ import pytest
 import slipfast
 from slipfast.cli import main
 
-FIG7 = slipfast.Hopper(slipfast.LinearSpring(100.0), eta0=1.5, beta=1.25)
+FIG3 = slipfast.Hopper(slipfast.LinearSpring(100.0), eta0=1.5, beta=1.25)
 
 
 def run(capsys, *argv):
@@ -29,7 +29,7 @@ def test_map_table_is_the_return_map(capsys):
     code, out, _ = run(capsys, "map", "--v", "5", "--delta", "0.1", "0.3", "--format", "json")
     assert code == 0
     rows = json.loads(out)
-    ref = FIG7.return_map(5.0, np.array([0.1, 0.3]), derivative=True)
+    ref = FIG3.return_map(5.0, np.array([0.1, 0.3]), derivative=True)
     np.testing.assert_array_equal([r["delta_next"] for r in rows], ref.delta)
     np.testing.assert_array_equal([r["ddelta"] for r in rows], ref.ddelta)
     assert [r["status"] for r in rows] == ["OK", "OK"]
@@ -40,15 +40,15 @@ def test_fixed_points_csv_over_speeds(capsys):
     assert code == 0
     rows = list(csv.DictReader(io.StringIO(out)))
     at5 = [r for r in rows if float(r["v"]) == 5.0]
-    fp = FIG7.fixed_points(5.0)
+    fp = FIG3.fixed_points(5.0)
     np.testing.assert_allclose([float(r["delta"]) for r in at5], fp.delta, rtol=1e-15)
     assert [r["stable"] for r in at5] == [str(bool(s)) for s in fp.stable]
-    # v̄ = 4 is below Figure 7's saddle node: no gaits.
+    # v̄ = 4 is below Figure 3's hopper's saddle node: no gaits.
     assert not [r for r in rows if float(r["v"]) == 4.0]
 
 
 def test_hopper_file_and_options(tmp_path, capsys):
-    # Figure 8(a)'s hopper from a TOML file (k = 100? no: the file says 20), one option overriding.
+    # A hopper from a TOML file, with one option overriding it.
     f = tmp_path / "hopper.toml"
     f.write_text('spring = "linear"\nk = 20.0\neta0 = 1.5\nbeta = 1.0\n')
     code, out, _ = run(capsys, "fixed-points", "--hopper", str(f), "--beta", "1.1", "--v", "6",
@@ -70,7 +70,7 @@ def test_lyapunov_rows(capsys):
     code, out, _ = run(capsys, "lyapunov", "--v", *map(str, v), "--n-max", "500", "--format",
                        "json")  # fmt: skip
     assert code == 0
-    ref = FIG7.lyapunov(np.array(v), n_max=500, progress=False)
+    ref = FIG3.lyapunov(np.array(v), n_max=500, progress=False)
     got = json.loads(out)
     np.testing.assert_array_equal([r["exponent"] for r in got], ref.exponent)
     np.testing.assert_array_equal([r["iterations"] for r in got], ref.iterations)
@@ -83,7 +83,7 @@ def test_bifurcation_events_include_the_saddle_node(capsys, tmp_path):
     assert code == 0 and out == ""
     events = json.loads(out_file.read_text())
     sn = [e["v"] for e in events if e["event"] == "saddle-node"]
-    assert sn == pytest.approx([FIG7.saddle_node_speed()], rel=1e-8)
+    assert sn == pytest.approx([FIG3.saddle_node_speed()], rel=1e-8)
     assert any(e["event"] == "gap-onset" for e in events)
 
 
@@ -142,6 +142,6 @@ def test_the_command_is_installed():
         capture_output=True, text=True, check=False,
     )  # fmt: skip
     assert done.returncode == 0 and math.isclose(
-        float(done.stdout.splitlines()[1].split()[2]), FIG7.return_map(5.0, 0.3).delta,
+        float(done.stdout.splitlines()[1].split()[2]), FIG3.return_map(5.0, 0.3).delta,
         rel_tol=1e-9,
     )  # fmt: skip

@@ -1,4 +1,4 @@
-"""``python -m slipfast``: a first look at the gravity-free return map of Figure 7."""
+"""``python -m slipfast``: a first look at the gravity-free return map of Figure 6(c)."""
 
 from __future__ import annotations
 
@@ -22,7 +22,7 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--m", type=float, default=1.0, help="mass (default 1)")
     parser.add_argument("--eta0", type=float, default=1.5, help="rest length (default 1.5)")
     parser.add_argument("--beta", type=float, default=1.25, help="touchdown angle (default 1.25)")
-    parser.add_argument("--v", type=float, default=5.0, help="speed v̄ (default 5, Figure 7)")
+    parser.add_argument("--v", type=float, default=5.0, help="speed v̄ (default 5, Figure 6(c))")
     parser.add_argument("--points", type=int, default=12, help="rows of the table")
     args = parser.parse_args(argv)
     try:

@@ -7,7 +7,7 @@
     slipfast lyapunov --v-range 1.515 1.7162 50         # exponents (3.1)–(3.2), Figure 12
     slipfast bifurcation --range 3 14 --format json     # branches, saddle nodes, the gap
 
-The hopper is the paper's Figure 7 one (k = 100, m = 1, η0 = 1.5, β = 1.25) unless options or
+The hopper is the paper's Figures 3 and 6 one (k = 100, m = 1, η0 = 1.5, β = 1.25) unless options or
 ``--hopper FILE`` (TOML or JSON with the keys of the options: ``spring``, ``k`` or ``c``, ``m``,
 ``eta0``, ``beta``, ``g``, ``d``, ``inertia``, ``protocol``) say otherwise; options override the
 file. Exit codes: 0 done, 2 bad options or parameters (the message names them), 1 a failure
@@ -34,7 +34,7 @@ from slipfast.pitching import PitchingFixedPoints
 from slipfast.springs import AirSpring, AirSpringLLS, LinearSpring, Spring
 from slipfast.status import Status
 
-# Figure 7's hopper: the defaults of every option.
+# Figures 3 and 6's hopper: the defaults of every option.
 DEFAULTS: dict[str, Any] = {
     "spring": "linear",
     "k": 100.0,
@@ -61,7 +61,7 @@ class FileFailure(Exception):
 
 
 def _hopper_options(p: argparse.ArgumentParser) -> None:
-    g = p.add_argument_group("hopper (default: Figure 7's)")
+    g = p.add_argument_group("hopper (default: Figures 3 and 6's)")
     g.add_argument("--hopper", metavar="FILE", help="a TOML or JSON file with the hopper's keys")
     g.add_argument("--spring", choices=sorted(SPRINGS), help="leg-spring law (default linear)")
     g.add_argument("--k", type=float, help="linear stiffness k (default 100)")
@@ -103,7 +103,7 @@ def _read_file(path: str) -> dict[str, Any]:
 
 
 def hopper_from(args: argparse.Namespace) -> Hopper:
-    """The hopper of the options and ``--hopper`` file, over Figure 7's defaults."""
+    """The hopper of the options and ``--hopper`` file, over Figure 3's defaults."""
     values = dict(DEFAULTS)
     if args.hopper:
         values.update(_read_file(args.hopper))

@@ -1,4 +1,4 @@
-"""Pictures of simulated runs (slipfast.plot.trajectory): the artists hold the run's samples."""
+"""Pictures of simulated runs (slipfast.plot.motion): the artists hold the run's samples."""
 
 from __future__ import annotations
 
@@ -16,9 +16,9 @@ import numpy as np
 import pytest
 
 import slipfast
-import slipfast.plot.trajectory as plot_module
+import slipfast.plot.motion as plot_module
 from slipfast import Status
-from slipfast.plot.trajectory import phase_portrait, pitch, trajectory
+from slipfast.plot.motion import phase_portrait, pitch, trajectory
 
 ETA0, BETA = 1.5, 1.0  # Figures 4(d) and 5: k = 100, m = 1, η0 = 1.5, β = 1
 FIG5A = {"d": 0.015, "inertia": 2.25e-2}

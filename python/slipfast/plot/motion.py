@@ -75,7 +75,7 @@ def trajectory(
     Figure 4(d): the stable gait at v = 8 of k = 100, m = 1, η0 = 1.5, β = 1.
 
     >>> import slipfast
-    >>> from slipfast.plot.trajectory import trajectory
+    >>> from slipfast.plot.motion import trajectory
     >>> hopper = slipfast.Hopper(slipfast.LinearSpring(100.0), eta0=1.5, beta=1.0)
     >>> delta = hopper.fixed_points(8.0, stance="gravity").delta[0]
     >>> ax = trajectory(hopper.simulate(8.0, delta, strides=3, stance="gravity"))
@@ -128,7 +128,7 @@ def pitch(
     Figure 5(a): the slowly pitching gait at v = 7.93.
 
     >>> import slipfast
-    >>> from slipfast.plot.trajectory import pitch
+    >>> from slipfast.plot.motion import pitch
     >>> hopper = slipfast.Hopper(
     ...     slipfast.LinearSpring(100.0), eta0=1.5, beta=1.0, d=0.015, inertia=2.25e-2
     ... )
@@ -202,7 +202,7 @@ def phase_portrait(
 
     >>> import math
     >>> import slipfast
-    >>> from slipfast.plot.trajectory import phase_portrait
+    >>> from slipfast.plot.motion import phase_portrait
     >>> hopper = slipfast.Hopper(slipfast.LinearSpring(65.4), eta0=1.5, beta=math.pi / 4)
     >>> free = hopper.simulate(5.0, 0.2, stance="gravity-free")
     >>> full = hopper.simulate(5.0, 0.2, stance="gravity")
