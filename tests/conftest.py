@@ -8,6 +8,9 @@ from pathlib import Path
 
 from hypothesis import HealthCheck, settings
 
+# Pictures render off-screen: the README's and the docstrings' examples draw with pyplot.
+os.environ.setdefault("MPLBACKEND", "Agg")
+
 # The reference implementations live beside the tests and are imported as `reference`.
 sys.path.insert(0, str(Path(__file__).parent))
 

@@ -31,8 +31,10 @@ def test_command_line_demo_runs(capsys):
     assert "Hopper(LinearSpring(k=100.0)" in out and "random points" in out
 
 
-def test_readme_python_blocks_run(capsys):
-    """Every ```python block of the README runs, in order, in one namespace."""
+def test_readme_python_blocks_run(capsys, tmp_path, monkeypatch):
+    """Every ```python block of the README runs, in order, in one namespace (in a scratch
+    directory: the examples save pictures)."""
+    monkeypatch.chdir(tmp_path)
     blocks = re.findall(r"```python\n(.*?)```", README.read_text(encoding="utf-8"), re.S)
     assert len(blocks) >= 2
     namespace: dict[str, object] = {}

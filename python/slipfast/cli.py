@@ -10,8 +10,10 @@
 The hopper is the paper's Figures 3 and 6 one (k = 100, m = 1, η0 = 1.5, β = 1.25) unless options or
 ``--hopper FILE`` (TOML or JSON with the keys of the options: ``spring``, ``k`` or ``c``, ``m``,
 ``eta0``, ``beta``, ``g``, ``d``, ``inertia``, ``protocol``) say otherwise; options override the
-file. Exit codes: 0 done, 2 bad options or parameters (the message names them), 1 a failure
-to read or write a file.
+file. ``slipfast reproduce [--out DIR] [--only 3,8a,12] [--quick]`` makes every figure of the
+paper and a report (see :mod:`slipfast.reproduce`). Exit codes: 0 done, 2 bad options or
+parameters (the message names them), 1 a failure to read or write a file, 3 a reproduced
+number that disagrees with the paper beyond its tolerance and no documented slip explains.
 """
 
 from __future__ import annotations
@@ -49,7 +51,7 @@ DEFAULTS: dict[str, Any] = {
 SPRINGS = {"linear": "k", "air": "c", "air-lls": "c"}
 HOPPER_KEYS = frozenset(DEFAULTS) | {"c"}
 
-EXIT_OK, EXIT_IO, EXIT_USAGE = 0, 1, 2
+EXIT_OK, EXIT_IO, EXIT_USAGE, EXIT_DISAGREE = 0, 1, 2, 3
 
 
 class UsageError(Exception):
@@ -295,7 +297,38 @@ def parser() -> argparse.ArgumentParser:
     p.add_argument("--parameter", default="v", help="v (default), beta, k, c, g, m, eta0")
     _hopper_options(p)
     p.set_defaults(run=cmd_bifurcation)
+
+    p = sub.add_parser("reproduce", help="every figure of the paper and a report of its numbers")
+    p.add_argument("--out", default="slipfast-figures", help="directory (default slipfast-figures)")
+    p.add_argument("--only", help="figures to make, e.g. 3,8a,12 (8 is 8a and 8b)")
+    p.add_argument("--quick", action="store_true", help="reduced sweep resolution, < 1 minute")
+    p.add_argument("--no-progress", action="store_true", help="no progress bar")
+    p.set_defaults(run=None)
     return top
+
+
+def cmd_reproduce(args: argparse.Namespace) -> int:
+    """Make the figures and the report; print the comparison table."""
+    from slipfast.reproduce import reproduce, selected
+
+    only = None if args.only is None else [x for x in args.only.split(",") if x.strip()]
+    try:
+        selected(only)
+    except ValueError as err:
+        raise UsageError(str(err)) from None
+    try:
+        made = reproduce(args.out, only=only, quick=args.quick,
+                         progress=False if args.no_progress else None)  # fmt: skip
+    except OSError as err:
+        raise FileFailure(f"cannot write to {args.out}: {err.strerror or err}") from None
+    rows = [(c, m.key) for m in made for c in m.comparisons]
+    bad = [c for c, _ in rows if not (c.agrees or c.corrected)]
+    print(f"{len(made)} figures and report.md, report.html in {args.out}")
+    for c, _ in rows:
+        mark = "ok " if c.agrees else "fix" if c.corrected else "NO "
+        where = f"Figure {c.figure}" if c.figure[0].isdigit() else c.figure
+        print(f"  {mark} {where}: {c.quantity}: paper {c.paper}, slipfast {c.ours}")
+    return EXIT_OK if not bad else EXIT_DISAGREE
 
 
 def main(argv: Sequence[str] | None = None) -> int:
@@ -306,6 +339,8 @@ def main(argv: Sequence[str] | None = None) -> int:
         if args.command == "lyapunov":
             top.exit(EXIT_USAGE, "slipfast lyapunov: give --v or --v-range\n")
     try:
+        if args.command == "reproduce":
+            return cmd_reproduce(args)
         hopper = hopper_from(args)
         cols, rows = args.run(hopper, args)
         text = render(cols, rows, args.format)
