@@ -93,3 +93,17 @@ def test_bad_arguments():
         slipfast.sheet(slipfast.LinearSpring, 2.0, (0.3, 3.0), [0.1])
     with pytest.raises(ValueError, match="stiffness"):
         slipfast.sheet(slipfast.LinearSpring, 1.25, (3.0, 0.3), [0.1])
+
+
+def test_a_branch_in_the_lowest_decade_of_the_range_is_seeded():
+    """Figure 15(b)'s air spring at β = 1: the gaits end at c̃_SN = 0.316, in the first of the
+    range's 2.7 decades; evenly spaced seeds (the first at 0.64) missed the branch entirely."""
+    s = slipfast.sheet(slipfast.AirSpring, 1.0, (0.02, 10.0), [0.5], stance="gravity-free",
+                       gap_samples=0, progress=False)  # fmt: skip
+    _, c = s.saddle_nodes
+    assert c.size == 1 and 0.3 < c[0] < 0.33
+    # The fold is the gravity-free sweep's: the same at every g̃ (SPEC §3).
+    h = slipfast.Hopper(slipfast.AirSpring(float(c[0]) * 1.001), m=1.0, eta0=1.0, beta=1.0, g=0.5)
+    assert h.fixed_points(1.0).delta.size == 0
+    h = slipfast.Hopper(slipfast.AirSpring(float(c[0]) * 0.999), m=1.0, eta0=1.0, beta=1.0, g=0.5)
+    assert h.fixed_points(1.0).delta.size == 2

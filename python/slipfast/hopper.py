@@ -1301,8 +1301,9 @@ class Hopper:
     ) -> BifurcationDiagram:
         """Every branch of period-1 gaits over ``range`` of ``parameter``, and the gap.
 
-        Gaits are searched (:meth:`fixed_points`) at ``seeds`` evenly spaced parameter values
-        and each branch is followed over the whole range as by :meth:`branch`; a gait already
+        Gaits are searched (:meth:`fixed_points`) at ``seeds`` parameter values, evenly spaced
+        (geometrically over a positive range of a decade or more, as a stiffness's) and each
+        branch is followed over the whole range as by :meth:`branch`; a gait already
         on a branch seeds nothing, so each branch appears once (a branch that exists at none of
         the seed values is missed: raise ``seeds``). The gap is computed at ``gap_samples``
         values with both ends, and its onsets and closings are located by bisection.

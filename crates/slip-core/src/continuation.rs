@@ -842,7 +842,8 @@ fn stumble_intervals<S: Spring>(
 }
 
 /// The bifurcation diagram of period-1 gaits over `range` of `parameter`: branches seeded by
-/// fixed-point searches at `sampling.seeds` parameter values and each followed over the whole
+/// fixed-point searches at `sampling.seeds` parameter values (evenly spaced, or geometrically
+/// over a positive range of a decade or more) and each followed over the whole
 /// range (a seed already on a branch seeds nothing), the gap on `sampling.gap_samples`
 /// slices, and the gap's onsets and closings between them located by bisection.
 /// `between` is called after each seed search, each branch and each chunk of gap slices with
@@ -891,11 +892,24 @@ pub fn diagram<S: Spring + Clone>(
         hi: range.1,
     };
     let n_seeds = sampling.seeds;
+    // Over a positive range of a decade or more (a stiffness group's, say), the seeds are
+    // spaced geometrically: evenly spaced ones over (0.02, 10) all fell above the air spring's
+    // branch at β = 1, which ends at c̃ = 0.32.
+    let (lo, hi) = range;
+    let geometric = lo > 0.0 && hi >= 10.0 * lo;
+    let seed_q = |i: usize| {
+        let u = (i as f64 + 0.5) / n_seeds as f64;
+        if geometric {
+            (lo * (hi / lo).powf(u) - lo) / (hi - lo)
+        } else {
+            u
+        }
+    };
     // Seeds: every fixed point at each seed value.
     let mut seeds: Vec<(f64, f64)> = Vec::new();
     let mut failed: Option<Error> = None;
     for i in 0..n_seeds {
-        let q = (i as f64 + 0.5) / n_seeds as f64;
+        let q = seed_q(i);
         let mut work = || {
             let found = parameter
                 .apply(hopper, v, problem.p(q))
@@ -915,7 +929,7 @@ pub fn diagram<S: Spring + Clone>(
     let mut covered = vec![false; seeds.len()];
     let mut branches: Vec<Branch> = Vec::new();
     for i in 0..n_seeds {
-        let q = (i as f64 + 0.5) / n_seeds as f64;
+        let q = seed_q(i);
         let mut work = || {
             for j in 0..seeds.len() {
                 if covered[j] || seeds[j].0 != q {
