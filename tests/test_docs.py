@@ -41,3 +41,34 @@ def test_readme_python_blocks_run(capsys, tmp_path, monkeypatch):
     for block in blocks:
         exec(compile(block, str(README), "exec"), namespace)
     assert capsys.readouterr().out
+
+
+TUTORIAL = README.parent / "docs" / "tutorial.md"
+
+
+def test_tutorial_python_blocks_run(capsys, tmp_path, monkeypatch):
+    """The tutorial's blocks run in order in one namespace and save the pictures it shows."""
+    text = TUTORIAL.read_text(encoding="utf-8")
+    blocks = re.findall(r"```python\n(.*?)```", text, re.S)
+    assert len(blocks) >= 8
+    monkeypatch.chdir(tmp_path)
+    namespace: dict[str, object] = {}
+    for block in blocks:
+        exec(compile(block, str(TUTORIAL), "exec"), namespace)
+    shown = re.findall(r"\]\(images/(tutorial-[\w-]+\.png)\)", text)
+    assert shown and all((tmp_path / name).stat().st_size > 5000 for name in shown)
+    # The committed pictures are the ones the blocks make (python docs/make_tutorial_figures.py).
+    assert all((TUTORIAL.parent / "images" / name).exists() for name in shown)
+
+
+def test_the_api_reference_is_current():
+    """docs/api.md is what docs/make_api_reference.py writes from today's docstrings."""
+    import importlib.util
+
+    path = README.parent / "docs" / "make_api_reference.py"
+    spec = importlib.util.spec_from_file_location("make_api_reference", path)
+    assert spec is not None and spec.loader is not None
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    current = (README.parent / "docs" / "api.md").read_text(encoding="utf-8")
+    assert module.render() == current, "run: python docs/make_api_reference.py"
