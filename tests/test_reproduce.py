@@ -39,6 +39,8 @@ def test_the_reports_numbers_agree_with_the_paper_or_a_documented_slip(quick_run
         if line.startswith("| ") and not line.startswith("| figure")
     ]
     assert len(rows) >= 20
+    # Eight cells per row: a "|" inside a cell (|μ|) is escaped.
+    assert all(len(r) == 8 for r in rows), [r for r in rows if len(r) != 8]
     verdicts = {r[6] for r in rows}
     assert verdicts <= {"yes", "corrected (SPEC §4)"}, verdicts
     by_quantity = {r[1]: r for r in rows}

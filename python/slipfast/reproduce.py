@@ -153,11 +153,14 @@ def fig4(fig: Any, quick: bool) -> list[Comparison]:
             h = _hopper(k, beta)
             speed, note = v, ""
             fp = h.fixed_points(speed, stance="gravity")
+            found = "exists"
             if not np.any(fp.stable):
                 # Figure 4(d) upper: v = 8 is just below the computed saddle node (8.0007).
+                sn = h.saddle_node_speed(stance="gravity")
                 speed = 1.001 * v
                 fp = h.fixed_points(speed, stance="gravity")
-                note = f"drawn at v̄ = {speed:g}: v̄ = {v:g} lies just below the saddle node"
+                found = f"exists from v̄_SN = {sn:.5g}" if sn is not None else "none"
+                note = f"v̄ = {v:g} is just below the saddle node; drawn at v̄ = {speed:g}"
             stable = fp.delta[fp.stable]
             ax = axs[row, col]
             if stable.size:
@@ -166,8 +169,8 @@ def fig4(fig: Any, quick: bool) -> list[Comparison]:
                 ax.set_aspect("auto")
             ax.set_title(f"k = {k:g}, β = {beta}, v̄ = {speed:g}", fontsize=8)
             out.append(claim("4", f"stable gait, k = {k:g}, β = {beta}, v̄ = {v:g}",
-                             "exists", "exists" if stable.size else "none",
-                             bool(stable.size), note))  # fmt: skip
+                             "exists", found if stable.size else "none",
+                             bool(stable.size) and abs(speed / v - 1) < 2e-3, note))  # fmt: skip
     return out
 
 
@@ -200,7 +203,7 @@ def fig5(fig: Any, quick: bool) -> list[Comparison]:
         mods = np.abs(gaits.multipliers[i])
         out.append(claim(
             "5", f"({panel}) 1:1 gait (δ, θ, θ̇) = ({s[1]:.4f}, {s[2]:.4f}, {s[3]:.4f})",
-            "exists", f"exists, max |μ| = {mods.max():.4g}", True,
+            "exists", f"exists, max |μ| = {mods.max():.5g}", True,
             "the paper gives no stability; ours is on its energy level",
         ))  # fmt: skip
     return out
@@ -532,7 +535,7 @@ def write_report(made: Sequence[Made], folder: Path, quick: bool) -> None:
         "",
         "| " + " | ".join(HEADER) + " |",
         "|" + "---|" * len(HEADER),
-        *["| " + " | ".join(r) + " |" for r in rows],
+        *["| " + " | ".join(x.replace("|", "\\|") for x in r) + " |" for r in rows],
         "",
     ]
     for m in made:
