@@ -5,15 +5,24 @@
 
 use slip_core::ode::{Direction, Event, Limits, Observation, State, Tolerances, solve};
 use std::alloc::{GlobalAlloc, Layout, System};
+use std::cell::Cell;
 use std::sync::atomic::{AtomicUsize, Ordering};
 
 struct Counting;
 
 static ALLOCATIONS: AtomicUsize = AtomicUsize::new(0);
 
+thread_local! {
+    // Only the integrating thread's allocations count: the test harness's own thread allocates
+    // now and then (it did, four times, on a loaded machine).
+    static COUNTING: Cell<bool> = const { Cell::new(false) };
+}
+
 unsafe impl GlobalAlloc for Counting {
     unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
-        ALLOCATIONS.fetch_add(1, Ordering::Relaxed);
+        if COUNTING.try_with(Cell::get).unwrap_or(false) {
+            ALLOCATIONS.fetch_add(1, Ordering::Relaxed);
+        }
         // SAFETY: forwards the caller's contract to the system allocator.
         unsafe { System.alloc(layout) }
     }
@@ -52,6 +61,7 @@ fn integration_with_events_does_not_allocate() {
     };
     let start = State::<4>::new(0.4, 0.0, 0.0, 2.0);
     let before = ALLOCATIONS.load(Ordering::Relaxed);
+    COUNTING.with(|c| c.set(true));
     let sol = solve(
         rhs,
         0.0,
@@ -63,6 +73,7 @@ fn integration_with_events_does_not_allocate() {
         &events,
         &mut obs,
     );
+    COUNTING.with(|c| c.set(false));
     let after = ALLOCATIONS.load(Ordering::Relaxed);
     assert!(sol.is_ok());
     assert!(steps > 1000 && hits > 10, "{steps} steps, {hits} events");
