@@ -57,6 +57,7 @@ def test_the_reports_numbers_agree_with_the_paper_or_a_documented_slip(quick_run
         assert float(row[4].rstrip(" %")) <= tol
     corrected = [r for r in rows if r[6].startswith("corrected")]
     assert {r[1] for r in corrected} == {
+        "order of Δψ → π − 2β + 2δ as v̄ → ∞",
         "attracting period-2 gait at v̄ = 3.95",
         "chaos for the linear spring",
         "the larger fixed point disappears at",

@@ -139,6 +139,15 @@ def fig3(fig: Any, quick: bool) -> list[Comparison]:
         stumbles = bool(np.any(h.return_map(v, d).status == Status.STUMBLE))
         ours = "a" if top < low else "b" if top < high else "d" if stumbles else "c"
         out.append(claim("3", f"case at v̄ = {v}", f"({case})", f"({ours})", ours == case))
+    # SPEC §4.2: the sweep approaches π − 2β + 2δ as 1/v̄², not as the printed 1/v̄ of (2.30).
+    delta = 0.3
+    gaps = [PI - 2 * h.beta + 2 * delta - h.sweep_angle(v, delta) for v in (100.0, 200.0)]
+    rate = math.log2(gaps[0] / gaps[1])
+    out.append(Comparison(
+        "(2.30)", "order of Δψ → π − 2β + 2δ as v̄ → ∞", "1/v̄", f"1/v̄^{rate:.3f}", None,
+        False, note="the deviation is O(1/v̄²); (2.31), (B.8)–(B.10), (C.2), (C.3) inherit the "
+        "slip (SPEC §4.2)", corrected=abs(rate - 2.0) < 0.01,
+    ))  # fmt: skip
     return out
 
 
