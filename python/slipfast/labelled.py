@@ -102,9 +102,9 @@ def grid(
     for k, a in full.items():
         if k in used:
             continue
-        if np.all(a == a.flat[0]) if a.size else True:
-            # The same everywhere: an attribute-like scalar coordinate.
-            coords[k] = variable((), a.flat[0] if a.size else np.nan)
+        if a.size and np.all(a == a.flat[0]):
+            # The same everywhere: a scalar coordinate.
+            coords[k] = variable((), a.flat[0])
         else:
             coords[k] = variable(dims, a)
     return dims, coords

@@ -21,6 +21,7 @@ from typing import Any
 
 import numpy as np
 
+from slipfast._progress import AUTO_THRESHOLD, progress_callback
 from slipfast.exceptions import InvalidParameterError
 from slipfast.hopper import Hopper
 from slipfast.pitching import PitchingFixedPoints
@@ -480,12 +481,11 @@ def reproduce(
     keys = selected(only)
     folder = Path(out)
     folder.mkdir(parents=True, exist_ok=True)
-    bar = _bar(progress, len(keys))
+    # Every figure is long enough to show: the bar is on whenever tqdm is (unless silenced).
+    bar = progress_callback(progress, len(keys), weight=AUTO_THRESHOLD, unit="figure")
     made: list[Made] = []
     for key in keys:
         title, maker, size = FIGURES[key]
-        if bar is not None:
-            bar.set_description(f"Figure {key}")
         t0 = time.perf_counter()
         fig = plt.figure(figsize=size, layout="constrained")
         fig.suptitle(f"Figure {key}: {title}")
@@ -495,25 +495,9 @@ def reproduce(
         plt.close(fig)
         made.append(Made(key, title, png, comparisons, time.perf_counter() - t0))
         if bar is not None:
-            bar.update(1)
-    if bar is not None:
-        bar.close()
+            bar(len(made))
     write_report(made, folder, quick)
     return made
-
-
-def _bar(progress: bool | None, total: int) -> Any:
-    if progress is False:
-        return None
-    try:
-        from tqdm.auto import tqdm
-    except ImportError:
-        if progress:
-            raise ImportError(
-                "progress=True needs tqdm: pip install 'slipfast[progress]'"
-            ) from None
-        return None
-    return tqdm(total=total, unit="figure", leave=False)
 
 
 def _rows(made: Sequence[Made]) -> list[list[str]]:

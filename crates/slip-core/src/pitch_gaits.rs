@@ -350,9 +350,14 @@ pub(crate) fn orbit<S: Spring>(hopper: &Hopper<S>, e: Evaluation) -> PitchOrbit 
 const SAME: f64 = 1e-7;
 
 fn same_state(a: &Touchdown, b: &Touchdown) -> bool {
-    (a.delta - b.delta).abs() < SAME
-        && wrap(a.theta - b.theta).abs() < SAME
-        && (a.omega - b.omega).abs() < SAME * (1.0 + a.omega.abs())
+    same_start(&[a.delta, a.theta, a.omega], &[b.delta, b.theta, b.omega])
+}
+
+/// Whether two first strides (δ, θ, θ̇) are one, to [`SAME`].
+pub(crate) fn same_start(a: &[f64; 3], b: &[f64; 3]) -> bool {
+    (a[0] - b[0]).abs() < SAME
+        && wrap(a[1] - b[1]).abs() < SAME
+        && (a[2] - b[2]).abs() < SAME * (1.0 + a[2].abs())
 }
 
 /// The search's starting points (δ, θ, θ̇) for the first stride, in a fixed order.

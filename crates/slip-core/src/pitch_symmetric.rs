@@ -41,7 +41,7 @@ use crate::hopper::{Hopper, Params};
 use crate::hybrid::{StanceSystem, integrate};
 use crate::ode::State;
 use crate::pitch::{self, RigidBody, Touchdown};
-use crate::pitch_gaits::{Level, touchdown_height};
+use crate::pitch_gaits::{Level, same_start, touchdown_height};
 use crate::spring::Spring;
 use rayon::prelude::*;
 use std::f64::consts::PI;
@@ -318,12 +318,7 @@ pub fn symmetric_starts<S: Spring>(
     // Neighbouring cells of one crossing refine to one gait: it is solved once.
     let mut out: Vec<[f64; 3]> = Vec::with_capacity(refined.len());
     for (converged, x) in refined {
-        let repeated = converged
-            && out.iter().any(|y| {
-                (x[0] - y[0]).abs() < SAME
-                    && (x[1] - y[1]).abs() < SAME
-                    && (x[2] - y[2]).abs() < SAME * (1.0 + x[2].abs())
-            });
+        let repeated = converged && out.iter().any(|y| same_start(&x, y));
         if !repeated {
             out.push(x);
         }
@@ -414,6 +409,26 @@ const MAX_DEPTH: usize = 6;
 /// reached, or d |θ̇| ≥ v): enough to bring the grid to the domain's edge.
 const EDGE_DEPTH: usize = 2;
 
+/// The four quarters of a cell `[δ0, δ1, s0, s1]` with their corners' values (corners in the
+/// order (00, 10, 01, 11)): the cell's own at its corners, `at` at the five new nodes.
+fn quarters<T: Copy>(
+    cell: [f64; 4],
+    corners: [T; 4],
+    at: impl Fn(f64, f64) -> T,
+) -> [([f64; 4], [T; 4]); 4] {
+    let [d0, d1, s0, s1] = cell;
+    let (dm, sm) = (0.5 * (d0 + d1), 0.5 * (s0 + s1));
+    let [c00, c10, c01, c11] = corners;
+    let (m0, m1) = (at(dm, s0), at(dm, s1));
+    let (l, r, c) = (at(d0, sm), at(d1, sm), at(dm, sm));
+    [
+        ([d0, dm, s0, sm], [c00, m0, l, c]),
+        ([dm, d1, s0, sm], [m0, c10, c, r]),
+        ([d0, dm, sm, s1], [l, c, c01, m1]),
+        ([dm, d1, sm, s1], [c, r, m1, c11]),
+    ]
+}
+
 /// The leaves of a cell's quadtree: the cell itself when its residuals are resolved on it (or it
 /// is [`MAX_DEPTH`] deep), else the leaves of its quarters. Only leaves with four defined corners
 /// are kept, with their residuals.
@@ -444,18 +459,7 @@ fn resolve(
         }
         return;
     }
-    let [d0, d1, s0, s1] = cell;
-    let (dm, sm) = (0.5 * (d0 + d1), 0.5 * (s0 + s1));
-    let [c00, c10, c01, c11] = corners;
-    let (m0, m1) = (node(f, dm, s0), node(f, dm, s1));
-    let (l, r, c) = (node(f, d0, sm), node(f, d1, sm), node(f, dm, sm));
-    let quarters = [
-        ([d0, dm, s0, sm], [c00, m0, l, c]),
-        ([dm, d1, s0, sm], [m0, c10, c, r]),
-        ([d0, dm, sm, s1], [l, c, c01, m1]),
-        ([dm, d1, sm, s1], [c, r, m1, c11]),
-    ];
-    for (quarter, values) in quarters {
+    for (quarter, values) in quarters(cell, corners, |d, s| node(f, d, s)) {
         resolve(f, quarter, values, depth + 1, out);
     }
 }
@@ -538,17 +542,15 @@ fn cell_starts(
         }
         return;
     }
-    let [c00, c10, c01, c11] = corners.map(Some);
-    let (m0, m1) = (f(dm, s0), f(dm, s1));
-    let (l, r) = (f(d0, sm), f(d1, sm));
-    let c = Some(centre);
-    let quarters = [
-        ([d0, dm, s0, sm], [c00, m0, l, c]),
-        ([dm, d1, s0, sm], [m0, c10, c, r]),
-        ([d0, dm, sm, s1], [l, c, c01, m1]),
-        ([dm, d1, sm, s1], [c, r, m1, c11]),
-    ];
-    for (quarter, values) in quarters {
+    // The centre is known: it is not evaluated again.
+    let at = |d: f64, s: f64| {
+        if (d, s) == (dm, sm) {
+            Some(centre)
+        } else {
+            f(d, s)
+        }
+    };
+    for (quarter, values) in quarters(cell, corners.map(Some), at) {
         if let Some(values) = brackets(values) {
             cell_starts(f, quarter, values, depth - 1, out);
         }
@@ -559,9 +561,6 @@ fn cell_starts(
 /// from the mean: a linear function puts it on the mean, a jump through the cell at a corner's
 /// value, a spread away.
 const SMOOTH: f64 = 0.5;
-
-/// Refined starts this close (angles in radians, rates relative to 1 + |θ̇|) are one.
-const SAME: f64 = 1e-7;
 
 /// How a cell's refinement ended.
 #[derive(Debug, Clone, Copy, PartialEq)]
