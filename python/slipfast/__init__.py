@@ -42,7 +42,14 @@ from slipfast.results import (
     StanceResult,
 )
 from slipfast.sheets import Sheet, sheet
-from slipfast.springs import AirSpring, AirSpringLLS, LinearSpring, Spring
+from slipfast.springs import (
+    AirSpring,
+    AirSpringLLS,
+    CallableSpring,
+    CustomSpring,
+    LinearSpring,
+    Spring,
+)
 from slipfast.status import Status
 from slipfast.trajectory import Phase, Samples, Trajectory
 
@@ -54,6 +61,8 @@ __all__ = [
     "BifurcationPoint",
     "Branch",
     "BranchEnd",
+    "CallableSpring",
+    "CustomSpring",
     "FixedPoints",
     "Groups",
     "Hopper",

@@ -33,6 +33,16 @@ class Spring:
     def air(c: float) -> Spring: ...
     @staticmethod
     def air_lls(c: float) -> Spring: ...
+    @staticmethod
+    def custom(expression: str, names: list[str], values: list[float], checked: bool) -> Spring: ...
+    @staticmethod
+    def callable(
+        v: Callable[[float], float],
+        dv: Callable[[float], float],
+        d2v: Callable[[float], float] | None,
+        checked: bool,
+    ) -> Spring: ...
+    def evaluate(self, eta: _F64, eta0: float, order: int) -> _F64: ...
 
 @final
 class Hopper:

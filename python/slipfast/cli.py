@@ -33,7 +33,7 @@ import numpy as np
 
 from slipfast.hopper import Hopper
 from slipfast.pitching import PitchingFixedPoints
-from slipfast.springs import AirSpring, AirSpringLLS, LinearSpring, Spring
+from slipfast.springs import AirSpring, AirSpringLLS, CustomSpring, LinearSpring, Spring
 from slipfast.status import Status
 
 # Figures 3 and 6's hopper: the defaults of every option.
@@ -48,8 +48,8 @@ DEFAULTS: dict[str, Any] = {
     "inertia": None,
     "protocol": "inertial",
 }
-SPRINGS = {"linear": "k", "air": "c", "air-lls": "c"}
-HOPPER_KEYS = frozenset(DEFAULTS) | {"c"}
+SPRINGS = {"linear": "k", "air": "c", "air-lls": "c", "custom": "expression"}
+HOPPER_KEYS = frozenset(DEFAULTS) | {"c", "expression", "parameters", "checked"}
 
 EXIT_OK, EXIT_IO, EXIT_USAGE, EXIT_DISAGREE = 0, 1, 2, 3
 
@@ -68,6 +68,15 @@ def _hopper_options(p: argparse.ArgumentParser) -> None:
     g.add_argument("--spring", choices=sorted(SPRINGS), help="leg-spring law (default linear)")
     g.add_argument("--k", type=float, help="linear stiffness k (default 100)")
     g.add_argument("--c", type=float, help="air-spring constant c")
+    g.add_argument(
+        "--expression", help="V(eta) of a custom spring, e.g. 'k/2*(eta0-eta)^2 + a*(eta0-eta)^4'"
+    )
+    g.add_argument(
+        "--spring-parameter",
+        action="append",
+        metavar="NAME=VALUE",
+        help="a custom spring's parameter (repeat for each)",
+    )
     g.add_argument("--m", type=float, help="mass (default 1)")
     g.add_argument("--eta0", type=float, help="leg rest length η0 (default 1.5)")
     g.add_argument("--beta", type=float, help="touchdown angle β (default 1.25)")
@@ -119,9 +128,19 @@ def hopper_from(args: argparse.Namespace) -> Hopper:
     constant = SPRINGS[law]
     if constant == "c" and values.get("c") is None:
         raise UsageError(f"the {law} spring needs its constant: --c (or c in the hopper file)")
+    if law == "custom" and not values.get("expression"):
+        raise UsageError(
+            "the custom spring needs its formula: --expression (or expression in the hopper file)"
+        )
     try:
         spring: Spring
-        if law == "linear":
+        if law == "custom":
+            spring = CustomSpring(
+                values["expression"],
+                checked=bool(values.get("checked", False)),
+                **_parameters(values.get("parameters"), getattr(args, "spring_parameter", None)),
+            )
+        elif law == "linear":
             spring = LinearSpring(float(values["k"]))
         elif law == "air":
             spring = AirSpring(float(values["c"]))
@@ -139,6 +158,26 @@ def hopper_from(args: argparse.Namespace) -> Hopper:
         )
     except (TypeError, ValueError) as err:
         raise UsageError(str(err)) from None
+
+
+def _parameters(table: Any, options: list[str] | None) -> dict[str, float]:
+    """A custom spring's parameters: the file's ``parameters`` table, then the options'."""
+    if table is None:
+        table = {}
+    if not isinstance(table, dict):
+        raise UsageError("parameters in the hopper file must be a table of name = value")
+    out = dict(table)
+    for item in options or []:
+        name, sep, value = item.partition("=")
+        if not sep or not name.strip():
+            raise UsageError(f"--spring-parameter takes NAME=VALUE; got {item!r}")
+        try:
+            out[name.strip()] = float(value)
+        except ValueError:
+            raise UsageError(
+                f"--spring-parameter {name.strip()} needs a number; got {value!r}"
+            ) from None
+    return out
 
 
 def _range(name: str, lo: float, hi: float, n: float) -> np.ndarray:

@@ -45,7 +45,14 @@ from slipfast.results import (
     Orbit,
     StanceResult,
 )
-from slipfast.springs import AirSpring, AirSpringLLS, LinearSpring, Spring
+from slipfast.springs import (
+    AirSpring,
+    AirSpringLLS,
+    CallableSpring,
+    CustomSpring,
+    LinearSpring,
+    Spring,
+)
 from slipfast.status import Status
 from slipfast.trajectory import Trajectory
 from slipfast.trajectory import from_core as trajectory_from_core
@@ -138,10 +145,12 @@ class Hopper:
         inertia: float | None = None,
         protocol: str = "inertial",
     ) -> None:
-        if not isinstance(spring, LinearSpring | AirSpring | AirSpringLLS):
+        if not isinstance(
+            spring, LinearSpring | AirSpring | AirSpringLLS | CustomSpring | CallableSpring
+        ):
             raise TypeError(
-                "spring must be a slipfast spring law (LinearSpring, AirSpring, AirSpringLLS); "
-                f"got {type(spring).__name__}"
+                "spring must be a slipfast spring law (LinearSpring, AirSpring, AirSpringLLS, "
+                f"CustomSpring, CallableSpring); got {type(spring).__name__}"
             )
         if not isinstance(protocol, str):
             raise TypeError(f"protocol must be a string; got {type(protocol).__name__}")
@@ -1066,12 +1075,26 @@ class Hopper:
     def natural_speed(self) -> float:
         """The spring's speed scale: η0 √(k/m) (linear) or √(c/m)/η0 (air springs).
 
-        At it k̃ = 1 (the linear spring's change of type) or c̃ = 1.
+        At it k̃ = 1 (the linear spring's change of type) or c̃ = 1. For a custom law it is
+        η0 √(V″(η0)/m), the linear spring's scale with the law's stiffness at rest length, or,
+        where that stiffness is not positive, √(2 V(η0/2)/m), the speed whose kinetic energy
+        compresses the leg to half its length.
         """
         law = self.spring
         if isinstance(law, LinearSpring):
             return self.eta0 * math.sqrt(law.k / self.m)
-        return math.sqrt(law.c / self.m) / self.eta0
+        if isinstance(law, AirSpring | AirSpringLLS):
+            return math.sqrt(law.c / self.m) / self.eta0
+        stiffness = float(law.d2potential(self.eta0, eta0=self.eta0))
+        if stiffness > 0.0 and math.isfinite(stiffness):
+            return self.eta0 * math.sqrt(stiffness / self.m)
+        energy = float(law.potential(0.5 * self.eta0, eta0=self.eta0))
+        if energy > 0.0 and math.isfinite(energy):
+            return math.sqrt(2.0 * energy / self.m)
+        raise InvalidParameterError(
+            "this spring law has no speed scale (V''(eta0) <= 0 and V(eta0/2) <= 0): "
+            "give v_min and v_max"
+        )
 
     def saddle_node_speed(
         self,

@@ -37,6 +37,10 @@ def hopper_attrs(hopper: Hopper, stance: str, integrator: tuple[Any, ...] | None
     for name in ("k", "c"):
         if hasattr(spring, name):
             attrs[name] = float(getattr(spring, name))
+    if hasattr(spring, "expression"):
+        attrs["expression"] = spring.expression
+        for name, value in spring.parameters.items():
+            attrs[f"parameter_{name}"] = float(value)
     for name, value in hopper._kwargs().items():
         if value is not None:
             attrs[name] = value if isinstance(value, str) else float(value)

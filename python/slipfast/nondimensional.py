@@ -100,7 +100,10 @@ def _kind(spring: Spring) -> str:
         return "air"
     if isinstance(spring, AirSpringLLS):
         return "air_lls"
-    raise TypeError(f"unknown spring law {type(spring).__name__}")
+    raise TypeError(
+        f"the nondimensional groups (section 4) are defined for the paper's laws (LinearSpring, "
+        f"AirSpring, AirSpringLLS); got {type(spring).__name__}"
+    )
 
 
 def groups_of(hopper: Hopper, v0: float) -> Groups:

@@ -28,6 +28,9 @@ pub enum Error {
         /// The accepted values.
         allowed: &'static str,
     },
+    /// A user-defined spring law is malformed or unfit (the message says where and why).
+    #[error("{0}")]
+    InvalidLaw(String),
     /// The inputs do not fit together (a model the map does not cover, arrays of unequal length).
     #[error("{0}")]
     InvalidInput(&'static str),

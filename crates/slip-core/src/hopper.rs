@@ -100,6 +100,7 @@ impl<S: Spring> Hopper<S> {
     /// A validated hopper.
     pub fn new(spring: S, params: Params) -> Result<Self, Error> {
         params.validate()?;
+        let spring = spring.bind(params.eta0)?;
         Ok(Self { spring, params })
     }
 
@@ -142,6 +143,14 @@ macro_rules! for_law {
             }
             $crate::SpringLaw::AirLls(s) => {
                 let $h = &$hopper.with_spring(*s);
+                $body
+            }
+            $crate::SpringLaw::Custom(s) => {
+                let $h = &$hopper.with_spring(s.clone());
+                $body
+            }
+            $crate::SpringLaw::Callable(s) => {
+                let $h = &$hopper.with_spring(s.clone());
                 $body
             }
         }

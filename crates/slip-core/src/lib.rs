@@ -16,6 +16,7 @@
 pub mod basins;
 pub mod batch;
 pub mod continuation;
+pub mod custom;
 pub mod eft;
 pub mod error;
 pub mod evaluate;
@@ -41,6 +42,7 @@ pub mod status;
 pub mod sweep;
 
 pub use batch::Executor;
+pub use custom::{CallableSpring, CustomSpring, Potential};
 pub use error::Error;
 pub use hopper::{Hopper, Params, Protocol};
 pub use num_dual::Dual64;

@@ -11,6 +11,10 @@ use num_dual::{Derivative, Dual64, DualNum, DualSVec64};
 
 /// A real number or a dual number carrying derivatives.
 pub trait Scalar: DualNum<f64> + Copy + Send + Sync {
+    /// Whether the type carries derivatives (false only for `f64`): a law known through a
+    /// program evaluates its derivatives only when they are carried.
+    const DERIVATIVES: bool;
+
     /// The value part.
     fn value(self) -> f64;
 
@@ -22,6 +26,8 @@ pub trait Scalar: DualNum<f64> + Copy + Send + Sync {
 }
 
 impl Scalar for f64 {
+    const DERIVATIVES: bool = false;
+
     #[inline(always)]
     fn nan() -> Self {
         f64::NAN
@@ -39,6 +45,8 @@ impl Scalar for f64 {
 }
 
 impl Scalar for Dual64 {
+    const DERIVATIVES: bool = true;
+
     #[inline(always)]
     fn nan() -> Self {
         Dual64::new(f64::NAN, f64::NAN)
@@ -62,6 +70,8 @@ pub fn c<T: Scalar>(x: f64) -> T {
 }
 
 impl<const K: usize> Scalar for DualSVec64<K> {
+    const DERIVATIVES: bool = true;
+
     #[inline(always)]
     fn nan() -> Self {
         DualSVec64::new(f64::NAN, Derivative::some(SVector::repeat(f64::NAN)))

@@ -6,6 +6,7 @@
 //! (η, s) with s = η0 − η the compression, both accurate, so a law can use whichever form is
 //! cancellation-free near rest length.
 
+use crate::custom::{CallableSpring, CustomSpring};
 use crate::eft::two_prod;
 use crate::error::{Error, positive};
 use crate::scalar::{Scalar, c};
@@ -29,6 +30,15 @@ pub trait Spring: Send + Sync + std::fmt::Debug {
 
     /// V″(η).
     fn d2potential<T: Scalar>(&self, eta: T, s: T, eta0: f64) -> T;
+
+    /// The law made ready for rest length `eta0`, and checked there: what a hopper calls at
+    /// construction. Laws whose form is fixed (the built-ins) need nothing.
+    fn bind(self, _eta0: f64) -> Result<Self, Error>
+    where
+        Self: Sized,
+    {
+        Ok(self)
+    }
 
     /// A constant the law wants precomputed once per stance (default 0). The linear law uses it
     /// for 1 − k η0²/(m v²) to full precision: the kinetic factor at zero length, whose sign
@@ -308,6 +318,10 @@ pub enum SpringLaw {
     Air(AirSpring),
     /// [`AirSpringLls`].
     AirLls(AirSpringLls),
+    /// [`CustomSpring`]: a formula.
+    Custom(CustomSpring),
+    /// [`CallableSpring`]: functions of the host language.
+    Callable(CallableSpring),
 }
 
 macro_rules! dispatch {
@@ -316,6 +330,8 @@ macro_rules! dispatch {
             SpringLaw::Linear($law) => $e,
             SpringLaw::Air($law) => $e,
             SpringLaw::AirLls($law) => $e,
+            SpringLaw::Custom($law) => $e,
+            SpringLaw::Callable($law) => $e,
         }
     };
 }
@@ -334,7 +350,21 @@ impl Spring for SpringLaw {
             SpringLaw::AirLls(l) => l
                 .with_constant(name, value)
                 .map(|r| r.map(SpringLaw::AirLls)),
+            SpringLaw::Custom(l) => l
+                .with_constant(name, value)
+                .map(|r| r.map(SpringLaw::Custom)),
+            SpringLaw::Callable(_) => None,
         }
+    }
+
+    fn bind(self, eta0: f64) -> Result<Self, Error> {
+        Ok(match self {
+            SpringLaw::Linear(l) => SpringLaw::Linear(l.bind(eta0)?),
+            SpringLaw::Air(l) => SpringLaw::Air(l.bind(eta0)?),
+            SpringLaw::AirLls(l) => SpringLaw::AirLls(l.bind(eta0)?),
+            SpringLaw::Custom(l) => SpringLaw::Custom(l.bind(eta0)?),
+            SpringLaw::Callable(l) => SpringLaw::Callable(l.bind(eta0)?),
+        })
     }
 
     #[inline]
@@ -421,6 +451,7 @@ mod tests {
                 SpringLaw::Linear(l) => 0.5 * l.k * (eta - eta0).powi(2),
                 SpringLaw::Air(a) => 0.5 * a.c * (1.0 / (eta * eta) - 1.0 / (eta0 * eta0)),
                 SpringLaw::AirLls(a) => 0.5 * a.c * (1.0 / eta - 1.0 / eta0).powi(2),
+                _ => unreachable!("built-in laws only"),
             };
             assert_relative_eq!(v, expected, max_relative = 1e-14);
         }

@@ -3,6 +3,7 @@
 //! The public API is `python/slipfast`; this module is its private `slipfast._core`.
 
 mod branches;
+mod callable;
 mod errors;
 mod gaits;
 mod model;

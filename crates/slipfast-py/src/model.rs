@@ -1,6 +1,7 @@
 //! Spring laws and hoppers as immutable Python objects.
 
 use crate::branches::{BranchTuple, DiagramTuple, branch_tuple, diagram_tuple};
+use crate::callable::{Pending, PyPotential, raise_pending};
 use crate::errors::{IntegrationError, to_py};
 use crate::gaits::{OrbitTuple, PitchBranchTuple, orbit_tuple, pitch_branch_tuple};
 use crate::run::run_detached;
@@ -25,8 +26,10 @@ use slip_core::pitch_gaits::{self, Level, Search};
 use slip_core::pitch_symmetric::{self, Scan};
 use slip_core::simulate::{self, Sample, StanceModel};
 use slip_core::{
-    AirSpring, AirSpringLls, Executor, Hopper, LinearSpring, Params, SpringLaw, for_law,
+    AirSpring, AirSpringLls, CallableSpring, CustomSpring, Executor, Hopper, LinearSpring, Params,
+    Spring, SpringLaw, for_law,
 };
+use std::sync::Arc;
 
 /// A leg-spring law (built by `slipfast.LinearSpring`, `AirSpring`, `AirSpringLLS`).
 #[pyclass(
@@ -64,6 +67,65 @@ impl PySpring {
         Ok(Self {
             law: SpringLaw::AirLls(AirSpringLls::new(c).map_err(to_py)?),
         })
+    }
+
+    /// V(η) given by `expression` in eta, eta0 and the parameters `names` = `values`.
+    #[staticmethod]
+    fn custom(
+        expression: &str,
+        names: Vec<String>,
+        values: Vec<f64>,
+        checked: bool,
+    ) -> PyResult<Self> {
+        let params: Vec<(&str, f64)> = names.iter().map(String::as_str).zip(values).collect();
+        Ok(Self {
+            law: SpringLaw::Custom(CustomSpring::new(expression, &params, checked).map_err(to_py)?),
+        })
+    }
+
+    /// V(η) given by Python callables V(eta), dV(eta) and optionally d2V(eta).
+    #[staticmethod]
+    #[pyo3(signature = (v, dv, d2v, checked))]
+    fn callable(v: Py<PyAny>, dv: Py<PyAny>, d2v: Option<Py<PyAny>>, checked: bool) -> Self {
+        let f = Arc::new(PyPotential { v, dv, d2v });
+        Self {
+            law: SpringLaw::Callable(CallableSpring::new(f, checked)),
+        }
+    }
+
+    /// V (order 0), V′ (1) or V″ (2) at each leg length, for rest length `eta0` (the law is
+    /// checked there first, as a hopper would).
+    fn evaluate<'py>(
+        &self,
+        py: Python<'py>,
+        eta: PyReadonlyArray1<'py, f64>,
+        eta0: f64,
+        order: u8,
+    ) -> PyResult<Bound<'py, PyArray1<f64>>> {
+        if !(eta0.is_finite() && eta0 > 0.0) {
+            return Err(to_py(slip_core::Error::InvalidParameter {
+                name: "eta0",
+                value: eta0,
+                range: "finite and > 0",
+            }));
+        }
+        let law = self.law.clone().bind(eta0);
+        raise_pending()?;
+        let law = law.map_err(to_py)?;
+        let eta = eta.as_slice()?;
+        let out: Vec<f64> = eta
+            .iter()
+            .map(|&e| {
+                let s = eta0 - e;
+                match order {
+                    0 => law.potential(e, s, eta0),
+                    1 => law.dpotential(e, s, eta0),
+                    _ => law.d2potential(e, s, eta0),
+                }
+            })
+            .collect();
+        raise_pending()?;
+        Ok(PyArray1::from_vec(py, out))
     }
 
     fn __repr__(&self) -> String {
@@ -124,6 +186,7 @@ fn one_point(
         Ok(())
     })
     .map_err(to_py)
+    .pending()
 }
 
 /// One step as a tuple (status, v, delta, v_lo, delta_lo, sweep, ddelta, dsweep).
@@ -292,8 +355,11 @@ impl PyHopper {
             inertia,
             protocol: protocol.parse().map_err(to_py)?,
         };
-        let hopper = Hopper::new(spring.law.clone(), params).map_err(to_py)?;
-        Ok(Self { hopper })
+        let hopper = Hopper::new(spring.law.clone(), params);
+        raise_pending()?;
+        Ok(Self {
+            hopper: hopper.map_err(to_py)?,
+        })
     }
 
     /// Δψ (and ∂Δψ/∂δ when `derivative`) at each point; 1-D float64 arrays of equal length.
@@ -502,6 +568,7 @@ impl PyHopper {
         check_exact(&self.hopper, &inputs, &opts).map_err(to_py)?;
         let dim = state_dimension(&self.hopper);
         let r = for_law!(self.hopper, h => exact_point(h, stage, &inputs, 0, derivative, &opts));
+        raise_pending()?;
         if r.status == slip_core::Status::NoLiftoff.code() {
             let why = r.error.map_or_else(
                 || "the stance did not end within its time bound".to_owned(),
@@ -565,7 +632,8 @@ impl PyHopper {
             .detach(
                 || for_law!(self.hopper, h => simulate::run(h, td, strides, model, &opts, points)),
             )
-            .map_err(to_py)?;
+            .map_err(to_py)
+            .pending()?;
         let columns = |xs: &[Sample]| -> PyResult<Bound<'py, PyDict>> {
             let d = PyDict::new(py);
             d.set_item("t", PyArray1::from_iter(py, xs.iter().map(|s| s.t)))?;
@@ -617,7 +685,8 @@ impl PyHopper {
         let model = fixed_point_model(stance, rtol, atol, max_steps, method)?;
         let fps = py
             .detach(|| for_law!(self.hopper, h => fixed_points::fixed_points(h, v, &model, grid)))
-            .map_err(to_py)?;
+            .map_err(to_py)
+            .pending()?;
         Ok(fps.iter().map(|f| (f.delta, f.multiplier)).unzip())
     }
 
@@ -665,7 +734,7 @@ impl PyHopper {
         };
         let mut starts = py
             .detach(|| for_law!(self.hopper, h => pitch_gaits::starts(h, level, period, &opts, &search)))
-            .map_err(to_py)?;
+            .map_err(to_py).pending()?;
         // `progress(total, unit)` makes each phase's callback once its total is known.
         let bar = |total: usize, unit: &str| -> PyResult<Option<Bound<'_, PyAny>>> {
             Ok(match &progress {
@@ -729,7 +798,7 @@ impl PyHopper {
             .detach(|| {
                 for_law!(self.hopper, h => fixed_points::periodic_orbits(h, v, &model, period, grid))
             })
-            .map_err(to_py)?;
+            .map_err(to_py).pending()?;
         Ok(orbits
             .into_iter()
             .map(|o| (o.points, o.multiplier))
@@ -769,7 +838,8 @@ impl PyHopper {
                     h, v, &parameter, &model, range, at, delta, &settings
                 ))
             })
-            .map_err(to_py)?;
+            .map_err(to_py)
+            .pending()?;
         Ok(branch_tuple(&b))
     }
 
@@ -1114,6 +1184,6 @@ impl PyHopper {
                 Speed::GapOnset => fixed_points::gap_onset_speed(h, model, v_lo, v_hi, scan, grid),
             })
         })
-        .map_err(to_py)
+        .map_err(to_py).pending()
     }
 }

@@ -1,0 +1,415 @@
+//! Leg-spring laws given by the user: a formula compiled to a tape ([`CustomSpring`]), or
+//! functions of the host language ([`CallableSpring`]).
+//!
+//! Only the quadrature (2.10) and the stance dynamics (2.4) see the potential, so a law is
+//! complete with V, its derivatives and the divided difference W[x, y] of W = η² V. A formula's
+//! derivatives are exact (dual numbers through the tape), and its W[x, y] comes from
+//! divided-difference arithmetic, free of the cancellation of (W(x) − W(y))/(x − y) as x → y.
+
+pub mod parse;
+pub mod tape;
+
+use crate::error::Error;
+use crate::scalar::Scalar;
+use crate::spring::Spring;
+use num_dual::{Dual2_64, Dual3_64, Dual64};
+use parse::{Node, RESERVED, parse};
+use std::any::Any;
+use std::fmt;
+use std::sync::Arc;
+use tape::Tape;
+
+/// A potential V(η) written as a formula in `eta`, `eta0` and named parameters, for example
+/// `k/2*(eta - eta0)^2 + a/4*(eta - eta0)^4`.
+///
+/// The formula is parsed once and compiled to a tape with the parameters folded in; a hopper
+/// binds it to its rest length η0 ([`Spring::bind`]), which folds η0 in too and checks the law
+/// on (0, η0]. Cloning is cheap (the compiled law is shared).
+#[derive(Clone)]
+pub struct CustomSpring {
+    law: Arc<Law>,
+}
+
+struct Law {
+    source: String,
+    names: Vec<String>,
+    values: Vec<f64>,
+    checked: bool,
+    node: Node,
+    /// η0 as an input: what an unbound law evaluates.
+    free: Tape,
+    /// The tape with η0 folded in, for the hopper's η0.
+    bound: Option<(f64, Tape)>,
+}
+
+impl fmt::Debug for CustomSpring {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(f, "CustomSpring({:?}", self.law.source)?;
+        for (n, v) in self.law.names.iter().zip(&self.law.values) {
+            write!(f, ", {n}={v:?}")?;
+        }
+        if self.law.checked {
+            write!(f, ", checked=true")?;
+        }
+        write!(f, ")")
+    }
+}
+
+impl PartialEq for CustomSpring {
+    fn eq(&self, other: &Self) -> bool {
+        let (a, b) = (&self.law, &other.law);
+        a.source == b.source && a.names == b.names && a.values == b.values && a.checked == b.checked
+    }
+}
+
+fn is_identifier(name: &str) -> bool {
+    let mut chars = name.chars();
+    chars.next().is_some_and(|c| c.is_alphabetic() || c == '_')
+        && chars.all(|c| c.is_alphanumeric() || c == '_')
+}
+
+fn uses(node: &Node, i: usize) -> bool {
+    match node {
+        Node::Param(j) => *j == i,
+        Node::Num(_) | Node::Eta | Node::Eta0 => false,
+        Node::Neg(a) | Node::Call(_, a) => uses(a, i),
+        Node::Bin(_, a, b) => uses(a, i) || uses(b, i),
+        Node::If(_, parts) => parts.iter().any(|p| uses(p, i)),
+    }
+}
+
+/// The formula with a caret under character `position`.
+fn pointed(source: &str, position: usize) -> String {
+    let pad: String = source
+        .chars()
+        .take(position)
+        .map(|c| if c == '\t' { '\t' } else { ' ' })
+        .collect();
+    format!("\n    {source}\n    {pad}^")
+}
+
+impl CustomSpring {
+    /// Parses and compiles `source` with the parameters `params` (name, value).
+    ///
+    /// With `checked`, binding to a hopper also refuses a law whose force −V′ does not push
+    /// the leg outwards at every sampled η in (0, η0).
+    pub fn new(source: &str, params: &[(&str, f64)], checked: bool) -> Result<Self, Error> {
+        let mut names: Vec<String> = Vec::with_capacity(params.len());
+        for &(name, value) in params {
+            if !is_identifier(name) || RESERVED.contains(&name) {
+                return Err(Error::InvalidLaw(format!(
+                    "parameter name {name:?} is not allowed: a parameter is named by a letter or \
+                     '_' followed by letters, digits or '_', and not by one of {}",
+                    RESERVED.join(", ")
+                )));
+            }
+            if names.iter().any(|n| n == name) {
+                return Err(Error::InvalidLaw(format!(
+                    "parameter {name} is given twice"
+                )));
+            }
+            if !value.is_finite() {
+                return Err(Error::InvalidLaw(format!(
+                    "parameter {name} must be finite; got {value}"
+                )));
+            }
+            names.push(name.to_owned());
+        }
+        let refs: Vec<&str> = names.iter().map(String::as_str).collect();
+        let node = parse(source, &refs).map_err(|e| {
+            Error::InvalidLaw(format!(
+                "expression: {} at position {}:{}",
+                e.message,
+                e.position,
+                pointed(source, e.position)
+            ))
+        })?;
+        if let Some(i) = (0..names.len()).find(|&i| !uses(&node, i)) {
+            return Err(Error::InvalidLaw(format!(
+                "parameter {} does not appear in the expression {source:?}",
+                names[i]
+            )));
+        }
+        let values: Vec<f64> = params.iter().map(|p| p.1).collect();
+        let free = Tape::compile(&node, &values, None).map_err(Error::InvalidLaw)?;
+        Ok(Self {
+            law: Arc::new(Law {
+                source: source.to_owned(),
+                names,
+                values,
+                checked,
+                node,
+                free,
+                bound: None,
+            }),
+        })
+    }
+
+    /// The formula as given.
+    pub fn source(&self) -> &str {
+        &self.law.source
+    }
+
+    /// The parameters, in the order given.
+    pub fn parameters(&self) -> impl Iterator<Item = (&str, f64)> {
+        self.law
+            .names
+            .iter()
+            .map(String::as_str)
+            .zip(self.law.values.iter().copied())
+    }
+
+    /// Whether binding checks the force's direction.
+    pub fn checked(&self) -> bool {
+        self.law.checked
+    }
+
+    /// The rest length the law is bound to, if any.
+    pub fn bound_to(&self) -> Option<f64> {
+        self.law.bound.as_ref().map(|b| b.0)
+    }
+
+    /// The number of tape instructions evaluated per call (after folding and sharing).
+    pub fn tape_len(&self, eta0: f64) -> usize {
+        self.tape(eta0).len()
+    }
+
+    #[inline]
+    fn tape(&self, eta0: f64) -> &Tape {
+        match &self.law.bound {
+            Some((e, t)) if *e == eta0 => t,
+            _ => &self.law.free,
+        }
+    }
+}
+
+impl Spring for CustomSpring {
+    fn constant(&self, name: &str) -> Option<f64> {
+        let i = self.law.names.iter().position(|n| n == name)?;
+        Some(self.law.values[i])
+    }
+
+    fn with_constant(&self, name: &str, value: f64) -> Option<Result<Self, Error>> {
+        let i = self.law.names.iter().position(|n| n == name)?;
+        let mut params: Vec<(&str, f64)> = self.parameters().collect();
+        params[i].1 = value;
+        Some(Self::new(&self.law.source, &params, self.law.checked))
+    }
+
+    fn bind(self, eta0: f64) -> Result<Self, Error> {
+        if self.bound_to() == Some(eta0) {
+            return Ok(self);
+        }
+        let law = &self.law;
+        let tape = Tape::compile(&law.node, &law.values, Some(eta0)).map_err(Error::InvalidLaw)?;
+        let bound = Self {
+            law: Arc::new(Law {
+                source: law.source.clone(),
+                names: law.names.clone(),
+                values: law.values.clone(),
+                checked: law.checked,
+                node: law.node.clone(),
+                free: law.free.clone(),
+                bound: Some((eta0, tape)),
+            }),
+        };
+        validate(
+            &bound,
+            eta0,
+            law.checked,
+            &format!("V(eta) = {}", law.source),
+        )?;
+        Ok(bound)
+    }
+
+    #[inline]
+    fn potential<T: Scalar>(&self, eta: T, s: T, eta0: f64) -> T {
+        let t = self.tape(eta0);
+        if T::DERIVATIVES {
+            let d = t.eval(
+                Dual64::new(eta.value(), 1.0),
+                Dual64::new(s.value(), -1.0),
+                Dual64::from(eta0),
+            );
+            eta.lift(d.re, d.eps, 0.0)
+        } else {
+            T::from(t.eval(eta.value(), s.value(), eta0))
+        }
+    }
+
+    #[inline]
+    fn dpotential<T: Scalar>(&self, eta: T, s: T, eta0: f64) -> T {
+        let t = self.tape(eta0);
+        if T::DERIVATIVES {
+            let d = t.eval(
+                Dual2_64::new(eta.value(), 1.0, 0.0),
+                Dual2_64::new(s.value(), -1.0, 0.0),
+                Dual2_64::from(eta0),
+            );
+            eta.lift(d.v1, d.v2, 0.0)
+        } else {
+            let d = t.eval(
+                Dual64::new(eta.value(), 1.0),
+                Dual64::new(s.value(), -1.0),
+                Dual64::from(eta0),
+            );
+            T::from(d.eps)
+        }
+    }
+
+    #[inline]
+    fn d2potential<T: Scalar>(&self, eta: T, s: T, eta0: f64) -> T {
+        let t = self.tape(eta0);
+        let d = t.eval(
+            Dual3_64::new(eta.value(), 1.0, 0.0, 0.0),
+            Dual3_64::new(s.value(), -1.0, 0.0, 0.0),
+            Dual3_64::from(eta0),
+        );
+        eta.lift(d.v2, d.v3, 0.0)
+    }
+
+    #[inline]
+    fn w_divided_difference<T: Scalar>(&self, x: T, sx: T, y: T, sy: T, eta0: f64) -> T {
+        if x.value() == y.value() {
+            // W′(x) = 2 x V + x² V′.
+            return x * self.potential(x, sx, eta0) * 2.0 + x * x * self.dpotential(x, sx, eta0);
+        }
+        // (η² V)[x, y] = (x + y) V(x) + y² V[x, y].
+        let v = self.tape(eta0).slope(x, sx, y, sy, eta0);
+        (x + y) * v.x + y * y * v.d
+    }
+}
+
+/// A potential known through functions of the host (Python functions, in the bindings).
+pub trait Potential: Send + Sync + fmt::Debug {
+    /// [V, V′, V″, V‴] at η: those up to `order` must be set (the rest may be anything); NaN
+    /// where the law is undefined or its function failed.
+    fn eval(&self, eta: f64, order: usize) -> [f64; 4];
+
+    /// The object itself, so that the host can recover its own type (and its errors).
+    fn as_any(&self) -> &dyn Any;
+}
+
+/// A law given by functions V, V′ (and V″) of the host language: as general as the host, and as
+/// slow (each evaluation is a call into it).
+#[derive(Clone, Debug)]
+pub struct CallableSpring {
+    f: Arc<dyn Potential>,
+    checked: bool,
+}
+
+impl PartialEq for CallableSpring {
+    fn eq(&self, other: &Self) -> bool {
+        std::ptr::addr_eq(Arc::as_ptr(&self.f), Arc::as_ptr(&other.f))
+            && self.checked == other.checked
+    }
+}
+
+impl CallableSpring {
+    /// A law evaluated by `f`; `checked` as for [`CustomSpring::new`].
+    pub fn new(f: Arc<dyn Potential>, checked: bool) -> Self {
+        Self { f, checked }
+    }
+
+    /// The host's functions.
+    pub fn potential_fn(&self) -> &Arc<dyn Potential> {
+        &self.f
+    }
+
+    /// Whether binding checks the force's direction.
+    pub fn checked(&self) -> bool {
+        self.checked
+    }
+}
+
+impl Spring for CallableSpring {
+    fn bind(self, eta0: f64) -> Result<Self, Error> {
+        validate(&self, eta0, self.checked, "the potential function")?;
+        Ok(self)
+    }
+
+    fn potential<T: Scalar>(&self, eta: T, _s: T, _eta0: f64) -> T {
+        if T::DERIVATIVES {
+            let r = self.f.eval(eta.value(), 1);
+            eta.lift(r[0], r[1], 0.0)
+        } else {
+            T::from(self.f.eval(eta.value(), 0)[0])
+        }
+    }
+
+    fn dpotential<T: Scalar>(&self, eta: T, _s: T, _eta0: f64) -> T {
+        if T::DERIVATIVES {
+            let r = self.f.eval(eta.value(), 2);
+            eta.lift(r[1], r[2], 0.0)
+        } else {
+            T::from(self.f.eval(eta.value(), 1)[1])
+        }
+    }
+
+    fn d2potential<T: Scalar>(&self, eta: T, _s: T, _eta0: f64) -> T {
+        if T::DERIVATIVES {
+            let r = self.f.eval(eta.value(), 3);
+            eta.lift(r[2], r[3], 0.0)
+        } else {
+            T::from(self.f.eval(eta.value(), 2)[2])
+        }
+    }
+}
+
+/// The leg lengths at which a law is checked, as fractions of η0: geometric towards η = 0,
+/// uniform over the leg, and geometric towards rest length.
+fn sample_fractions() -> Vec<f64> {
+    let mut t: Vec<f64> = (0..48)
+        .map(|i| 10f64.powf(-6.0 + 6.0 * f64::from(i) / 48.0))
+        .collect();
+    t.extend((1..256).map(|i| f64::from(i) / 256.0));
+    t.extend((1..=8).map(|k| 1.0 - 10f64.powi(-k)));
+    t.sort_by(f64::total_cmp);
+    t
+}
+
+/// Checks a law on (0, η0]: finite V, V′, V″ at the sampled lengths, V(η0) = 0 to rounding
+/// (no energy stored at rest length, so touchdown and liftoff conserve kinetic energy), and,
+/// when `checked`, V′ < 0 inside (the force pushes the leg outwards).
+pub fn validate<S: Spring>(law: &S, eta0: f64, checked: bool, what: &str) -> Result<(), Error> {
+    let mut scale: f64 = 0.0;
+    let at = |eta: f64| {
+        let s = eta0 - eta;
+        (
+            law.potential(eta, s, eta0),
+            law.dpotential(eta, s, eta0),
+            law.d2potential(eta, s, eta0),
+        )
+    };
+    let fractions = sample_fractions();
+    for (k, &t) in fractions.iter().chain(std::iter::once(&1.0)).enumerate() {
+        let eta = if k == fractions.len() { eta0 } else { eta0 * t };
+        let (v, dv, d2v) = at(eta);
+        if !(v.is_finite() && dv.is_finite() && d2v.is_finite()) {
+            return Err(Error::InvalidLaw(format!(
+                "{what} is not finite at eta = {eta:e} (eta0 = {eta0}): V = {v}, V' = {dv}, \
+                 V'' = {d2v}; a leg-spring law must be finite with finite derivatives on (0, eta0]"
+            )));
+        }
+        if eta >= 0.5 * eta0 {
+            scale = scale.max(v.abs()).max((dv * eta0).abs());
+        }
+        if checked && eta < eta0 && dv >= 0.0 {
+            return Err(Error::InvalidLaw(format!(
+                "{what} does not push the leg outwards at eta = {eta:e} (eta0 = {eta0}): \
+                 V' = {dv} >= 0 (checked=True asks for V' < 0 on (0, eta0))"
+            )));
+        }
+    }
+    let v0 = at(eta0).0;
+    if v0.abs() > 64.0 * f64::EPSILON * scale {
+        return Err(Error::InvalidLaw(format!(
+            "{what} stores energy at rest length: V(eta0) = {v0} at eta0 = {eta0}, where it must \
+             be 0 (subtract V(eta0), so that touchdown and liftoff conserve kinetic energy)"
+        )));
+    }
+    Ok(())
+}
+
+#[cfg(test)]
+mod tests;

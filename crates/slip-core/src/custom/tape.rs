@@ -1,0 +1,783 @@
+//! A formula compiled to a straight-line program (a tape), evaluated over any number type.
+//!
+//! Compilation folds the parameters (and η0, once the law is bound to a hopper) into constants,
+//! shares repeated subexpressions, and reads the compression `eta0 - eta` from the core's
+//! accurate compression s instead of subtracting (SPEC §5: near rest length s carries full
+//! relative precision, η0 − η does not). The tape is evaluated by [`Tape::eval`] over `f64` and
+//! dual numbers (values and exact derivatives) and by [`Tape::slope`] in divided-difference
+//! arithmetic (the cancellation-free W[x, y] of the sweep quadrature).
+
+use super::parse::{Bin, Cmp, Func, Node};
+use crate::scalar::Scalar;
+use num_dual::DualNum;
+
+/// One instruction; operands index earlier instructions.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Op {
+    Eta,
+    /// The compression s = η0 − η.
+    S,
+    Eta0,
+    Const(f64),
+    Add(u16, u16),
+    Sub(u16, u16),
+    Mul(u16, u16),
+    Div(u16, u16),
+    AddC(u16, f64),
+    MulC(u16, f64),
+    /// c − a.
+    CSub(f64, u16),
+    /// a / c.
+    DivC(u16, f64),
+    /// c / a.
+    CDiv(f64, u16),
+    Neg(u16),
+    Powi(u16, i32),
+    Powf(u16, f64),
+    Call(Func, u16),
+    Min(u16, u16),
+    Max(u16, u16),
+    /// if a cmp b then x else y.
+    Select(Cmp, u16, u16, u16, u16),
+}
+
+impl Op {
+    fn key(&self) -> (u8, [u64; 4]) {
+        let b = |x: f64| x.to_bits();
+        let u = |i: u16| u64::from(i);
+        match *self {
+            Op::Eta => (0, [0; 4]),
+            Op::S => (1, [0; 4]),
+            Op::Eta0 => (2, [0; 4]),
+            Op::Const(c) => (3, [b(c), 0, 0, 0]),
+            Op::Add(x, y) => (4, [u(x), u(y), 0, 0]),
+            Op::Sub(x, y) => (5, [u(x), u(y), 0, 0]),
+            Op::Mul(x, y) => (6, [u(x), u(y), 0, 0]),
+            Op::Div(x, y) => (7, [u(x), u(y), 0, 0]),
+            Op::AddC(x, c) => (8, [u(x), b(c), 0, 0]),
+            Op::MulC(x, c) => (9, [u(x), b(c), 0, 0]),
+            Op::CSub(c, x) => (10, [u(x), b(c), 0, 0]),
+            Op::DivC(x, c) => (11, [u(x), b(c), 0, 0]),
+            Op::CDiv(c, x) => (12, [u(x), b(c), 0, 0]),
+            Op::Neg(x) => (13, [u(x), 0, 0, 0]),
+            Op::Powi(x, n) => (14, [u(x), u64::from(n.cast_unsigned()), 0, 0]),
+            Op::Powf(x, c) => (15, [u(x), b(c), 0, 0]),
+            Op::Call(f, x) => (16, [u(x), f as u64, 0, 0]),
+            Op::Min(x, y) => (17, [u(x), u(y), 0, 0]),
+            Op::Max(x, y) => (18, [u(x), u(y), 0, 0]),
+            Op::Select(c, a, b2, x, y) => (19, [u(a) | (c as u64) << 32, u(b2), u(x), u(y)]),
+        }
+    }
+}
+
+/// The longest tape accepted (instructions after folding and sharing).
+pub const MAX_LEN: usize = 512;
+
+/// A compiled formula.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Tape {
+    ops: Vec<Op>,
+}
+
+/// A compiled value: a constant (folded) or an instruction.
+#[derive(Clone, Copy)]
+enum Val {
+    C(f64),
+    R(u16),
+}
+
+struct Builder<'a> {
+    ops: Vec<Op>,
+    params: &'a [f64],
+    eta0: Option<f64>,
+}
+
+fn apply(f: Func, x: f64) -> f64 {
+    match f {
+        Func::Sqrt => x.sqrt(),
+        Func::Cbrt => x.cbrt(),
+        Func::Exp => x.exp(),
+        Func::Expm1 => x.exp_m1(),
+        Func::Ln => x.ln(),
+        Func::Ln1p => x.ln_1p(),
+        Func::Sin => x.sin(),
+        Func::Cos => x.cos(),
+        Func::Tan => x.tan(),
+        Func::Sinh => x.sinh(),
+        Func::Cosh => x.cosh(),
+        Func::Tanh => x.tanh(),
+        Func::Atan => x.atan(),
+        Func::Asinh => x.asinh(),
+        Func::Abs => x.abs(),
+    }
+}
+
+impl Builder<'_> {
+    fn push(&mut self, op: Op) -> Result<Val, String> {
+        let key = op.key();
+        if let Some(i) = self.ops.iter().position(|o| o.key() == key) {
+            return Ok(Val::R(i as u16));
+        }
+        if self.ops.len() >= MAX_LEN {
+            return Err(format!(
+                "the formula is too long ({MAX_LEN} operations at most)"
+            ));
+        }
+        self.ops.push(op);
+        Ok(Val::R((self.ops.len() - 1) as u16))
+    }
+
+    fn reg(&mut self, v: Val) -> Result<u16, String> {
+        match v {
+            Val::R(i) => Ok(i),
+            Val::C(c) => match self.push(Op::Const(c))? {
+                Val::R(i) => Ok(i),
+                Val::C(_) => unreachable!("push returns a register"),
+            },
+        }
+    }
+
+    fn node(&mut self, n: &Node) -> Result<Val, String> {
+        // The compression, read from s: η0 − η, −η + η0, and (negated) η − η0.
+        if let Some(sign) = compression(n) {
+            let s = self.push(Op::S)?;
+            return if sign > 0.0 {
+                Ok(s)
+            } else {
+                let r = self.reg(s)?;
+                self.push(Op::Neg(r))
+            };
+        }
+        match n {
+            Node::Num(x) => Ok(Val::C(*x)),
+            Node::Param(i) => Ok(Val::C(self.params[*i])),
+            Node::Eta => self.push(Op::Eta),
+            Node::Eta0 => match self.eta0 {
+                Some(e) => Ok(Val::C(e)),
+                None => self.push(Op::Eta0),
+            },
+            Node::Neg(a) => match self.node(a)? {
+                Val::C(c) => Ok(Val::C(-c)),
+                Val::R(r) => self.push(Op::Neg(r)),
+            },
+            Node::Call(f, a) => match self.node(a)? {
+                Val::C(c) => Ok(Val::C(apply(*f, c))),
+                Val::R(r) => self.push(Op::Call(*f, r)),
+            },
+            Node::Bin(op, a, b) => {
+                let (x, y) = (self.node(a)?, self.node(b)?);
+                self.binary(*op, x, y)
+            }
+            Node::If(cmp, parts) => {
+                let [a, b, then, other] = &**parts;
+                let (a, b) = (self.node(a)?, self.node(b)?);
+                if let (Val::C(a), Val::C(b)) = (a, b) {
+                    return self.node(if cmp.holds(a, b) { then } else { other });
+                }
+                let (t, o) = (self.node(then)?, self.node(other)?);
+                let (a, b, t, o) = (self.reg(a)?, self.reg(b)?, self.reg(t)?, self.reg(o)?);
+                self.push(Op::Select(*cmp, a, b, t, o))
+            }
+        }
+    }
+
+    fn binary(&mut self, op: Bin, x: Val, y: Val) -> Result<Val, String> {
+        use Val::{C, R};
+        Ok(match (op, x, y) {
+            (Bin::Add, C(a), C(b)) => C(a + b),
+            (Bin::Sub, C(a), C(b)) => C(a - b),
+            (Bin::Mul, C(a), C(b)) => C(a * b),
+            (Bin::Div, C(a), C(b)) => C(a / b),
+            (Bin::Pow, C(a), C(b)) => C(a.powf(b)),
+            (Bin::Min, C(a), C(b)) => C(a.min(b)),
+            (Bin::Max, C(a), C(b)) => C(a.max(b)),
+            (Bin::Add, R(r), C(c)) | (Bin::Add, C(c), R(r)) => {
+                if c == 0.0 {
+                    R(r)
+                } else {
+                    self.push(Op::AddC(r, c))?
+                }
+            }
+            (Bin::Sub, R(r), C(c)) => {
+                if c == 0.0 {
+                    R(r)
+                } else {
+                    self.push(Op::AddC(r, -c))?
+                }
+            }
+            (Bin::Sub, C(c), R(r)) => self.push(Op::CSub(c, r))?,
+            (Bin::Mul, R(r), C(c)) | (Bin::Mul, C(c), R(r)) => {
+                if c == 1.0 {
+                    R(r)
+                } else {
+                    self.push(Op::MulC(r, c))?
+                }
+            }
+            (Bin::Div, R(r), C(c)) => {
+                if c == 1.0 {
+                    R(r)
+                } else {
+                    self.push(Op::DivC(r, c))?
+                }
+            }
+            (Bin::Div, C(c), R(r)) => self.push(Op::CDiv(c, r))?,
+            (Bin::Pow, R(r), C(c)) => self.power(r, c)?,
+            (Bin::Pow, x, y) => {
+                // x^y = exp(y ln x) when the exponent varies.
+                let x = self.reg(x)?;
+                let ln = self.push(Op::Call(Func::Ln, x))?;
+                let prod = self.binary(Bin::Mul, y, ln)?;
+                let p = self.reg(prod)?;
+                self.push(Op::Call(Func::Exp, p))?
+            }
+            (op, x, y) => {
+                let (a, b) = (self.reg(x)?, self.reg(y)?);
+                self.push(match op {
+                    Bin::Add => Op::Add(a, b),
+                    Bin::Sub => Op::Sub(a, b),
+                    Bin::Mul => Op::Mul(a, b),
+                    Bin::Div => Op::Div(a, b),
+                    Bin::Min => Op::Min(a, b),
+                    Bin::Max => Op::Max(a, b),
+                    Bin::Pow => unreachable!("handled above"),
+                })?
+            }
+        })
+    }
+
+    fn power(&mut self, r: u16, c: f64) -> Result<Val, String> {
+        if c == 1.0 {
+            return Ok(Val::R(r));
+        }
+        if c == 0.5 {
+            return self.push(Op::Call(Func::Sqrt, r));
+        }
+        if c.fract() == 0.0 && c.abs() <= 64.0 {
+            return self.push(Op::Powi(r, c as i32));
+        }
+        self.push(Op::Powf(r, c))
+    }
+}
+
+/// ±1 when `n` is the compression η0 − η (+1) or η − η0 (−1).
+fn compression(n: &Node) -> Option<f64> {
+    match n {
+        Node::Bin(Bin::Sub, a, b) => match (&**a, &**b) {
+            (Node::Eta0, Node::Eta) => Some(1.0),
+            (Node::Eta, Node::Eta0) => Some(-1.0),
+            _ => None,
+        },
+        Node::Bin(Bin::Add, a, b) => match (&**a, &**b) {
+            (Node::Neg(x), Node::Eta0) if **x == Node::Eta => Some(1.0),
+            (Node::Eta0, Node::Neg(x)) if **x == Node::Eta => Some(1.0),
+            (Node::Neg(x), Node::Eta) if **x == Node::Eta0 => Some(-1.0),
+            (Node::Eta, Node::Neg(x)) if **x == Node::Eta0 => Some(-1.0),
+            _ => None,
+        },
+        _ => None,
+    }
+}
+
+/// The number types a tape evaluates in: `f64` and num-dual's dual numbers.
+pub trait Arith: DualNum<f64> + Copy {}
+impl<D: DualNum<f64> + Copy> Arith for D {}
+
+/// x^k by multiplication for the small powers laws use, else by the library.
+#[inline(always)]
+fn powi<A: Arith>(x: A, k: i32) -> A {
+    match k {
+        2 => x * x,
+        3 => x * x * x,
+        4 => {
+            let x2 = x * x;
+            x2 * x2
+        }
+        -1 => x.recip(),
+        -2 => (x * x).recip(),
+        _ => x.powi(k),
+    }
+}
+
+#[inline(always)]
+fn call<A: Arith>(f: Func, x: A) -> A {
+    match f {
+        Func::Sqrt => x.sqrt(),
+        Func::Cbrt => x.cbrt(),
+        Func::Exp => x.exp(),
+        Func::Expm1 => x.exp_m1(),
+        Func::Ln => x.ln(),
+        Func::Ln1p => x.ln_1p(),
+        Func::Sin => x.sin(),
+        Func::Cos => x.cos(),
+        Func::Tan => x.tan(),
+        Func::Sinh => x.sinh(),
+        Func::Cosh => x.cosh(),
+        Func::Tanh => x.tanh(),
+        Func::Atan => x.atan(),
+        Func::Asinh => x.asinh(),
+        Func::Abs => {
+            if x.re() < 0.0 {
+                -x
+            } else {
+                x
+            }
+        }
+    }
+}
+
+impl Tape {
+    /// Compiles `node` with the parameter values `params`, and η0 folded in when given.
+    pub fn compile(node: &Node, params: &[f64], eta0: Option<f64>) -> Result<Self, String> {
+        let mut b = Builder {
+            ops: Vec::new(),
+            params,
+            eta0,
+        };
+        let out = b.node(node)?;
+        // The result is the last instruction.
+        match out {
+            Val::C(c) => {
+                b.ops.push(Op::Const(c));
+            }
+            Val::R(r) if usize::from(r) + 1 != b.ops.len() => {
+                b.ops.push(Op::AddC(r, 0.0));
+            }
+            Val::R(_) => {}
+        }
+        Ok(Self { ops: b.ops })
+    }
+
+    /// The number of instructions.
+    pub fn len(&self) -> usize {
+        self.ops.len()
+    }
+
+    /// Whether the tape is empty (never: a compiled tape has a result).
+    pub fn is_empty(&self) -> bool {
+        self.ops.is_empty()
+    }
+
+    /// The formula at leg length `eta`, compression `s`, rest length `eta0`.
+    #[inline]
+    pub fn eval<A: Arith>(&self, eta: A, s: A, eta0: A) -> A {
+        // Registers on the stack, sized to the tape (most laws take a handful).
+        match self.ops.len() {
+            0..=4 => self.run(&mut [A::zero(); 4], eta, s, eta0),
+            5..=8 => self.run(&mut [A::zero(); 8], eta, s, eta0),
+            9..=16 => self.run(&mut [A::zero(); 16], eta, s, eta0),
+            17..=64 => self.run(&mut [A::zero(); 64], eta, s, eta0),
+            n => self.run(&mut vec![A::zero(); n], eta, s, eta0),
+        }
+    }
+
+    #[inline(always)]
+    fn run<A: Arith>(&self, r: &mut [A], eta: A, s: A, eta0: A) -> A {
+        let n = self.ops.len();
+        for (i, op) in self.ops.iter().enumerate() {
+            let g = |j: u16| r[usize::from(j)];
+            let v = match *op {
+                Op::Eta => eta,
+                Op::S => s,
+                Op::Eta0 => eta0,
+                Op::Const(c) => A::from(c),
+                Op::Add(a, b) => g(a) + g(b),
+                Op::Sub(a, b) => g(a) - g(b),
+                Op::Mul(a, b) => g(a) * g(b),
+                Op::Div(a, b) => g(a) / g(b),
+                Op::AddC(a, c) => g(a) + c,
+                Op::MulC(a, c) => g(a) * c,
+                Op::CSub(c, a) => -g(a) + c,
+                Op::DivC(a, c) => g(a) / c,
+                Op::CDiv(c, a) => g(a).recip() * c,
+                Op::Neg(a) => -g(a),
+                Op::Powi(a, k) => powi(g(a), k),
+                Op::Powf(a, c) => g(a).powf(c),
+                Op::Call(f, a) => call(f, g(a)),
+                Op::Min(a, b) => {
+                    if g(b).re() < g(a).re() {
+                        g(b)
+                    } else {
+                        g(a)
+                    }
+                }
+                Op::Max(a, b) => {
+                    if g(b).re() > g(a).re() {
+                        g(b)
+                    } else {
+                        g(a)
+                    }
+                }
+                Op::Select(c, a, b, x, y) => {
+                    if c.holds(g(a).re(), g(b).re()) {
+                        g(x)
+                    } else {
+                        g(y)
+                    }
+                }
+            };
+            r[i] = v;
+        }
+        r[n - 1]
+    }
+
+    /// The formula f at x and y and its divided difference f[x, y] = (f(x) − f(y)) / (x − y),
+    /// computed without cancellation as x → y (η's slope is 1, s's is −1).
+    #[inline]
+    pub fn slope<T: Scalar>(&self, x: T, sx: T, y: T, sy: T, eta0: f64) -> Slope<T> {
+        let h = x - y;
+        let z = T::zero();
+        // Three register files (values at x, at y, slopes): 8-byte stores and loads.
+        match self.ops.len() {
+            0..=4 => self.run_slope(&mut [[z; 4]; 3], x, sx, y, sy, h, eta0),
+            5..=8 => self.run_slope(&mut [[z; 8]; 3], x, sx, y, sy, h, eta0),
+            9..=16 => self.run_slope(&mut [[z; 16]; 3], x, sx, y, sy, h, eta0),
+            17..=64 => self.run_slope(&mut [[z; 64]; 3], x, sx, y, sy, h, eta0),
+            n => {
+                let mut r = [vec![z; n], vec![z; n], vec![z; n]];
+                self.run_slope(&mut r, x, sx, y, sy, h, eta0)
+            }
+        }
+    }
+
+    #[inline(always)]
+    #[allow(clippy::too_many_arguments)]
+    fn run_slope<T: Scalar, R: AsMut<[T]> + AsRef<[T]>>(
+        &self,
+        r: &mut [R; 3],
+        x: T,
+        sx: T,
+        y: T,
+        sy: T,
+        h: T,
+        eta0: f64,
+    ) -> Slope<T> {
+        let [rx, ry, rd] = r;
+        let (rx, ry, rd) = (rx.as_mut(), ry.as_mut(), rd.as_mut());
+        let n = self.ops.len();
+        for (i, op) in self.ops.iter().enumerate() {
+            let g = |j: u16| {
+                let j = usize::from(j);
+                Slope {
+                    x: rx[j],
+                    y: ry[j],
+                    d: rd[j],
+                }
+            };
+            let v = match *op {
+                Op::Eta => Slope { x, y, d: T::one() },
+                Op::S => Slope {
+                    x: sx,
+                    y: sy,
+                    d: -T::one(),
+                },
+                Op::Eta0 => Slope::constant(T::from(eta0)),
+                Op::Const(c) => Slope::constant(T::from(c)),
+                Op::Add(a, b) => g(a).add(g(b)),
+                Op::Sub(a, b) => g(a).add(g(b).scale(-1.0)),
+                Op::Mul(a, b) => g(a).mul(g(b)),
+                Op::Div(a, b) => g(a).div(g(b)),
+                Op::AddC(a, c) => g(a).shift(c),
+                Op::MulC(a, c) => g(a).scale(c),
+                Op::CSub(c, a) => g(a).scale(-1.0).shift(c),
+                Op::DivC(a, c) => {
+                    let u = g(a);
+                    Slope {
+                        x: u.x / c,
+                        y: u.y / c,
+                        d: u.d / c,
+                    }
+                }
+                Op::CDiv(c, a) => g(a).recip().scale(c),
+                Op::Neg(a) => g(a).scale(-1.0),
+                Op::Powi(a, k) => g(a).powi(k),
+                Op::Powf(a, c) => g(a).powf(c, h),
+                Op::Call(f, a) => g(a).call(f, h),
+                Op::Min(a, b) => {
+                    let (u, w) = (g(a), g(b));
+                    Slope::select(u, w, w.x.re() < u.x.re(), w.y.re() < u.y.re(), h)
+                }
+                Op::Max(a, b) => {
+                    let (u, w) = (g(a), g(b));
+                    Slope::select(u, w, w.x.re() > u.x.re(), w.y.re() > u.y.re(), h)
+                }
+                Op::Select(c, a, b, p, q) => {
+                    let (u, w) = (g(a), g(b));
+                    Slope::select(
+                        g(q),
+                        g(p),
+                        c.holds(u.x.re(), w.x.re()),
+                        c.holds(u.y.re(), w.y.re()),
+                        h,
+                    )
+                }
+            };
+            rx[i] = v.x;
+            ry[i] = v.y;
+            rd[i] = v.d;
+        }
+        Slope {
+            x: rx[n - 1],
+            y: ry[n - 1],
+            d: rd[n - 1],
+        }
+    }
+}
+
+/// A function's values at x and y and its divided difference d = f[x, y].
+#[derive(Debug, Clone, Copy)]
+pub struct Slope<T> {
+    pub x: T,
+    pub y: T,
+    pub d: T,
+}
+
+/// sin(t)/t, 1 at t = 0.
+fn sinc<T: Scalar>(t: T) -> T {
+    if t.re().abs() < 1e-4 {
+        let t2 = t * t;
+        -(t2 * (-(t2 / 20.0) + 1.0)) / 6.0 + 1.0
+    } else {
+        t.sin() / t
+    }
+}
+
+/// sinh(t)/t, 1 at t = 0.
+fn sinhc<T: Scalar>(t: T) -> T {
+    if t.re().abs() < 1e-4 {
+        let t2 = t * t;
+        t2 * (t2 / 20.0 + 1.0) / 6.0 + 1.0
+    } else {
+        t.sinh() / t
+    }
+}
+
+/// (e^t − 1)/t, 1 at t = 0.
+fn expm1c<T: Scalar>(t: T) -> T {
+    if t.re() == 0.0 {
+        T::one()
+    } else {
+        t.exp_m1() / t
+    }
+}
+
+/// ln(1 + t)/t, 1 at t = 0.
+fn ln1pc<T: Scalar>(t: T) -> T {
+    if t.re() == 0.0 {
+        T::one()
+    } else {
+        t.ln_1p() / t
+    }
+}
+
+impl<T: Scalar> Slope<T> {
+    fn constant(c: T) -> Self {
+        Slope {
+            x: c,
+            y: c,
+            d: T::zero(),
+        }
+    }
+
+    fn add(self, o: Self) -> Self {
+        Slope {
+            x: self.x + o.x,
+            y: self.y + o.y,
+            d: self.d + o.d,
+        }
+    }
+
+    fn shift(self, c: f64) -> Self {
+        Slope {
+            x: self.x + c,
+            y: self.y + c,
+            d: self.d,
+        }
+    }
+
+    fn scale(self, c: f64) -> Self {
+        Slope {
+            x: self.x * c,
+            y: self.y * c,
+            d: self.d * c,
+        }
+    }
+
+    // (fg)[x, y] = f[x, y] g(x) + f(y) g[x, y].
+    fn mul(self, o: Self) -> Self {
+        Slope {
+            x: self.x * o.x,
+            y: self.y * o.y,
+            d: self.d * o.x + self.y * o.d,
+        }
+    }
+
+    // (1/g)[x, y] = −g[x, y] / (g(x) g(y)).
+    fn recip(self) -> Self {
+        Slope {
+            x: self.x.recip(),
+            y: self.y.recip(),
+            d: -self.d / (self.x * self.y),
+        }
+    }
+
+    // (f/g)[x, y] = (f[x, y] g(y) − f(y) g[x, y]) / (g(x) g(y)).
+    fn div(self, o: Self) -> Self {
+        Slope {
+            x: self.x / o.x,
+            y: self.y / o.y,
+            d: (self.d * o.y - self.y * o.d) / (o.x * o.y),
+        }
+    }
+
+    /// The divided difference of `yes` or `no`, chosen separately at x and y: the branch's own
+    /// when both choices agree, else the plain difference quotient (a kink between x and y).
+    fn select(no: Self, yes: Self, at_x: bool, at_y: bool, h: T) -> Self {
+        let (bx, by) = (if at_x { yes } else { no }, if at_y { yes } else { no });
+        let d = if at_x == at_y {
+            bx.d
+        } else {
+            (bx.x - by.y) / h
+        };
+        Slope {
+            x: bx.x,
+            y: by.y,
+            d,
+        }
+    }
+
+    // f^k[x, y] = f[x, y] Σ_{j<k} f(x)^j f(y)^{k−1−j}, exact term by term (Horner in f(x)).
+    fn powi(self, k: i32) -> Self {
+        match k {
+            0 => return Slope::constant(T::one()),
+            1 => return self,
+            2 => {
+                return Slope {
+                    x: self.x * self.x,
+                    y: self.y * self.y,
+                    d: self.d * (self.x + self.y),
+                };
+            }
+            k if k < 0 => return self.powi(-k).recip(),
+            _ => {}
+        }
+        let mut sum = T::one();
+        let mut py = T::one();
+        for _ in 1..k {
+            py *= self.y;
+            sum = sum * self.x + py;
+        }
+        Slope {
+            x: powi(self.x, k),
+            y: py * self.y,
+            d: self.d * sum,
+        }
+    }
+
+    /// Δ = f(x) − f(y) = h f[x, y], accurate when the slope is.
+    fn delta(self, h: T) -> T {
+        h * self.d
+    }
+
+    // f^c[x, y] = f(y)^(c−1) · expm1(c ln1p(r))/r · f[x, y], r = Δ/f(y).
+    fn powf(self, c: f64, h: T) -> Self {
+        let (fx, fy) = (self.x.powf(c), self.y.powf(c));
+        let d = if self.x.re() > 0.0 && self.y.re() > 0.0 {
+            let r = self.delta(h) / self.y;
+            let t = r.ln_1p() * c;
+            let phi = if r.re() == 0.0 {
+                T::from(c)
+            } else {
+                expm1c(t) * t / r
+            };
+            self.y.powf(c - 1.0) * phi * self.d
+        } else {
+            (fx - fy) / h
+        };
+        Slope { x: fx, y: fy, d }
+    }
+
+    fn call(self, f: Func, h: T) -> Self {
+        let (u, v) = (self.x, self.y);
+        let half = self.delta(h) * 0.5;
+        let mean = (u + v) * 0.5;
+        let (fx, fy, factor) = match f {
+            Func::Sqrt => {
+                let (a, b) = (u.sqrt(), v.sqrt());
+                (a, b, (a + b).recip())
+            }
+            Func::Cbrt => {
+                let (a, b) = (u.cbrt(), v.cbrt());
+                (a, b, (a * a + a * b + b * b).recip())
+            }
+            // e^u − e^v = e^v expm1(Δ).
+            Func::Exp => (u.exp(), v.exp(), v.exp() * expm1c(self.delta(h))),
+            Func::Expm1 => (u.exp_m1(), v.exp_m1(), v.exp() * expm1c(self.delta(h))),
+            Func::Ln => (u.ln(), v.ln(), ln1pc(self.delta(h) / v) / v),
+            Func::Ln1p => {
+                let one_v = v + 1.0;
+                (u.ln_1p(), v.ln_1p(), ln1pc(self.delta(h) / one_v) / one_v)
+            }
+            Func::Sin => (u.sin(), v.sin(), mean.cos() * sinc(half)),
+            Func::Cos => (u.cos(), v.cos(), -mean.sin() * sinc(half)),
+            Func::Sinh => (u.sinh(), v.sinh(), mean.cosh() * sinhc(half)),
+            Func::Cosh => (u.cosh(), v.cosh(), mean.sinh() * sinhc(half)),
+            Func::Tan => (u.tan(), v.tan(), sinc(half * 2.0) / (u.cos() * v.cos())),
+            Func::Tanh if u.re().abs() < 300.0 && v.re().abs() < 300.0 => (
+                u.tanh(),
+                v.tanh(),
+                sinhc(half * 2.0) / (u.cosh() * v.cosh()),
+            ),
+            Func::Atan if (u * v).re() > -0.5 => {
+                let q = u * v + 1.0;
+                (u.atan(), v.atan(), atanc(half * 2.0 / q) / q)
+            }
+            Func::Abs if u.re() * v.re() > 0.0 || (u.re() == v.re()) => {
+                let sign = if v.re() < 0.0 { -1.0 } else { 1.0 };
+                (u * sign, v * sign, T::from(sign))
+            }
+            Func::Asinh => {
+                // asinh u − asinh v = asinh(u √(1+v²) − v √(1+u²)), and that difference is
+                // Δ (u + v)/(u √(1+v²) + v √(1+u²)) when u v > 0.
+                let (a, b) = (u.asinh(), v.asinh());
+                let (ru, rv) = ((u * u + 1.0).sqrt(), (v * v + 1.0).sqrt());
+                if u.re() * v.re() >= 0.0 && (u + v).re() != 0.0 {
+                    let z = self.delta(h) * (u + v) / (u * rv + v * ru);
+                    (a, b, asinhc(z) * (u + v) / (u * rv + v * ru))
+                } else {
+                    (a, b, (a - b) / self.delta(h))
+                }
+            }
+            _ => {
+                let (a, b) = (call(f, u), call(f, v));
+                return Slope {
+                    x: a,
+                    y: b,
+                    d: (a - b) / h,
+                };
+            }
+        };
+        Slope {
+            x: fx,
+            y: fy,
+            d: factor * self.d,
+        }
+    }
+}
+
+/// atan(t)/t, 1 at t = 0.
+fn atanc<T: Scalar>(t: T) -> T {
+    if t.re().abs() < 1e-4 {
+        -(t * t) / 3.0 + 1.0
+    } else {
+        t.atan() / t
+    }
+}
+
+/// asinh(t)/t, 1 at t = 0.
+fn asinhc<T: Scalar>(t: T) -> T {
+    if t.re().abs() < 1e-4 {
+        -(t * t) / 6.0 + 1.0
+    } else {
+        t.asinh() / t
+    }
+}
