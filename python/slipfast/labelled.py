@@ -19,6 +19,8 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 import numpy.typing as npt
 
+from slipfast.springs import CustomSpring
+
 if TYPE_CHECKING:
     from slipfast.hopper import Hopper
 
@@ -37,7 +39,7 @@ def hopper_attrs(hopper: Hopper, stance: str, integrator: tuple[Any, ...] | None
     for name in ("k", "c"):
         if hasattr(spring, name):
             attrs[name] = float(getattr(spring, name))
-    if hasattr(spring, "expression"):
+    if isinstance(spring, CustomSpring):
         attrs["expression"] = spring.expression
         for name, value in spring.parameters.items():
             attrs[f"parameter_{name}"] = float(value)

@@ -119,8 +119,10 @@ def groups_of(hopper: Hopper, v0: float) -> Groups:
     law = hopper.spring
     if isinstance(law, LinearSpring):
         stiffness = law.k * eta0**2 / kinetic
-    else:
+    elif isinstance(law, AirSpring | AirSpringLLS):
         stiffness = law.c / (kinetic * eta0**2)
+    else:  # refused by _kind above
+        raise TypeError(type(law).__name__)
     g_tilde = g * eta0 / v0**2
     inertia = None if hopper.inertia is None else hopper.inertia / (m * eta0**2)
     gamma = stiffness / g_tilde if g_tilde > 0.0 else float("inf")

@@ -25,13 +25,13 @@ class _Evaluable:
 
     _core: Any
 
-    def _evaluate(self, eta: Any, eta0: float, order: int) -> Any:
+    def _evaluate(self, eta: Any, eta0: float, order: int) -> FloatArray | float:
         arr = float_array("eta", eta)
         out = self._core.evaluate(
             np.ascontiguousarray(arr.ravel()), real_parameter("eta0", eta0), order
         )
-        out = out.reshape(arr.shape)
-        return float(out) if out.ndim == 0 else out
+        shaped: FloatArray = np.asarray(out, dtype=np.float64).reshape(arr.shape)
+        return float(shaped) if shaped.ndim == 0 else shaped
 
     def potential(self, eta: Any, *, eta0: float) -> FloatArray | float:
         """The potential V(η) at each leg length ``eta`` (a float or an array), in J.
@@ -311,7 +311,9 @@ class CallableSpring(_Evaluable):
         raise AttributeError(f"{type(self).__name__} is immutable")
 
     def __repr__(self) -> str:
-        name = lambda f: getattr(f, "__qualname__", repr(f))  # noqa: E731
+        def name(f: Any) -> str:
+            return str(getattr(f, "__qualname__", repr(f)))
+
         d2 = "None" if self.d2V is None else name(self.d2V)
         extra = ", checked=True" if self.checked else ""
         return f"CallableSpring(V={name(self.V)}, dV={name(self.dV)}, d2V={d2}{extra})"
