@@ -46,7 +46,7 @@ const WG: [f64; 5] = [
     0.295_524_224_714_752_870_173_892_994_651_338,
 ];
 /// Points per panel.
-const PANEL: usize = 21;
+pub const PANEL: usize = 21;
 
 /// Most segments an adaptive integration may use.
 pub const MAX_SEGMENTS: usize = 64;
@@ -78,19 +78,52 @@ pub struct Quadrature<T> {
 /// One 21-point Kronrod panel on [a, b]: (Kronrod value, QUADPACK error estimate).
 #[inline]
 pub fn kronrod21<T: Scalar, F: FnMut(f64) -> T>(f: &mut F, a: f64, b: f64) -> (T, f64) {
+    kronrod21_panel(
+        &mut |u: &[f64; PANEL], out: &mut [T; PANEL]| {
+            for (o, &x) in out.iter_mut().zip(u) {
+                *o = f(x);
+            }
+        },
+        a,
+        b,
+    )
+}
+
+/// The nodes of the 21-point panel on [a, b]: the centre, then centre ∓ h x_j for j = 0..10.
+#[inline]
+fn panel_nodes(a: f64, b: f64) -> [f64; PANEL] {
     let centr = 0.5 * (a + b);
     let hlgth = 0.5 * (b - a);
-    let fc = f(centr);
-    // The centre is not a node of the even-order Gauss rule.
+    let mut u = [centr; PANEL];
+    for j in 0..10 {
+        let dx = hlgth * XGK[j];
+        u[1 + j] = centr - dx;
+        u[11 + j] = centr + dx;
+    }
+    u
+}
+
+/// [`kronrod21`] with the integrand evaluated at all 21 nodes in one call, `f(nodes, values)`
+/// (a law known through a program evaluates them in one pass).
+#[inline]
+pub fn kronrod21_panel<T: Scalar, F: FnMut(&[f64; PANEL], &mut [T; PANEL])>(
+    f: &mut F,
+    a: f64,
+    b: f64,
+) -> (T, f64) {
+    let hlgth = 0.5 * (b - a);
+    let nodes = panel_nodes(a, b);
+    let mut values = [T::zero(); PANEL];
+    f(&nodes, &mut values);
+    let fc = values[0];
     let mut resg = T::zero();
     let mut resk = fc * WGK[10];
     let mut fv1 = [0.0f64; 10];
     let mut fv2 = [0.0f64; 10];
     let mut resabs = fc.value().abs() * WGK[10];
     for j in 0..10 {
-        let dx = hlgth * XGK[j];
-        let f1 = f(centr - dx);
-        let f2 = f(centr + dx);
+        let f1 = values[1 + j];
+        let f2 = values[11 + j];
         let sum = f1 + f2;
         resk += sum * WGK[j];
         if j % 2 == 1 {
@@ -126,6 +159,24 @@ pub fn integrate<T: Scalar, F: FnMut(f64) -> T>(
     breaks: &[f64],
     tol: Tolerance,
 ) -> Quadrature<T> {
+    integrate_panels(
+        |u: &[f64; PANEL], out: &mut [T; PANEL]| {
+            for (o, &x) in out.iter_mut().zip(u) {
+                *o = f(x);
+            }
+        },
+        breaks,
+        tol,
+    )
+}
+
+/// [`integrate`] with the integrand evaluated a panel of 21 nodes at a time (see
+/// [`kronrod21_panel`]).
+pub fn integrate_panels<T: Scalar, F: FnMut(&[f64; PANEL], &mut [T; PANEL])>(
+    mut f: F,
+    breaks: &[f64],
+    tol: Tolerance,
+) -> Quadrature<T> {
     debug_assert!(breaks.len() >= 2 && breaks.len() <= MAX_SEGMENTS + 1);
     let mut lo = [0.0f64; MAX_SEGMENTS];
     let mut hi = [0.0f64; MAX_SEGMENTS];
@@ -133,7 +184,7 @@ pub fn integrate<T: Scalar, F: FnMut(f64) -> T>(
     let mut err = [0.0f64; MAX_SEGMENTS];
     let mut n = 0;
     for w in breaks.windows(2) {
-        let (v, e) = kronrod21(&mut f, w[0], w[1]);
+        let (v, e) = kronrod21_panel(&mut f, w[0], w[1]);
         lo[n] = w[0];
         hi[n] = w[1];
         val[n] = v;
@@ -168,8 +219,8 @@ pub fn integrate<T: Scalar, F: FnMut(f64) -> T>(
                 converged: false,
             };
         }
-        let (v1, e1) = kronrod21(&mut f, a, mid);
-        let (v2, e2) = kronrod21(&mut f, mid, b);
+        let (v1, e1) = kronrod21_panel(&mut f, a, mid);
+        let (v2, e2) = kronrod21_panel(&mut f, mid, b);
         hi[worst] = mid;
         val[worst] = v1;
         err[worst] = e1;

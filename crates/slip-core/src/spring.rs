@@ -68,6 +68,22 @@ pub trait Spring: Send + Sync + std::fmt::Debug {
         x + y - k.eps * self.w_divided_difference(x, sx, y, sy, eta0)
     }
 
+    /// [`Spring::g_divided_difference`] at N points x against one y: what the sweep
+    /// quadrature asks for, a panel of nodes at a time. The default evaluates point by point;
+    /// a law known through a program evaluates the panel in one pass.
+    #[inline]
+    fn g_divided_difference_panel<T: Scalar, const N: usize>(
+        &self,
+        k: &Kinetic<T>,
+        x: &[T; N],
+        sx: &[T; N],
+        y: T,
+        sy: T,
+        eta0: f64,
+    ) -> [T; N] {
+        std::array::from_fn(|l| self.g_divided_difference(k, x[l], sx[l], y, sy, eta0))
+    }
+
     /// The value of the law's constant `name` (`"k"`, `"c"`, ...), or `None` if it has none
     /// of that name: what continuation in a spring parameter reads.
     fn constant(&self, _name: &str) -> Option<f64> {
@@ -408,6 +424,19 @@ impl Spring for SpringLaw {
         eta0: f64,
     ) -> T {
         dispatch!(self, l => l.g_divided_difference(k, x, sx, y, sy, eta0))
+    }
+
+    #[inline]
+    fn g_divided_difference_panel<T: Scalar, const N: usize>(
+        &self,
+        k: &Kinetic<T>,
+        x: &[T; N],
+        sx: &[T; N],
+        y: T,
+        sy: T,
+        eta0: f64,
+    ) -> [T; N] {
+        dispatch!(self, l => l.g_divided_difference_panel(k, x, sx, y, sy, eta0))
     }
 }
 

@@ -19,7 +19,7 @@
 
 use crate::eft::two_sum;
 use crate::hopper::Hopper;
-use crate::quadrature::{MAX_SEGMENTS, Tolerance, integrate};
+use crate::quadrature::{MAX_SEGMENTS, PANEL, Tolerance, integrate_panels};
 use crate::roots::newton_signed;
 use crate::scalar::{Scalar, c};
 use crate::spring::{Kinetic, Spring};
@@ -219,14 +219,16 @@ pub fn sweep_angle<T: Scalar, S: Spring>(hopper: &Hopper<S>, v: T, delta: T) -> 
     let tp = solve_turning_point(spring, eta0, &geo);
     let (zb, sb) = (tp.zeta, tp.s);
     // u-substitution: ζ = ζ_b + s_b u², Δψ = 4 a √s_b ∫₀¹ du / (ζ √G[ζ, ζ_b]).
-    let integrand = |u: f64| {
-        let zeta = zb + sb * (u * u);
-        let s = sb * (1.0 - u * u);
-        let g = spring.g_divided_difference(&geo.kin, zeta, s, zb, sb, eta0);
-        (zeta * g.sqrt()).recip()
+    let integrand = |u: &[f64; PANEL], out: &mut [T; PANEL]| {
+        let zeta: [T; PANEL] = std::array::from_fn(|i| zb + sb * (u[i] * u[i]));
+        let s: [T; PANEL] = std::array::from_fn(|i| sb * (1.0 - u[i] * u[i]));
+        let g = spring.g_divided_difference_panel(&geo.kin, &zeta, &s, zb, sb, eta0);
+        for i in 0..PANEL {
+            out[i] = (zeta[i] * g[i].sqrt()).recip();
+        }
     };
     let breaks = breakpoints(zb.value() / eta0, sb.value() / eta0);
-    let q = integrate(integrand, &breaks.points[..breaks.len], SWEEP_TOLERANCE);
+    let q = integrate_panels(integrand, &breaks.points[..breaks.len], SWEEP_TOLERANCE);
     q.value * geo.a * sb.sqrt() * 4.0
 }
 

@@ -11,7 +11,7 @@ pub mod tape;
 
 use crate::error::Error;
 use crate::scalar::Scalar;
-use crate::spring::Spring;
+use crate::spring::{Kinetic, Spring};
 use num_dual::{Dual2_64, Dual3_64, Dual64};
 use parse::{Node, RESERVED, parse};
 use std::any::Any;
@@ -277,6 +277,26 @@ impl Spring for CustomSpring {
         // (η² V)[x, y] = (x + y) V(x) + y² V[x, y].
         let v = self.tape(eta0).slope(x, sx, y, sy, eta0);
         (x + y) * v.x + y * y * v.d
+    }
+
+    #[inline]
+    fn g_divided_difference_panel<T: Scalar, const N: usize>(
+        &self,
+        k: &Kinetic<T>,
+        x: &[T; N],
+        sx: &[T; N],
+        y: T,
+        sy: T,
+        eta0: f64,
+    ) -> [T; N] {
+        let v = self.tape(eta0).slope_panel(x, sx, y, sy, eta0);
+        std::array::from_fn(|l| {
+            if x[l].value() == y.value() {
+                return self.g_divided_difference(k, x[l], sx[l], y, sy, eta0);
+            }
+            let w = (x[l] + y) * v[l].x + y * y * v[l].d;
+            x[l] + y - k.eps * w
+        })
     }
 }
 

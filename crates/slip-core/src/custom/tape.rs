@@ -424,102 +424,107 @@ impl Tape {
     /// computed without cancellation as x → y (η's slope is 1, s's is −1).
     #[inline]
     pub fn slope<T: Scalar>(&self, x: T, sx: T, y: T, sy: T, eta0: f64) -> Slope<T> {
-        let h = x - y;
-        let z = T::zero();
-        // Three register files (values at x, at y, slopes): 8-byte stores and loads.
+        self.slope_panel(&[x], &[sx], y, sy, eta0)[0]
+    }
+
+    /// [`Tape::slope`] at N points x against one y, in one pass of the tape: each instruction
+    /// is dispatched once for all N lanes (the nodes of a quadrature panel).
+    #[inline]
+    pub fn slope_panel<T: Scalar, const N: usize>(
+        &self,
+        x: &[T; N],
+        sx: &[T; N],
+        y: T,
+        sy: T,
+        eta0: f64,
+    ) -> [Slope<T>; N] {
+        let z = [Slope::constant(T::zero()); N];
         match self.ops.len() {
-            0..=4 => self.run_slope(&mut [[z; 4]; 3], x, sx, y, sy, h, eta0),
-            5..=8 => self.run_slope(&mut [[z; 8]; 3], x, sx, y, sy, h, eta0),
-            9..=16 => self.run_slope(&mut [[z; 16]; 3], x, sx, y, sy, h, eta0),
-            17..=64 => self.run_slope(&mut [[z; 64]; 3], x, sx, y, sy, h, eta0),
-            n => {
-                let mut r = [vec![z; n], vec![z; n], vec![z; n]];
-                self.run_slope(&mut r, x, sx, y, sy, h, eta0)
-            }
+            0..=8 => self.run_slope(&mut [z; 8], x, sx, y, sy, eta0),
+            9..=24 => self.run_slope(&mut [z; 24], x, sx, y, sy, eta0),
+            n => self.run_slope(&mut vec![z; n], x, sx, y, sy, eta0),
         }
     }
 
     #[inline(always)]
-    #[allow(clippy::too_many_arguments)]
-    fn run_slope<T: Scalar, R: AsMut<[T]> + AsRef<[T]>>(
+    fn run_slope<T: Scalar, const N: usize>(
         &self,
-        r: &mut [R; 3],
-        x: T,
-        sx: T,
+        r: &mut [[Slope<T>; N]],
+        x: &[T; N],
+        sx: &[T; N],
         y: T,
         sy: T,
-        h: T,
         eta0: f64,
-    ) -> Slope<T> {
-        let [rx, ry, rd] = r;
-        let (rx, ry, rd) = (rx.as_mut(), ry.as_mut(), rd.as_mut());
+    ) -> [Slope<T>; N] {
+        let h: [T; N] = std::array::from_fn(|l| x[l] - y);
         let n = self.ops.len();
         for (i, op) in self.ops.iter().enumerate() {
-            let g = |j: u16| {
-                let j = usize::from(j);
-                Slope {
-                    x: rx[j],
-                    y: ry[j],
-                    d: rd[j],
-                }
-            };
+            // One instruction over all lanes.
+            macro_rules! lanes {
+                (|$l:ident| $e:expr) => {{
+                    let mut out = [Slope::constant(T::zero()); N];
+                    for $l in 0..N {
+                        out[$l] = $e;
+                    }
+                    out
+                }};
+            }
+            let u = |j: u16, l: usize| r[usize::from(j)][l];
             let v = match *op {
-                Op::Eta => Slope { x, y, d: T::one() },
-                Op::S => Slope {
-                    x: sx,
+                Op::Eta => lanes!(|l| Slope {
+                    x: x[l],
+                    y,
+                    d: T::one(),
+                }),
+                Op::S => lanes!(|l| Slope {
+                    x: sx[l],
                     y: sy,
                     d: -T::one(),
-                },
-                Op::Eta0 => Slope::constant(T::from(eta0)),
-                Op::Const(c) => Slope::constant(T::from(c)),
-                Op::Add(a, b) => g(a).add(g(b)),
-                Op::Sub(a, b) => g(a).add(g(b).scale(-1.0)),
-                Op::Mul(a, b) => g(a).mul(g(b)),
-                Op::Div(a, b) => g(a).div(g(b)),
-                Op::AddC(a, c) => g(a).shift(c),
-                Op::MulC(a, c) => g(a).scale(c),
-                Op::CSub(c, a) => g(a).scale(-1.0).shift(c),
-                Op::DivC(a, c) => {
-                    let u = g(a);
+                }),
+                Op::Eta0 => [Slope::constant(T::from(eta0)); N],
+                Op::Const(c) => [Slope::constant(T::from(c)); N],
+                Op::Add(a, b) => lanes!(|l| u(a, l).add(u(b, l))),
+                Op::Sub(a, b) => lanes!(|l| u(a, l).add(u(b, l).scale(-1.0))),
+                Op::Mul(a, b) => lanes!(|l| u(a, l).mul(u(b, l))),
+                Op::Div(a, b) => lanes!(|l| u(a, l).div(u(b, l))),
+                Op::AddC(a, c) => lanes!(|l| u(a, l).shift(c)),
+                Op::MulC(a, c) => lanes!(|l| u(a, l).scale(c)),
+                Op::CSub(c, a) => lanes!(|l| u(a, l).scale(-1.0).shift(c)),
+                Op::DivC(a, c) => lanes!(|l| {
+                    let w = u(a, l);
                     Slope {
-                        x: u.x / c,
-                        y: u.y / c,
-                        d: u.d / c,
+                        x: w.x / c,
+                        y: w.y / c,
+                        d: w.d / c,
                     }
-                }
-                Op::CDiv(c, a) => g(a).recip().scale(c),
-                Op::Neg(a) => g(a).scale(-1.0),
-                Op::Powi(a, k) => g(a).powi(k),
-                Op::Powf(a, c) => g(a).powf(c, h),
-                Op::Call(f, a) => g(a).call(f, h),
-                Op::Min(a, b) => {
-                    let (u, w) = (g(a), g(b));
-                    Slope::select(u, w, w.x.re() < u.x.re(), w.y.re() < u.y.re(), h)
-                }
-                Op::Max(a, b) => {
-                    let (u, w) = (g(a), g(b));
-                    Slope::select(u, w, w.x.re() > u.x.re(), w.y.re() > u.y.re(), h)
-                }
-                Op::Select(c, a, b, p, q) => {
-                    let (u, w) = (g(a), g(b));
+                }),
+                Op::CDiv(c, a) => lanes!(|l| u(a, l).recip().scale(c)),
+                Op::Neg(a) => lanes!(|l| u(a, l).scale(-1.0)),
+                Op::Powi(a, k) => lanes!(|l| u(a, l).powi(k)),
+                Op::Powf(a, c) => lanes!(|l| u(a, l).powf(c, h[l])),
+                Op::Call(f, a) => lanes!(|l| u(a, l).call(f, h[l])),
+                Op::Min(a, b) => lanes!(|l| {
+                    let (p, q) = (u(a, l), u(b, l));
+                    Slope::select(p, q, q.x.re() < p.x.re(), q.y.re() < p.y.re(), h[l])
+                }),
+                Op::Max(a, b) => lanes!(|l| {
+                    let (p, q) = (u(a, l), u(b, l));
+                    Slope::select(p, q, q.x.re() > p.x.re(), q.y.re() > p.y.re(), h[l])
+                }),
+                Op::Select(c, a, b, p, q) => lanes!(|l| {
+                    let (ua, ub) = (u(a, l), u(b, l));
                     Slope::select(
-                        g(q),
-                        g(p),
-                        c.holds(u.x.re(), w.x.re()),
-                        c.holds(u.y.re(), w.y.re()),
-                        h,
+                        u(q, l),
+                        u(p, l),
+                        c.holds(ua.x.re(), ub.x.re()),
+                        c.holds(ua.y.re(), ub.y.re()),
+                        h[l],
                     )
-                }
+                }),
             };
-            rx[i] = v.x;
-            ry[i] = v.y;
-            rd[i] = v.d;
+            r[i] = v;
         }
-        Slope {
-            x: rx[n - 1],
-            y: ry[n - 1],
-            d: rd[n - 1],
-        }
+        r[n - 1]
     }
 }
 
