@@ -443,7 +443,8 @@ def return_map(law, p, m, eta0, beta, g, v, delta):
     touchdown height h_td = eta0 sin(beta) and the flight cannot reach h_td on
     a descending branch: w <= 0 or w^2 < 2 g (h_td - h_lo), w = v_lo
     sin(delta_lo) (inequalities (2.25)/(2.26) plus a downward liftoff below
-    h_td); with g = 0 this reduces to w <= 0.  h_lo - h_td is evaluated as
+    h_td); with g = 0, whenever w >= 0 (a straight flight that is not downward
+    never descends to h_td).  h_lo - h_td is evaluated as
     2 eta0 cos(beta + dpsi/2) sin(dpsi/2).
 
     Parameters
@@ -492,6 +493,10 @@ def return_map(law, p, m, eta0, beta, g, v, delta):
         return out
     w = vlo * math.sin(dlo)
     if dh < 0.0 and (w <= 0.0 or w * w < 2.0 * g * (-dh)):
+        out["status"] = STATUS["STUMBLE"]
+        return out
+    if g == 0.0 and w >= 0.0:
+        # a straight flight that is not downward never descends to h_td
         out["status"] = STATUS["STUMBLE"]
         return out
     one_minus_s = 2.0 * g * dh / (v * v)  # 1 - S

@@ -93,7 +93,8 @@ pub fn stance_map<T: Scalar, S: Spring>(hopper: &Hopper<S>, v: T, delta: T) -> L
 /// The second component uses SPEC §3's stable form δ_{n+1} = atan2(√(1 − S cos²θ), √S cos θ),
 /// θ = δ_LO, with 1 − S cos²θ = sin²θ + (1 − S) cos²θ. The step stumbles when the liftoff point
 /// lies below the touchdown height and the flight's apex does not reach it, which is inequality
-/// (2.26) for an upward liftoff (θ > 0) and always so for a downward one.
+/// (2.26) for an upward liftoff (θ > 0) and always so for a downward one; with g = 0, also
+/// whenever the liftoff is not downward (a straight flight that never descends).
 pub fn return_map<T: Scalar, S: Spring>(hopper: &Hopper<S>, v: T, delta: T) -> Step<T> {
     let p = hopper.params();
     let liftoff = stance_map(hopper, v, delta);
@@ -114,6 +115,11 @@ pub fn return_map<T: Scalar, S: Spring>(hopper: &Hopper<S>, v: T, delta: T) -> S
     let half = 0.5 * liftoff.sweep.value();
     let below = (p.beta + half).cos() * half.sin() < 0.0;
     if below && (sin_t.value() <= 0.0 || radicand.value() < 0.0) {
+        return undefined(Status::Stumble, liftoff);
+    }
+    // Without gravity the flight is a straight line: a liftoff that is not downward never
+    // descends to the touchdown height (SPEC §1: touchdown is a descending crossing).
+    if p.g == 0.0 && sin_t.value() >= 0.0 {
         return undefined(Status::Stumble, liftoff);
     }
     let s = -oms + 1.0;

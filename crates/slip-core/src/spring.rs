@@ -40,6 +40,13 @@ pub trait Spring: Send + Sync + std::fmt::Debug {
         Ok(self)
     }
 
+    /// (V, V′) at one point: what a root solve on the energy balance asks for at each step.
+    /// A law known through a program gets both from one pass.
+    #[inline]
+    fn potential_and_derivative(&self, eta: f64, s: f64, eta0: f64) -> (f64, f64) {
+        (self.potential(eta, s, eta0), self.dpotential(eta, s, eta0))
+    }
+
     /// A constant the law wants precomputed once per stance (default 0). The linear law uses it
     /// for 1 − k η0²/(m v²) to full precision: the kinetic factor at zero length, whose sign
     /// is the change of type of section 2.1.6.
@@ -437,6 +444,11 @@ impl Spring for SpringLaw {
         eta0: f64,
     ) -> [T; N] {
         dispatch!(self, l => l.g_divided_difference_panel(k, x, sx, y, sy, eta0))
+    }
+
+    #[inline]
+    fn potential_and_derivative(&self, eta: f64, s: f64, eta0: f64) -> (f64, f64) {
+        dispatch!(self, l => l.potential_and_derivative(eta, s, eta0))
     }
 }
 

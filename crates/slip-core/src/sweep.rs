@@ -117,8 +117,13 @@ fn q_comp<T: Scalar, S: Spring>(spring: &S, eta0: f64, g: &Geometry<T>, zeta: T,
 /// dQ/dζ = 2ζ − ε W′(ζ), W′ = 2ζV + ζ²V′.
 #[inline]
 fn dq_dzeta<S: Spring>(spring: &S, eta0: f64, eps: f64, zeta: f64, s: f64) -> f64 {
-    let dw = 2.0 * zeta * spring.potential(zeta, s, eta0)
-        + zeta * zeta * spring.dpotential(zeta, s, eta0);
+    let (v, dv) = spring.potential_and_derivative(zeta, s, eta0);
+    dq_from(eps, zeta, v, dv)
+}
+
+#[inline]
+fn dq_from(eps: f64, zeta: f64, v: f64, dv: f64) -> f64 {
+    let dw = 2.0 * zeta * v + zeta * zeta * dv;
     2.0 * zeta - eps * dw
 }
 
@@ -148,10 +153,10 @@ fn solve_turning_point<T: Scalar, S: Spring>(
         let s = newton_signed(
             |s| {
                 let z = eta0 - s;
-                (
-                    q_comp(spring, eta0, &g, z, s),
-                    -dq_dzeta(spring, eta0, g.kin.eps, z, s),
-                )
+                // V and V′ once for both Q and dQ/ds.
+                let (v, dv) = spring.potential_and_derivative(z, s, eta0);
+                let q = (g.e - s) * (-g.e - s + 2.0 * eta0) - g.kin.eps * (z * z * v);
+                (q, -dq_from(g.kin.eps, z, v, dv))
             },
             0.0,
             hi,

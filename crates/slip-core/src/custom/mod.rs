@@ -258,6 +258,16 @@ impl Spring for CustomSpring {
     }
 
     #[inline]
+    fn potential_and_derivative(&self, eta: f64, s: f64, eta0: f64) -> (f64, f64) {
+        let d = self.tape(eta0).eval(
+            Dual64::new(eta, 1.0),
+            Dual64::new(s, -1.0),
+            Dual64::from(eta0),
+        );
+        (d.re, d.eps)
+    }
+
+    #[inline]
     fn d2potential<T: Scalar>(&self, eta: T, s: T, eta0: f64) -> T {
         let t = self.tape(eta0);
         let d = t.eval(

@@ -8,7 +8,6 @@
 //! arithmetic (the cancellation-free W[x, y] of the sweep quadrature).
 
 use super::parse::{Bin, Cmp, Func, Node};
-use crate::scalar::Scalar;
 use num_dual::DualNum;
 
 /// One instruction; operands index earlier instructions.
@@ -39,6 +38,8 @@ pub enum Op {
     Max(u16, u16),
     /// if a cmp b then x else y.
     Select(Cmp, u16, u16, u16, u16),
+    /// f(η) − f(η0) for the k-th subtape f, as −s f[η, η0] (no cancellation near rest length).
+    FromRest(u16),
 }
 
 impl Op {
@@ -66,6 +67,7 @@ impl Op {
             Op::Min(x, y) => (17, [u(x), u(y), 0, 0]),
             Op::Max(x, y) => (18, [u(x), u(y), 0, 0]),
             Op::Select(c, a, b2, x, y) => (19, [u(a) | (c as u64) << 32, u(b2), u(x), u(y)]),
+            Op::FromRest(k) => (20, [u(k), 0, 0, 0]),
         }
     }
 }
@@ -77,6 +79,8 @@ pub const MAX_LEN: usize = 512;
 #[derive(Debug, Clone, PartialEq)]
 pub struct Tape {
     ops: Vec<Op>,
+    /// The functions f of the [`Op::FromRest`] differences, with f(η0).
+    subs: Vec<(Tape, f64)>,
 }
 
 /// A compiled value: a constant (folded) or an instruction.
@@ -88,6 +92,7 @@ enum Val {
 
 struct Builder<'a> {
     ops: Vec<Op>,
+    subs: Vec<(Tape, f64)>,
     params: &'a [f64],
     eta0: Option<f64>,
 }
@@ -164,6 +169,16 @@ impl Builder<'_> {
                 Val::C(c) => Ok(Val::C(apply(*f, c))),
                 Val::R(r) => self.push(Op::Call(*f, r)),
             },
+            Node::Bin(Bin::Sub, a, b) if self.rest_value(a).is_some() => {
+                // f(η) − f(η0), written out: read it from rest length instead of subtracting.
+                match (self.rest_value(a), self.node(b)?) {
+                    (Some(fa), Val::C(cb)) if fa == cb => self.push_rest_difference(a, fa),
+                    (_, y) => {
+                        let x = self.node(a)?;
+                        self.binary(Bin::Sub, x, y)
+                    }
+                }
+            }
             Node::Bin(op, a, b) => {
                 let (x, y) = (self.node(a)?, self.node(b)?);
                 self.binary(*op, x, y)
@@ -179,6 +194,26 @@ impl Builder<'_> {
                 self.push(Op::Select(*cmp, a, b, t, o))
             }
         }
+    }
+
+    /// f(η0) for a subexpression f of η that is not itself constant, when η0 is bound.
+    fn rest_value(&self, f: &Node) -> Option<f64> {
+        let eta0 = self.eta0?;
+        if !depends_on_eta(f) {
+            return None;
+        }
+        let at_rest = Tape::compile(&at_rest_length(f), self.params, Some(eta0)).ok()?;
+        match at_rest.ops.as_slice() {
+            [Op::Const(c)] => Some(*c),
+            _ => None,
+        }
+    }
+
+    fn push_rest_difference(&mut self, f: &Node, at_rest: f64) -> Result<Val, String> {
+        let sub = Tape::compile(f, self.params, self.eta0)?;
+        let k = u16::try_from(self.subs.len()).map_err(|_| "the formula is too long".to_owned())?;
+        self.subs.push((sub, at_rest));
+        self.push(Op::FromRest(k))
     }
 
     fn binary(&mut self, op: Bin, x: Val, y: Val) -> Result<Val, String> {
@@ -259,6 +294,50 @@ impl Builder<'_> {
     }
 }
 
+/// Whether a compression is small enough (under a quarter of the leg) for f(η) − f(η0) to lose
+/// more than a couple of bits as a plain difference.
+#[inline(always)]
+fn near_rest<A: Arith>(s: A, eta0: f64) -> bool {
+    s.re().abs() < 0.25 * eta0
+}
+
+fn depends_on_eta(n: &Node) -> bool {
+    match n {
+        Node::Eta => true,
+        Node::Num(_) | Node::Eta0 | Node::Param(_) => false,
+        Node::Neg(a) | Node::Call(_, a) => depends_on_eta(a),
+        Node::Bin(_, a, b) => depends_on_eta(a) || depends_on_eta(b),
+        Node::If(_, parts) => parts.iter().any(depends_on_eta),
+    }
+}
+
+/// `n` with η replaced by η0.
+fn at_rest_length(n: &Node) -> Node {
+    match n {
+        Node::Eta => Node::Eta0,
+        Node::Num(_) | Node::Eta0 | Node::Param(_) => n.clone(),
+        Node::Neg(a) => Node::Neg(Box::new(at_rest_length(a))),
+        Node::Call(f, a) => Node::Call(*f, Box::new(at_rest_length(a))),
+        Node::Bin(op, a, b) => Node::Bin(
+            *op,
+            Box::new(at_rest_length(a)),
+            Box::new(at_rest_length(b)),
+        ),
+        Node::If(c, parts) => {
+            let [a, b, x, y] = &**parts;
+            Node::If(
+                *c,
+                Box::new([
+                    at_rest_length(a),
+                    at_rest_length(b),
+                    at_rest_length(x),
+                    at_rest_length(y),
+                ]),
+            )
+        }
+    }
+}
+
 /// ±1 when `n` is the compression η0 − η (+1) or η − η0 (−1).
 fn compression(n: &Node) -> Option<f64> {
     match n {
@@ -330,6 +409,7 @@ impl Tape {
     pub fn compile(node: &Node, params: &[f64], eta0: Option<f64>) -> Result<Self, String> {
         let mut b = Builder {
             ops: Vec::new(),
+            subs: Vec::new(),
             params,
             eta0,
         };
@@ -344,7 +424,10 @@ impl Tape {
             }
             Val::R(_) => {}
         }
-        Ok(Self { ops: b.ops })
+        Ok(Self {
+            ops: b.ops,
+            subs: b.subs,
+        })
     }
 
     /// The number of instructions.
@@ -414,6 +497,14 @@ impl Tape {
                         g(y)
                     }
                 }
+                Op::FromRest(k) => {
+                    let (sub, rest) = &self.subs[usize::from(k)];
+                    if near_rest(s, eta0.re()) {
+                        sub.minus_rest(eta, s, eta0.re())
+                    } else {
+                        sub.eval(eta, s, eta0) - *rest
+                    }
+                }
             };
             r[i] = v;
         }
@@ -423,33 +514,15 @@ impl Tape {
     /// The formula f at x and y and its divided difference f[x, y] = (f(x) − f(y)) / (x − y),
     /// computed without cancellation as x → y (η's slope is 1, s's is −1).
     #[inline]
-    pub fn slope<T: Scalar>(&self, x: T, sx: T, y: T, sy: T, eta0: f64) -> Slope<T> {
+    pub fn slope<T: Arith>(&self, x: T, sx: T, y: T, sy: T, eta0: f64) -> Slope<T> {
         self.slope_panel(&[x], &[sx], y, sy, eta0)[0]
     }
 
     /// [`Tape::slope`] at N points x against one y, in one pass of the tape: each instruction
     /// is dispatched once for all N lanes (the nodes of a quadrature panel).
     #[inline]
-    pub fn slope_panel<T: Scalar, const N: usize>(
+    pub fn slope_panel<T: Arith, const N: usize>(
         &self,
-        x: &[T; N],
-        sx: &[T; N],
-        y: T,
-        sy: T,
-        eta0: f64,
-    ) -> [Slope<T>; N] {
-        let z = [Slope::constant(T::zero()); N];
-        match self.ops.len() {
-            0..=8 => self.run_slope(&mut [z; 8], x, sx, y, sy, eta0),
-            9..=24 => self.run_slope(&mut [z; 24], x, sx, y, sy, eta0),
-            n => self.run_slope(&mut vec![z; n], x, sx, y, sy, eta0),
-        }
-    }
-
-    #[inline(always)]
-    fn run_slope<T: Scalar, const N: usize>(
-        &self,
-        r: &mut [[Slope<T>; N]],
         x: &[T; N],
         sx: &[T; N],
         y: T,
@@ -457,20 +530,63 @@ impl Tape {
         eta0: f64,
     ) -> [Slope<T>; N] {
         let h: [T; N] = std::array::from_fn(|l| x[l] - y);
+        self.slope_panel_h(x, sx, y, sy, &h, eta0)
+    }
+
+    /// [`Tape::slope_panel`] with the differences h = x − y given (when they are known more
+    /// accurately than by subtraction).
+    #[inline]
+    fn slope_panel_h<T: Arith, const N: usize>(
+        &self,
+        x: &[T; N],
+        sx: &[T; N],
+        y: T,
+        sy: T,
+        h: &[T; N],
+        eta0: f64,
+    ) -> [Slope<T>; N] {
+        let z = [Slope::constant(T::zero()); N];
+        match self.ops.len() {
+            0..=4 => self.run_slope(&mut [z; 4], x, sx, y, sy, h, eta0),
+            5..=8 => self.run_slope(&mut [z; 8], x, sx, y, sy, h, eta0),
+            9..=24 => self.run_slope(&mut [z; 24], x, sx, y, sy, h, eta0),
+            n => self.run_slope(&mut vec![z; n], x, sx, y, sy, h, eta0),
+        }
+    }
+
+    /// f(η) − f(η0) = −s f[η, η0] for this tape f, without the cancellation of the difference.
+    #[inline]
+    fn minus_rest<A: Arith>(&self, eta: A, s: A, eta0: f64) -> A {
+        let d = self.slope_panel_h(&[eta], &[s], A::from(eta0), A::zero(), &[-s], eta0)[0].d;
+        -s * d
+    }
+
+    #[inline(always)]
+    #[allow(clippy::too_many_arguments)]
+    fn run_slope<T: Arith, const N: usize>(
+        &self,
+        r: &mut [[Slope<T>; N]],
+        x: &[T; N],
+        sx: &[T; N],
+        y: T,
+        sy: T,
+        h: &[T; N],
+        eta0: f64,
+    ) -> [Slope<T>; N] {
         let n = self.ops.len();
         for (i, op) in self.ops.iter().enumerate() {
-            // One instruction over all lanes.
+            // Earlier registers are read, this one written in place, lane by lane.
+            let (done, rest) = r.split_at_mut(i);
+            let out = &mut rest[0];
             macro_rules! lanes {
                 (|$l:ident| $e:expr) => {{
-                    let mut out = [Slope::constant(T::zero()); N];
                     for $l in 0..N {
                         out[$l] = $e;
                     }
-                    out
                 }};
             }
-            let u = |j: u16, l: usize| r[usize::from(j)][l];
-            let v = match *op {
+            let u = |j: u16, l: usize| done[usize::from(j)][l];
+            match *op {
                 Op::Eta => lanes!(|l| Slope {
                     x: x[l],
                     y,
@@ -481,8 +597,8 @@ impl Tape {
                     y: sy,
                     d: -T::one(),
                 }),
-                Op::Eta0 => [Slope::constant(T::from(eta0)); N],
-                Op::Const(c) => [Slope::constant(T::from(c)); N],
+                Op::Eta0 => *out = [Slope::constant(T::from(eta0)); N],
+                Op::Const(c) => *out = [Slope::constant(T::from(c)); N],
                 Op::Add(a, b) => lanes!(|l| u(a, l).add(u(b, l))),
                 Op::Sub(a, b) => lanes!(|l| u(a, l).add(u(b, l).scale(-1.0))),
                 Op::Mul(a, b) => lanes!(|l| u(a, l).mul(u(b, l))),
@@ -521,8 +637,19 @@ impl Tape {
                         h[l],
                     )
                 }),
-            };
-            r[i] = v;
+                Op::FromRest(k) => {
+                    // The slope is the subtape's own (f − f(η0) differs from f by a constant);
+                    // here the values need only absolute accuracy (they multiply slopes), so
+                    // they are plain differences.
+                    let (sub, at_rest) = &self.subs[usize::from(k)];
+                    let inner = sub.slope_panel_h(x, sx, y, sy, h, eta0);
+                    lanes!(|l| Slope {
+                        x: inner[l].x - *at_rest,
+                        y: inner[l].y - *at_rest,
+                        d: inner[l].d,
+                    })
+                }
+            }
         }
         r[n - 1]
     }
@@ -537,7 +664,7 @@ pub struct Slope<T> {
 }
 
 /// sin(t)/t, 1 at t = 0.
-fn sinc<T: Scalar>(t: T) -> T {
+fn sinc<T: Arith>(t: T) -> T {
     if t.re().abs() < 1e-4 {
         let t2 = t * t;
         -(t2 * (-(t2 / 20.0) + 1.0)) / 6.0 + 1.0
@@ -547,7 +674,7 @@ fn sinc<T: Scalar>(t: T) -> T {
 }
 
 /// sinh(t)/t, 1 at t = 0.
-fn sinhc<T: Scalar>(t: T) -> T {
+fn sinhc<T: Arith>(t: T) -> T {
     if t.re().abs() < 1e-4 {
         let t2 = t * t;
         t2 * (t2 / 20.0 + 1.0) / 6.0 + 1.0
@@ -557,7 +684,7 @@ fn sinhc<T: Scalar>(t: T) -> T {
 }
 
 /// (e^t − 1)/t, 1 at t = 0.
-fn expm1c<T: Scalar>(t: T) -> T {
+fn expm1c<T: Arith>(t: T) -> T {
     if t.re() == 0.0 {
         T::one()
     } else {
@@ -566,7 +693,7 @@ fn expm1c<T: Scalar>(t: T) -> T {
 }
 
 /// ln(1 + t)/t, 1 at t = 0.
-fn ln1pc<T: Scalar>(t: T) -> T {
+fn ln1pc<T: Arith>(t: T) -> T {
     if t.re() == 0.0 {
         T::one()
     } else {
@@ -574,7 +701,8 @@ fn ln1pc<T: Scalar>(t: T) -> T {
     }
 }
 
-impl<T: Scalar> Slope<T> {
+impl<T: Arith> Slope<T> {
+    #[inline(always)]
     fn constant(c: T) -> Self {
         Slope {
             x: c,
@@ -583,6 +711,7 @@ impl<T: Scalar> Slope<T> {
         }
     }
 
+    #[inline(always)]
     fn add(self, o: Self) -> Self {
         Slope {
             x: self.x + o.x,
@@ -591,6 +720,7 @@ impl<T: Scalar> Slope<T> {
         }
     }
 
+    #[inline(always)]
     fn shift(self, c: f64) -> Self {
         Slope {
             x: self.x + c,
@@ -599,6 +729,7 @@ impl<T: Scalar> Slope<T> {
         }
     }
 
+    #[inline(always)]
     fn scale(self, c: f64) -> Self {
         Slope {
             x: self.x * c,
@@ -608,6 +739,7 @@ impl<T: Scalar> Slope<T> {
     }
 
     // (fg)[x, y] = f[x, y] g(x) + f(y) g[x, y].
+    #[inline(always)]
     fn mul(self, o: Self) -> Self {
         Slope {
             x: self.x * o.x,
@@ -617,6 +749,7 @@ impl<T: Scalar> Slope<T> {
     }
 
     // (1/g)[x, y] = −g[x, y] / (g(x) g(y)).
+    #[inline(always)]
     fn recip(self) -> Self {
         Slope {
             x: self.x.recip(),
@@ -626,6 +759,7 @@ impl<T: Scalar> Slope<T> {
     }
 
     // (f/g)[x, y] = (f[x, y] g(y) − f(y) g[x, y]) / (g(x) g(y)).
+    #[inline(always)]
     fn div(self, o: Self) -> Self {
         Slope {
             x: self.x / o.x,
@@ -636,6 +770,7 @@ impl<T: Scalar> Slope<T> {
 
     /// The divided difference of `yes` or `no`, chosen separately at x and y: the branch's own
     /// when both choices agree, else the plain difference quotient (a kink between x and y).
+    #[inline(always)]
     fn select(no: Self, yes: Self, at_x: bool, at_y: bool, h: T) -> Self {
         let (bx, by) = (if at_x { yes } else { no }, if at_y { yes } else { no });
         let d = if at_x == at_y {
@@ -651,6 +786,7 @@ impl<T: Scalar> Slope<T> {
     }
 
     // f^k[x, y] = f[x, y] Σ_{j<k} f(x)^j f(y)^{k−1−j}, exact term by term (Horner in f(x)).
+    #[inline(always)]
     fn powi(self, k: i32) -> Self {
         match k {
             0 => return Slope::constant(T::one()),
@@ -679,11 +815,13 @@ impl<T: Scalar> Slope<T> {
     }
 
     /// Δ = f(x) − f(y) = h f[x, y], accurate when the slope is.
+    #[inline(always)]
     fn delta(self, h: T) -> T {
         h * self.d
     }
 
     // f^c[x, y] = f(y)^(c−1) · expm1(c ln1p(r))/r · f[x, y], r = Δ/f(y).
+    #[inline(always)]
     fn powf(self, c: f64, h: T) -> Self {
         let (fx, fy) = (self.x.powf(c), self.y.powf(c));
         let d = if self.x.re() > 0.0 && self.y.re() > 0.0 {
@@ -701,6 +839,7 @@ impl<T: Scalar> Slope<T> {
         Slope { x: fx, y: fy, d }
     }
 
+    #[inline]
     fn call(self, f: Func, h: T) -> Self {
         let (u, v) = (self.x, self.y);
         let half = self.delta(h) * 0.5;
@@ -770,7 +909,7 @@ impl<T: Scalar> Slope<T> {
 }
 
 /// atan(t)/t, 1 at t = 0.
-fn atanc<T: Scalar>(t: T) -> T {
+fn atanc<T: Arith>(t: T) -> T {
     if t.re().abs() < 1e-4 {
         -(t * t) / 3.0 + 1.0
     } else {
@@ -779,7 +918,7 @@ fn atanc<T: Scalar>(t: T) -> T {
 }
 
 /// asinh(t)/t, 1 at t = 0.
-fn asinhc<T: Scalar>(t: T) -> T {
+fn asinhc<T: Arith>(t: T) -> T {
     if t.re().abs() < 1e-4 {
         -(t * t) / 6.0 + 1.0
     } else {

@@ -29,8 +29,6 @@ fn pairs() -> Vec<(SpringLaw, CustomSpring)> {
 
 #[test]
 fn formulas_equal_to_the_built_ins_evaluate_like_them() {
-    // Absolutely to rounding: 1/η − 1/η0 (the LLS formula) cancels near rest length, where the
-    // built-in reads the compression, but only relative to a vanishing V′.
     let eta0 = 1.3;
     for (builtin, law) in pairs() {
         for &eta in &[0.01, 0.2, 0.6, 1.1, 1.29, 1.3 - 1e-9] {
@@ -43,8 +41,7 @@ fn formulas_equal_to_the_built_ins_evaluate_like_them() {
             assert_relative_eq!(
                 law.dpotential(eta, s, eta0),
                 builtin.dpotential(eta, s, eta0),
-                max_relative = 1e-13,
-                epsilon = 1e-15
+                max_relative = 1e-13
             );
             assert_relative_eq!(
                 law.d2potential(eta, s, eta0),
@@ -55,8 +52,7 @@ fn formulas_equal_to_the_built_ins_evaluate_like_them() {
             assert_relative_eq!(
                 dual.eps,
                 builtin.dpotential(eta, s, eta0),
-                max_relative = 1e-13,
-                epsilon = 1e-15
+                max_relative = 1e-13
             );
         }
     }
@@ -241,4 +237,64 @@ fn hoppers_bind_their_law() {
     let bad = CustomSpring::new("1/eta - 1/1.5", &[], false).unwrap();
     assert!(Hopper::new(bad.clone(), Params::new(1.0, 1.5, 1.0)).is_ok());
     assert!(Hopper::new(bad, Params::new(1.0, 1.2, 1.0)).is_err());
+}
+
+#[test]
+fn differences_from_rest_length_keep_their_relative_precision() {
+    // f(η) − f(η0) written out cancels near rest length; the compiler reads it as
+    // −s f[η, η0] instead, so V and V′ keep full relative precision there.
+    let eta0 = 1.3;
+    for (builtin, law) in pairs() {
+        for k in 3..15 {
+            let s = 10f64.powi(-k);
+            let eta = eta0 - s;
+            assert_relative_eq!(
+                law.potential(eta, s, eta0),
+                builtin.potential(eta, s, eta0),
+                max_relative = 1e-12
+            );
+            assert_relative_eq!(
+                law.dpotential(eta, s, eta0),
+                builtin.dpotential(eta, s, eta0),
+                max_relative = 1e-12
+            );
+            let dual: Dual64 = law.potential(Dual64::new(eta, 1.0), Dual64::new(s, -1.0), eta0);
+            assert_relative_eq!(
+                dual.eps,
+                builtin.dpotential(eta, s, eta0),
+                max_relative = 1e-12
+            );
+        }
+    }
+    let quotient = custom("(eta/eta0)^-2 - 1", &[]);
+    let s = 1e-9;
+    let exact = (1.3f64 / (1.3 - s)).powi(2) - 1.0;
+    let series = 2.0 * s / 1.3 + 3.0 * (s / 1.3).powi(2);
+    assert!(
+        (exact - series).abs() > 1e-17,
+        "the plain formula does lose digits here"
+    );
+    assert_relative_eq!(
+        quotient.potential(1.3 - s, s, 1.3),
+        series,
+        max_relative = 1e-12
+    );
+}
+
+#[test]
+fn near_glancing_contact_formulas_sweep_like_the_built_ins() {
+    let p = Params::new(1.0, 1.3, 1.1);
+    for (builtin, law) in pairs() {
+        let hb = Hopper::new(builtin, p).unwrap();
+        let hc = Hopper::new(SpringLaw::Custom(law), p).unwrap();
+        for &gap in &[1e-3, 1e-5, 1e-7, 1e-9] {
+            let d = 1.1 - std::f64::consts::FRAC_PI_2 + gap;
+            let a: f64 = sweep_angle(&hb, 5.0, d);
+            let b: f64 = sweep_angle(&hc, 5.0, d);
+            assert!((a - b).abs() <= 4e-16 + 1e-13 * a, "{gap}: {a} vs {b}");
+            let da: Dual64 = sweep_angle(&hb, Dual64::from(5.0), Dual64::new(d, 1.0));
+            let db: Dual64 = sweep_angle(&hc, Dual64::from(5.0), Dual64::new(d, 1.0));
+            assert_relative_eq!(da.eps, db.eps, max_relative = 1e-11);
+        }
+    }
 }
