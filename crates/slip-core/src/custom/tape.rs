@@ -751,6 +751,16 @@ impl<T: Arith> Slope<T> {
     // (1/g)[x, y] = −g[x, y] / (g(x) g(y)).
     #[inline(always)]
     fn recip(self) -> Self {
+        // One reciprocal, of f(x) f(y), where that product is representable.
+        let p = self.x * self.y;
+        if p.re().is_normal() {
+            let r = p.recip();
+            return Slope {
+                x: self.y * r,
+                y: self.x * r,
+                d: -self.d * r,
+            };
+        }
         Slope {
             x: self.x.recip(),
             y: self.y.recip(),
@@ -761,10 +771,19 @@ impl<T: Arith> Slope<T> {
     // (f/g)[x, y] = (f[x, y] g(y) − f(y) g[x, y]) / (g(x) g(y)).
     #[inline(always)]
     fn div(self, o: Self) -> Self {
+        let p = o.x * o.y;
+        if p.re().is_normal() {
+            let r = p.recip();
+            return Slope {
+                x: self.x * o.y * r,
+                y: self.y * o.x * r,
+                d: (self.d * o.y - self.y * o.d) * r,
+            };
+        }
         Slope {
             x: self.x / o.x,
             y: self.y / o.y,
-            d: (self.d * o.y - self.y * o.d) / (o.x * o.y),
+            d: (self.d * o.y - self.y * o.d) / p,
         }
     }
 
