@@ -157,6 +157,12 @@ fn bench_custom(c: &mut Criterion) {
         AirSpring { c: 2.0 },
         formula("c/2*(1/eta^2 - 1/eta0^2)", "c", 2.0),
     );
+    exact_pair(
+        c,
+        "air_lls c=2",
+        AirSpringLls { c: 2.0 },
+        formula("c/2*(1/eta - 1/eta0)^2", "c", 2.0),
+    );
 }
 
 criterion_group!(benches, bench_custom);
