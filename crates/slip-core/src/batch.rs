@@ -83,9 +83,12 @@ impl Executor {
             }
             return;
         }
+        // Pieces of at most 512 points, but at least four per thread: a chunk of expensive
+        // points (the exact maps take 512 per chunk) is still shared by the pool.
+        let min_len = (out.len() / (4 * self.threads())).clamp(16, 512);
         let mut run = || {
             out.par_iter_mut()
-                .with_min_len(512)
+                .with_min_len(min_len)
                 .enumerate()
                 .for_each(|(i, o)| *o = f(offset + i));
         };
