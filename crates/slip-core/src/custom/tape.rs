@@ -81,6 +81,8 @@ pub struct Tape {
     ops: Vec<Op>,
     /// The functions f of the [`Op::FromRest`] differences, with f(η0).
     subs: Vec<(Tape, f64)>,
+    /// The same formula without [`Op::FromRest`], for divided differences (when it has any).
+    flat: Option<Box<Tape>>,
 }
 
 /// A compiled value: a constant (folded) or an instruction.
@@ -95,6 +97,8 @@ struct Builder<'a> {
     subs: Vec<(Tape, f64)>,
     params: &'a [f64],
     eta0: Option<f64>,
+    /// Whether to read differences from rest length as such ([`Op::FromRest`]).
+    rest: bool,
 }
 
 fn apply(f: Func, x: f64) -> f64 {
@@ -169,7 +173,7 @@ impl Builder<'_> {
                 Val::C(c) => Ok(Val::C(apply(*f, c))),
                 Val::R(r) => self.push(Op::Call(*f, r)),
             },
-            Node::Bin(Bin::Sub, a, b) if self.rest_value(a).is_some() => {
+            Node::Bin(Bin::Sub, a, b) if self.rest && self.rest_value(a).is_some() => {
                 // f(η) − f(η0), written out: read it from rest length instead of subtracting.
                 match (self.rest_value(a), self.node(b)?) {
                     (Some(fa), Val::C(cb)) if fa == cb => self.push_rest_difference(a, fa),
@@ -407,11 +411,22 @@ fn call<A: Arith>(f: Func, x: A) -> A {
 impl Tape {
     /// Compiles `node` with the parameter values `params`, and η0 folded in when given.
     pub fn compile(node: &Node, params: &[f64], eta0: Option<f64>) -> Result<Self, String> {
+        let mut tape = Self::build(node, params, eta0, true)?;
+        if !tape.subs.is_empty() {
+            // Divided differences need only the differences' slopes (a constant apart), so
+            // they run a flat tape with the differences written out.
+            tape.flat = Some(Box::new(Self::build(node, params, eta0, false)?));
+        }
+        Ok(tape)
+    }
+
+    fn build(node: &Node, params: &[f64], eta0: Option<f64>, rest: bool) -> Result<Self, String> {
         let mut b = Builder {
             ops: Vec::new(),
             subs: Vec::new(),
             params,
             eta0,
+            rest,
         };
         let out = b.node(node)?;
         // The result is the last instruction.
@@ -427,6 +442,7 @@ impl Tape {
         Ok(Self {
             ops: b.ops,
             subs: b.subs,
+            flat: None,
         })
     }
 
@@ -530,7 +546,10 @@ impl Tape {
         eta0: f64,
     ) -> [Slope<T>; N] {
         let h: [T; N] = std::array::from_fn(|l| x[l] - y);
-        self.slope_panel_h(x, sx, y, sy, &h, eta0)
+        self.flat
+            .as_deref()
+            .unwrap_or(self)
+            .slope_panel_h(x, sx, y, sy, &h, eta0)
     }
 
     /// [`Tape::slope_panel`] with the differences h = x − y given (when they are known more
