@@ -216,8 +216,9 @@ class CustomSpring(_Evaluable):
         """A law given by Python functions of η, for what no formula can say.
 
         Slow: every evaluation calls Python and holds the GIL, so a map costs tens of
-        microseconds instead of a fraction of one, and parallel batches queue on the GIL (they
-        still work). Without ``d2V``, V″ (used by Jacobians and the exact maps' step bound) is a
+        microseconds instead of a fraction of one. Batches run on the calling thread whatever
+        ``n_threads`` says (other threads would only queue for the GIL); calls from several
+        Python threads at once work. Without ``d2V``, V″ (used by Jacobians and the exact maps' step bound) is a
         central difference of ``dV``, good to about 1e-10 relative.
 
         Parameters

@@ -374,7 +374,7 @@ impl PyHopper {
         progress: Option<Bound<'py, PyAny>>,
     ) -> PyResult<ValuesAndDerivatives<'py>> {
         let (v, delta) = (v.as_slice()?, delta.as_slice()?);
-        let exec = executor(n_threads)?;
+        let exec = self.executor(n_threads)?;
         let values = zeros(py, v.len());
         let derivs = derivative.then(|| zeros(py, v.len()));
         {
@@ -405,7 +405,7 @@ impl PyHopper {
         progress: Option<Bound<'py, PyAny>>,
     ) -> PyResult<Bound<'py, PyArray1<f64>>> {
         let (v, delta) = (v.as_slice()?, delta.as_slice()?);
-        let exec = executor(n_threads)?;
+        let exec = self.executor(n_threads)?;
         let out = zeros(py, v.len());
         {
             let mut guard = out.readwrite();
@@ -435,7 +435,7 @@ impl PyHopper {
     ) -> PyResult<Bound<'py, PyDict>> {
         let stage = parse_stage(stage)?;
         let (v, delta) = (v.as_slice()?, delta.as_slice()?);
-        let exec = executor(n_threads)?;
+        let exec = self.executor(n_threads)?;
         map_columns(py, v.len(), derivative, |cols| {
             run_detached(
                 py,
@@ -475,7 +475,7 @@ impl PyHopper {
             theta: theta.as_ref().map(|a| a.as_slice()).transpose()?,
             omega: omega.as_ref().map(|a| a.as_slice()).transpose()?,
         };
-        let exec = executor(n_threads)?;
+        let exec = self.executor(n_threads)?;
         let n = inputs.v.len();
         let dim = state_dimension(&self.hopper);
         let pitch_n = if dim == 4 { n } else { 0 };
@@ -712,7 +712,7 @@ impl PyHopper {
         n_threads: Option<usize>,
         progress: Option<Bound<'_, PyAny>>,
     ) -> PyResult<Vec<OrbitTuple>> {
-        let exec = executor(n_threads)?;
+        let exec = self.executor(n_threads)?;
         let level = match level {
             "v" => Level::Speed(value),
             "energy" => Level::Energy(value),
@@ -910,7 +910,7 @@ impl PyHopper {
         let parameter = Parameter::parse(parameter);
         let (settings, sampling) =
             continuation_settings(step, max_points, grid, seeds, gap_samples);
-        let exec = executor(n_threads)?;
+        let exec = self.executor(n_threads)?;
         let mut out = None;
         run_detached(py, progress.as_ref(), |between| {
             out = Some(for_law!(self.hopper, h => continuation::diagram(
@@ -948,7 +948,7 @@ impl PyHopper {
         let parameter = Parameter::parse(parameter);
         let (settings, sampling) =
             continuation_settings(step, max_points, grid, seeds, gap_samples);
-        let exec = executor(n_threads)?;
+        let exec = self.executor(n_threads)?;
         let mut out = Vec::new();
         run_detached(py, progress.as_ref(), |between| {
             out = for_law!(self.hopper, h => continuation::sheet(
@@ -1022,7 +1022,7 @@ impl PyHopper {
         let model = fixed_point_model(stance, rtol, atol, max_steps, method)?;
         let rule = LyapunovRule { n_max, tol, full };
         let (v, delta0) = (v.as_slice()?, delta0.as_slice()?);
-        let exec = executor(n_threads)?;
+        let exec = self.executor(n_threads)?;
         let mut out = vec![Exponent::default(); v.len()];
         run_detached(py, progress.as_ref(), |between| {
             for_law!(self.hopper, h => lyapunov::exponents(
@@ -1058,7 +1058,7 @@ impl PyHopper {
         let model = fixed_point_model(stance, rtol, atol, max_steps, method)?;
         let sampling = orbit_diagram::Sampling { transient, keep };
         let (v, delta0) = (v.as_slice()?, delta0.as_slice()?);
-        let exec = executor(n_threads)?;
+        let exec = self.executor(n_threads)?;
         orbit_diagram::check_size(v.len(), &sampling).map_err(to_py)?;
         let mut points = vec![f64::NAN; v.len() * keep];
         let mut status = vec![slip_core::Status::NanInput; v.len()];
@@ -1095,7 +1095,7 @@ impl PyHopper {
         let model = fixed_point_model(stance, rtol, atol, max_steps, method)?;
         let how = Settling { n_max, k_max, tol };
         let (v, delta0) = (v.as_slice()?, delta0.as_slice()?);
-        let exec = executor(n_threads)?;
+        let exec = self.executor(n_threads)?;
         let mut out = vec![Fate::default(); v.len()];
         run_detached(
             py,
@@ -1170,6 +1170,16 @@ enum Speed {
 }
 
 impl PyHopper {
+    /// The batch executor: `n_threads` threads, or the calling thread alone for a law of Python
+    /// functions. Those hold the GIL for every evaluation, so other threads gain nothing, and
+    /// each call from a thread Python does not know sets up and tears down a thread state.
+    fn executor(&self, n_threads: Option<usize>) -> PyResult<Executor> {
+        match self.hopper.spring() {
+            SpringLaw::Callable(_) => executor(Some(1)),
+            _ => executor(n_threads),
+        }
+    }
+
     /// A critical-speed search in the core, with the GIL released.
     fn speed(
         &self,
