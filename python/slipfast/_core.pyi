@@ -25,7 +25,7 @@ _Diagram = tuple[
 
 @final
 class Spring:
-    """A leg-spring law (built by ``slipfast.LinearSpring``, ``AirSpring``, ``AirSpringLLS``)."""
+    """A leg-spring law, built by the classes of ``slipfast.springs``."""
 
     @staticmethod
     def linear(k: float) -> Spring: ...

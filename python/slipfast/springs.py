@@ -218,8 +218,8 @@ class CustomSpring(_Evaluable):
         Slow: every evaluation calls Python and holds the GIL, so a map costs tens of
         microseconds instead of a fraction of one. Batches run on the calling thread whatever
         ``n_threads`` says (other threads would only queue for the GIL); calls from several
-        Python threads at once work. Without ``d2V``, V″ (used by Jacobians and the exact maps' step bound) is a
-        central difference of ``dV``, good to about 1e-10 relative.
+        Python threads at once work. Without ``d2V``, V″ (used by Jacobians and the exact
+        maps' step bound) is a central difference of ``dV``, good to about 1e-10 relative.
 
         Parameters
         ----------

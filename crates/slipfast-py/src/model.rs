@@ -31,7 +31,8 @@ use slip_core::{
 };
 use std::sync::Arc;
 
-/// A leg-spring law (built by `slipfast.LinearSpring`, `AirSpring`, `AirSpringLLS`).
+/// A leg-spring law (built by `slipfast.LinearSpring`, `AirSpring`, `AirSpringLLS`,
+/// `CustomSpring` and `CustomSpring.from_callables`).
 #[pyclass(
     frozen,
     skip_from_py_object,

@@ -101,26 +101,6 @@ struct Builder<'a> {
     rest: bool,
 }
 
-fn apply(f: Func, x: f64) -> f64 {
-    match f {
-        Func::Sqrt => x.sqrt(),
-        Func::Cbrt => x.cbrt(),
-        Func::Exp => x.exp(),
-        Func::Expm1 => x.exp_m1(),
-        Func::Ln => x.ln(),
-        Func::Ln1p => x.ln_1p(),
-        Func::Sin => x.sin(),
-        Func::Cos => x.cos(),
-        Func::Tan => x.tan(),
-        Func::Sinh => x.sinh(),
-        Func::Cosh => x.cosh(),
-        Func::Tanh => x.tanh(),
-        Func::Atan => x.atan(),
-        Func::Asinh => x.asinh(),
-        Func::Abs => x.abs(),
-    }
-}
-
 impl Builder<'_> {
     fn push(&mut self, op: Op) -> Result<Val, String> {
         let key = op.key();
@@ -170,7 +150,7 @@ impl Builder<'_> {
                 Val::R(r) => self.push(Op::Neg(r)),
             },
             Node::Call(f, a) => match self.node(a)? {
-                Val::C(c) => Ok(Val::C(apply(*f, c))),
+                Val::C(c) => Ok(Val::C(call(*f, c))),
                 Val::R(r) => self.push(Op::Call(*f, r)),
             },
             Node::Bin(Bin::Sub, a, b) if self.rest && self.rest_value(a).is_some() => {
