@@ -86,7 +86,7 @@ class Hopper:
 
     Parameters
     ----------
-    spring : LinearSpring, AirSpring or AirSpringLLS
+    spring : LinearSpring, AirSpring, AirSpringLLS, CustomSpring or CallableSpring
         The leg-spring law V(η).
     m : float, default 1.0
         Mass in kg, finite and > 0.

@@ -347,6 +347,3 @@ def _rebuild_callable(
 
 Spring = LinearSpring | AirSpring | AirSpringLLS | CustomSpring | CallableSpring
 """Any spring law."""
-
-BuiltinSpring = LinearSpring | AirSpring | AirSpringLLS
-"""The paper's spring laws (those with nondimensional groups, section 4)."""

@@ -110,7 +110,12 @@ fn q_zeta<T: Scalar, S: Spring>(spring: &S, eta0: f64, g: &Geometry<T>, zeta: T,
 /// Q in the compression form (ζ − a = e − s, ζ + a = 2 η0 − e − s).
 #[inline]
 fn q_comp<T: Scalar, S: Spring>(spring: &S, eta0: f64, g: &Geometry<T>, zeta: T, s: T) -> T {
-    let w = zeta * zeta * spring.potential(zeta, s, eta0);
+    q_comp_from(eta0, g, s, zeta * zeta * spring.potential(zeta, s, eta0))
+}
+
+/// [`q_comp`] given W = ζ² V.
+#[inline]
+fn q_comp_from<T: Scalar>(eta0: f64, g: &Geometry<T>, s: T, w: T) -> T {
     (g.e - s) * (-g.e - s + 2.0 * eta0) - g.kin.eps * w
 }
 
@@ -155,8 +160,10 @@ fn solve_turning_point<T: Scalar, S: Spring>(
                 let z = eta0 - s;
                 // V and V′ once for both Q and dQ/ds.
                 let (v, dv) = spring.potential_and_derivative(z, s, eta0);
-                let q = (g.e - s) * (-g.e - s + 2.0 * eta0) - g.kin.eps * (z * z * v);
-                (q, -dq_from(g.kin.eps, z, v, dv))
+                (
+                    q_comp_from(eta0, &g, s, z * z * v),
+                    -dq_from(g.kin.eps, z, v, dv),
+                )
             },
             0.0,
             hi,

@@ -174,6 +174,16 @@ impl CustomSpring {
         self.tape(eta0).len()
     }
 
+    /// V with its first derivative, from one pass in dual numbers (s's seed is −1: s = η0 − η).
+    #[inline]
+    fn first_order(&self, eta: f64, s: f64, eta0: f64) -> Dual64 {
+        self.tape(eta0).eval(
+            Dual64::new(eta, 1.0),
+            Dual64::new(s, -1.0),
+            Dual64::from(eta0),
+        )
+    }
+
     #[inline]
     fn tape(&self, eta0: f64) -> &Tape {
         match &self.law.bound {
@@ -224,16 +234,11 @@ impl Spring for CustomSpring {
 
     #[inline]
     fn potential<T: Scalar>(&self, eta: T, s: T, eta0: f64) -> T {
-        let t = self.tape(eta0);
         if T::DERIVATIVES {
-            let d = t.eval(
-                Dual64::new(eta.value(), 1.0),
-                Dual64::new(s.value(), -1.0),
-                Dual64::from(eta0),
-            );
+            let d = self.first_order(eta.value(), s.value(), eta0);
             eta.lift(d.re, d.eps, 0.0)
         } else {
-            T::from(t.eval(eta.value(), s.value(), eta0))
+            T::from(self.tape(eta0).eval(eta.value(), s.value(), eta0))
         }
     }
 
@@ -248,22 +253,13 @@ impl Spring for CustomSpring {
             );
             eta.lift(d.v1, d.v2, 0.0)
         } else {
-            let d = t.eval(
-                Dual64::new(eta.value(), 1.0),
-                Dual64::new(s.value(), -1.0),
-                Dual64::from(eta0),
-            );
-            T::from(d.eps)
+            T::from(self.first_order(eta.value(), s.value(), eta0).eps)
         }
     }
 
     #[inline]
     fn potential_and_derivative(&self, eta: f64, s: f64, eta0: f64) -> (f64, f64) {
-        let d = self.tape(eta0).eval(
-            Dual64::new(eta, 1.0),
-            Dual64::new(s, -1.0),
-            Dual64::from(eta0),
-        );
+        let d = self.first_order(eta, s, eta0);
         (d.re, d.eps)
     }
 

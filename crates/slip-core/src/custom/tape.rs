@@ -153,11 +153,13 @@ impl Builder<'_> {
                 Val::C(c) => Ok(Val::C(call(*f, c))),
                 Val::R(r) => self.push(Op::Call(*f, r)),
             },
-            Node::Bin(Bin::Sub, a, b) if self.rest && self.rest_value(a).is_some() => {
+            Node::Bin(Bin::Sub, a, b) => {
                 // f(η) − f(η0), written out: read it from rest length instead of subtracting.
-                match (self.rest_value(a), self.node(b)?) {
+                let at_rest = if self.rest { self.rest_value(a) } else { None };
+                let y = self.node(b)?;
+                match (at_rest, y) {
                     (Some(fa), Val::C(cb)) if fa == cb => self.push_rest_difference(a, fa),
-                    (_, y) => {
+                    _ => {
                         let x = self.node(a)?;
                         self.binary(Bin::Sub, x, y)
                     }
