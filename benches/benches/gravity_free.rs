@@ -78,12 +78,7 @@ fn bench_batch(c: &mut Criterion) {
     for threads in [1, 2] {
         let exec = Executor::new(Some(threads)).expect("pool");
         g.bench_function(format!("sweep {n} points, {threads} threads"), |b| {
-            b.iter(|| {
-                evaluate::sweep_batch(&h, &v, &d, &exec, &mut out, None, &mut |work, _| {
-                    work();
-                    Ok(())
-                })
-            })
+            b.iter(|| evaluate::sweep_batch(&h, &v, &d, &exec, &mut out, None))
         });
     }
     g.finish();

@@ -1,8 +1,8 @@
 //! Domains of attraction (Figure 13): the fate of each start (v̄, δ0) under the return map.
 
 use crate::batch::Executor;
+use crate::control::{Control, poll_due};
 use crate::error::Error;
-use crate::evaluate::Between;
 use crate::fixed_points::Model;
 use crate::hopper::Hopper;
 use crate::spring::Spring;
@@ -48,13 +48,15 @@ pub struct Settling {
 
 const RING: usize = 128;
 
-/// The fate of the orbit of (v, δ0).
+/// The fate of the orbit of (v, δ0). A stop asked of `control` ends the orbit early (its fate
+/// is then meaningless).
 pub fn fate<S: Spring>(
     hopper: &Hopper<S>,
     v: f64,
     delta0: f64,
     model: &Model,
     how: &Settling,
+    control: &Control,
 ) -> Fate {
     if v.is_nan() || delta0.is_nan() {
         return Fate::default();
@@ -64,6 +66,9 @@ pub fn fate<S: Spring>(
     let mut delta = delta0;
     ring[0] = delta;
     for n in 1..=how.n_max {
+        if poll_due(n) && control.stopped() {
+            return Fate::default();
+        }
         let next = model.step(hopper, v, delta);
         delta = match next {
             Ok(d) => d,
@@ -110,7 +115,7 @@ pub fn fate<S: Spring>(
     }
 }
 
-/// Starts per chunk between interruption checks (a start takes up to n_max strides of ~0.3 µs
+/// Starts per chunk between progress records (a start takes up to n_max strides of ~0.3 µs
 /// gravity-free, ~4 µs with gravity in stance).
 pub fn chunk(model: &Model) -> usize {
     match model {
@@ -129,7 +134,6 @@ pub fn fates<S: Spring>(
     how: &Settling,
     exec: &Executor,
     out: &mut [Fate],
-    between: Between<'_>,
 ) -> Result<(), Error> {
     if v.len() != delta0.len() || out.len() != v.len() {
         return Err(Error::InvalidInput(
@@ -158,14 +162,10 @@ pub fn fates<S: Spring>(
             "basins of the pitching map (d > 0) are not available",
         ));
     }
-    let eval = |i: usize| fate(hopper, v[i], delta0[i], model, how);
-    exec.map_chunked(
-        v.len(),
-        chunk(model),
-        &eval,
-        |start, recs: &[Fate]| out[start..start + recs.len()].copy_from_slice(recs),
-        between,
-    )
+    let eval = |i: usize| fate(hopper, v[i], delta0[i], model, how, exec.control());
+    exec.map_chunked(v.len(), chunk(model), &eval, |start, recs: &[Fate]| {
+        out[start..start + recs.len()].copy_from_slice(recs)
+    })
 }
 
 #[cfg(test)]
@@ -182,11 +182,19 @@ mod tests {
             k_max: 16,
             tol: 1e-10,
         };
-        let settled = fate(&h, 5.0, 0.1, &Model::GravityFree, &how);
+        let c = Control::new();
+        let settled = fate(&h, 5.0, 0.1, &Model::GravityFree, &how, &c);
         assert_eq!((settled.period, settled.status), (1, Status::Ok));
-        let fps = crate::fixed_points::fixed_points(&h, 5.0, &Model::GravityFree, 512).unwrap();
+        let fps = crate::fixed_points::fixed_points(
+            &h,
+            5.0,
+            &Model::GravityFree,
+            512,
+            &Executor::default(),
+        )
+        .unwrap();
         assert!(fps.iter().any(|f| (f.delta - settled.delta).abs() < 1e-9));
-        let stumbled = fate(&h, 6.0, 0.1, &Model::GravityFree, &how);
+        let stumbled = fate(&h, 6.0, 0.1, &Model::GravityFree, &how, &c);
         assert_eq!(stumbled.status, Status::Stumble);
     }
 }

@@ -12,12 +12,10 @@
 
 use crate::batch::Executor;
 use crate::error::Error;
-use crate::evaluate::Between;
 use crate::fixed_points::{self, Model, least_margin, stumble_margin};
 use crate::hopper::Hopper;
 use crate::spring::Spring;
 use crate::status::Status;
-use rayon::prelude::*;
 
 /// The parameter a branch is followed in.
 #[derive(Debug, Clone, PartialEq)]
@@ -269,6 +267,9 @@ struct Node {
     e: Eval,
 }
 
+/// A traced half branch: its points, the bifurcations on it and why it ended.
+type Traced = (Vec<Node>, Vec<SpecialPoint>, End);
+
 /// One continuation problem: the map of a hopper with one parameter varied over [lo, hi].
 struct Problem<'a, S: Spring> {
     hopper: &'a Hopper<S>,
@@ -277,6 +278,8 @@ struct Problem<'a, S: Spring> {
     model: &'a Model,
     lo: f64,
     hi: f64,
+    /// Polled at every step of a branch.
+    exec: &'a Executor,
 }
 
 impl<S: Spring + Clone> Problem<'_, S> {
@@ -450,12 +453,7 @@ impl<S: Spring + Clone> Problem<'_, S> {
 
     /// Follows the branch through `seed` in one direction (`dir` = ±1: the sign of the
     /// parameter's initial change).
-    fn trace(
-        &self,
-        seed: &Node,
-        dir: f64,
-        settings: &Settings,
-    ) -> (Vec<Node>, Vec<SpecialPoint>, End) {
+    fn trace(&self, seed: &Node, dir: f64, settings: &Settings) -> Result<Traced, Error> {
         let mut nodes = vec![*seed];
         let mut special = Vec::new();
         let mut x = *seed;
@@ -470,11 +468,12 @@ impl<S: Spring + Clone> Problem<'_, S> {
         let mut crawling = 0;
         let mut failure = End::NoConvergence;
         loop {
+            self.exec.check()?;
             if nodes.len() >= settings.max_points {
-                return (nodes, special, End::MaxPoints);
+                return Ok((nodes, special, End::MaxPoints));
             }
             if crawling > CRAWL_MAX {
-                return (nodes, special, failure);
+                return Ok((nodes, special, failure));
             }
             let trial = self.correct(x.x, t, h).and_then(|(y, its)| {
                 let t_new = y.e.tangent(t);
@@ -490,7 +489,7 @@ impl<S: Spring + Clone> Problem<'_, S> {
                     failure = why;
                     h *= 0.5;
                     if h < STEP_MIN {
-                        return (nodes, special, why);
+                        return Ok((nodes, special, why));
                     }
                     continue;
                 }
@@ -505,7 +504,7 @@ impl<S: Spring + Clone> Problem<'_, S> {
                     self.detect(&x, t, &b, tb, &mut special);
                     nodes.push(b);
                 }
-                return (nodes, special, End::Bound);
+                return Ok((nodes, special, End::Bound));
             }
             self.detect(&x, t, &y, t_new, &mut special);
             nodes.push(y);
@@ -615,22 +614,22 @@ impl<S: Spring + Clone> Problem<'_, S> {
     }
 
     /// The whole branch through `seed`: both directions, joined.
-    fn branch(&self, seed: &Node, settings: &Settings) -> Branch {
+    fn branch(&self, seed: &Node, settings: &Settings) -> Result<Branch, Error> {
         let mut half = *settings;
         half.max_points = settings.max_points.div_ceil(2).max(2);
-        let (back, back_special, back_end) = self.trace(seed, -1.0, &half);
-        let (fwd, fwd_special, fwd_end) = self.trace(seed, 1.0, &half);
+        let (back, back_special, back_end) = self.trace(seed, -1.0, &half)?;
+        let (fwd, fwd_special, fwd_end) = self.trace(seed, 1.0, &half)?;
         let back_end = self.finish(&back, back_end);
         let fwd_end = self.finish(&fwd, fwd_end);
         let mut points: Vec<BranchPoint> = back.iter().rev().map(|n| self.point(n)).collect();
         points.extend(fwd.iter().skip(1).map(|n| self.point(n)));
         let mut special: Vec<SpecialPoint> = back_special.into_iter().rev().collect();
         special.extend(fwd_special);
-        Branch {
+        Ok(Branch {
             points,
             special,
             ends: [back_end, fwd_end],
-        }
+        })
     }
 
     /// Whether the branch passes through the fixed point `delta` at scaled parameter `q`.
@@ -682,6 +681,9 @@ pub(crate) fn check_range<S: Spring + Clone>(
     Ok(())
 }
 
+/// The most points of a branch.
+pub const MAX_POINTS: usize = 10_000_000;
+
 pub(crate) fn check_settings(s: &Settings) -> Result<(), Error> {
     if !(s.step.is_finite() && s.step > 0.0 && s.step <= 0.5) {
         return Err(Error::InvalidParameter {
@@ -690,11 +692,11 @@ pub(crate) fn check_settings(s: &Settings) -> Result<(), Error> {
             range: "in (0, 0.5]",
         });
     }
-    if s.max_points < 2 {
+    if !(2..=MAX_POINTS).contains(&s.max_points) {
         return Err(Error::InvalidParameter {
             name: "max_points",
             value: s.max_points as f64,
-            range: "at least 2",
+            range: "an integer in [2, 10000000]",
         });
     }
     Ok(())
@@ -714,6 +716,7 @@ pub fn branch<S: Spring + Clone>(
     at: f64,
     delta: f64,
     settings: &Settings,
+    exec: &Executor,
 ) -> Result<Branch, Error> {
     check_range(hopper, v, parameter, range)?;
     check_settings(settings)?;
@@ -725,11 +728,12 @@ pub fn branch<S: Spring + Clone>(
         model,
         lo: range.0,
         hi: range.1,
+        exec,
     };
     let seed = problem
         .settle(delta, problem.q(at))
         .map_err(|_| Error::InvalidInput("no fixed point near delta at that parameter value"))?;
-    Ok(problem.branch(&seed, settings))
+    problem.branch(&seed, settings)
 }
 
 /// The stumble intervals of the touchdown range at one parameter value.
@@ -846,8 +850,8 @@ fn stumble_intervals<S: Spring>(
 /// over a positive range of a decade or more) and each followed over the whole
 /// range (a seed already on a branch seeds nothing), the gap on `sampling.gap_samples`
 /// slices, and the gap's onsets and closings between them located by bisection.
-/// `between` is called after each seed search, each branch and each chunk of gap slices with
-/// the work done out of 2 · seeds + gap_samples units.
+/// The work done is recorded in `exec` after each seed search, each branch and each chunk of gap
+/// slices, out of 2 · seeds + gap_samples units.
 #[allow(clippy::too_many_arguments)]
 pub fn diagram<S: Spring + Clone>(
     hopper: &Hopper<S>,
@@ -858,7 +862,6 @@ pub fn diagram<S: Spring + Clone>(
     settings: &Settings,
     sampling: &Sampling,
     exec: &Executor,
-    between: Between<'_>,
 ) -> Result<Diagram, Error> {
     check_range(hopper, v, parameter, range)?;
     check_settings(settings)?;
@@ -890,6 +893,7 @@ pub fn diagram<S: Spring + Clone>(
         model,
         lo: range.0,
         hi: range.1,
+        exec,
     };
     let n_seeds = sampling.seeds;
     // Over a positive range of a decade or more (a stiffness group's, say), the seeds are
@@ -907,95 +911,78 @@ pub fn diagram<S: Spring + Clone>(
     };
     // Seeds: every fixed point at each seed value.
     let mut seeds: Vec<(f64, f64)> = Vec::new();
-    let mut failed: Option<Error> = None;
     for i in 0..n_seeds {
         let q = seed_q(i);
-        let mut work = || {
-            let found = parameter
-                .apply(hopper, v, problem.p(q))
-                .and_then(|(h, vs)| {
-                    exec.install(|| fixed_points::fixed_points(&h, vs, model, settings.grid))
-                });
-            match found {
-                Ok(fps) => seeds.extend(fps.iter().map(|f| (q, f.delta))),
-                Err(e) => failed = Some(e),
-            }
-        };
-        between(&mut work, i + 1)?;
-        if let Some(e) = failed.take() {
-            return Err(e);
-        }
+        let (h, vs) = parameter.apply(hopper, v, problem.p(q))?;
+        let fps = fixed_points::fixed_points(&h, vs, model, settings.grid, exec)?;
+        seeds.extend(fps.iter().map(|f| (q, f.delta)));
+        exec.record(i + 1);
     }
     let mut covered = vec![false; seeds.len()];
     let mut branches: Vec<Branch> = Vec::new();
     for i in 0..n_seeds {
         let q = seed_q(i);
-        let mut work = || {
-            for j in 0..seeds.len() {
-                if covered[j] || seeds[j].0 != q {
-                    continue;
-                }
-                covered[j] = true;
-                let Ok(seed) = problem.settle(seeds[j].1, q) else {
-                    continue;
-                };
-                let b = problem.branch(&seed, settings);
-                for k in 0..seeds.len() {
-                    if !covered[k] && problem.passes_through(&b, seeds[k].1, seeds[k].0) {
-                        covered[k] = true;
-                    }
-                }
-                branches.push(b);
+        for j in 0..seeds.len() {
+            if covered[j] || seeds[j].0 != q {
+                continue;
             }
-        };
-        between(&mut work, n_seeds + i + 1)?;
+            covered[j] = true;
+            let Ok(seed) = problem.settle(seeds[j].1, q) else {
+                continue;
+            };
+            let b = problem.branch(&seed, settings)?;
+            for k in 0..seeds.len() {
+                if !covered[k] && problem.passes_through(&b, seeds[k].1, seeds[k].0) {
+                    covered[k] = true;
+                }
+            }
+            branches.push(b);
+        }
+        exec.record(n_seeds + i + 1);
     }
     // The gap, slice by slice, in parallel within chunks.
     let n_gap = sampling.gap_samples;
     let mut gap: Vec<GapSlice> = Vec::with_capacity(n_gap);
     let mut open: Vec<bool> = Vec::with_capacity(n_gap);
     let slice_q = |k: usize| k as f64 / (n_gap - 1) as f64;
+    // The slices' own searches run inline: the slices are what is spread over the threads.
+    let inner = exec.serial();
+    let slice = |&k: &usize| -> Result<(GapSlice, bool), Error> {
+        let p = problem.p(slice_q(k));
+        Ok(match parameter.apply(hopper, v, p) {
+            Ok((h, vs)) => (
+                GapSlice {
+                    p,
+                    intervals: stumble_intervals(&h, vs, model, sampling.gap_grid),
+                },
+                least_margin(&h, vs, model, fixed_points::DEFAULT_GRID, &inner)? < 0.0,
+            ),
+            Err(_) => (
+                GapSlice {
+                    p,
+                    intervals: Vec::new(),
+                },
+                false,
+            ),
+        })
+    };
     let mut k0 = 0;
     while k0 < n_gap {
         let k1 = (k0 + 16).min(n_gap);
-        let mut work = || {
-            let part: Vec<(GapSlice, bool)> = exec.install(|| {
-                (k0..k1)
-                    .into_par_iter()
-                    .map(|k| {
-                        let p = problem.p(slice_q(k));
-                        match parameter.apply(hopper, v, p) {
-                            Ok((h, vs)) => (
-                                GapSlice {
-                                    p,
-                                    intervals: stumble_intervals(&h, vs, model, sampling.gap_grid),
-                                },
-                                least_margin(&h, vs, model, fixed_points::DEFAULT_GRID) < 0.0,
-                            ),
-                            Err(_) => (
-                                GapSlice {
-                                    p,
-                                    intervals: Vec::new(),
-                                },
-                                false,
-                            ),
-                        }
-                    })
-                    .collect()
-            });
-            for (s, o) in part {
-                gap.push(s);
-                open.push(o);
-            }
-        };
-        between(&mut work, 2 * n_seeds + k1)?;
+        let ks: Vec<usize> = (k0..k1).collect();
+        for part in exec.map(&ks, &slice)? {
+            let (s, o) = part?;
+            gap.push(s);
+            open.push(o);
+        }
+        exec.record(2 * n_seeds + k1);
         k0 = k1;
     }
-    let is_open = |p: f64| {
-        parameter
-            .apply(hopper, v, p)
-            .map(|(h, vs)| least_margin(&h, vs, model, fixed_points::DEFAULT_GRID) < 0.0)
-            .unwrap_or(false)
+    let is_open = |p: f64| -> Result<bool, Error> {
+        Ok(match parameter.apply(hopper, v, p) {
+            Ok((h, vs)) => least_margin(&h, vs, model, fixed_points::DEFAULT_GRID, exec)? < 0.0,
+            Err(_) => false,
+        })
     };
     let mut gap_changes = Vec::new();
     for k in 1..open.len() {
@@ -1006,7 +993,7 @@ pub fn diagram<S: Spring + Clone>(
         let tol = 1e-10 * (range.1 - range.0).abs().max(b.abs());
         while (b - a).abs() > tol {
             let mid = 0.5 * (a + b);
-            if is_open(mid) == open[k] {
+            if is_open(mid)? == open[k] {
                 b = mid;
             } else {
                 a = mid;
@@ -1027,8 +1014,8 @@ pub fn diagram<S: Spring + Clone>(
 /// A two-parameter sheet (Figures 14, 15): the bifurcation diagram in `parameter` over
 /// `range` at each gravitational acceleration of `g_values`, for the unit hopper of the
 /// nondimensional form (4.3) (m = η0 = 1 at v̄ = 1, so that the spring constant is k̃ or c̃
-/// and g is g̃). Slices run in parallel, a pool's width at a time; `between` is called after
-/// each batch with the number of slices done.
+/// and g is g̃). Slices run in parallel, a pool's width at a time; the number of slices done
+/// is recorded in `exec` after each batch.
 #[allow(clippy::too_many_arguments)]
 pub fn sheet<S: Spring + Clone>(
     hopper: &Hopper<S>,
@@ -1040,7 +1027,6 @@ pub fn sheet<S: Spring + Clone>(
     settings: &Settings,
     sampling: &Sampling,
     exec: &Executor,
-    between: Between<'_>,
 ) -> Result<Vec<Diagram>, Error> {
     if *parameter == Parameter::Gravity {
         return Err(Error::InvalidInput(
@@ -1053,38 +1039,14 @@ pub fn sheet<S: Spring + Clone>(
         .collect::<Result<_, _>>()?;
     check_range(hopper, v, parameter, range)?;
     let width = exec.threads().max(1);
+    let nested = exec.quiet();
+    let one = |h: &Hopper<S>| diagram(h, v, parameter, model, range, settings, sampling, &nested);
     let mut out: Vec<Diagram> = Vec::with_capacity(slices.len());
-    let mut failed: Option<Error> = None;
-    let mut start = 0;
-    while start < slices.len() {
-        let end = (start + width).min(slices.len());
-        let mut work = || {
-            let part: Vec<Result<Diagram, Error>> = exec.install(|| {
-                slices[start..end]
-                    .par_iter()
-                    .map(|h| {
-                        let mut quiet = |work: &mut (dyn FnMut() + Send), _: usize| {
-                            work();
-                            Ok(())
-                        };
-                        diagram(
-                            h, v, parameter, model, range, settings, sampling, exec, &mut quiet,
-                        )
-                    })
-                    .collect()
-            });
-            for d in part {
-                match d {
-                    Ok(d) => out.push(d),
-                    Err(e) => failed = Some(e),
-                }
-            }
-        };
-        between(&mut work, end)?;
-        if let Some(e) = failed.take() {
-            return Err(e);
+    for (i, batch) in slices.chunks(width).enumerate() {
+        for d in exec.map(batch, &one)? {
+            out.push(d?);
         }
-        start = end;
+        exec.record((i * width + batch.len()).min(slices.len()));
     }
     Ok(out)
 }
@@ -1101,18 +1063,15 @@ mod tests {
         Hopper::new(LinearSpring { k: 50.0 }, Params::new(1.0, 1.5, 0.8)).unwrap()
     }
 
-    fn no_progress() -> impl FnMut(&mut (dyn FnMut() + Send), usize) -> Result<(), Error> {
-        |work, _| {
-            work();
-            Ok(())
-        }
+    fn exec() -> Executor {
+        Executor::default()
     }
 
     #[test]
     fn branch_points_are_fixed_points_and_the_fold_is_the_saddle_node() {
         let h = fig8a();
         let model = Model::GravityFree;
-        let fps = fixed_points::fixed_points(&h, 9.0, &model, 512).unwrap();
+        let fps = fixed_points::fixed_points(&h, 9.0, &model, 512, &exec()).unwrap();
         let b = branch(
             &h,
             9.0,
@@ -1122,6 +1081,7 @@ mod tests {
             9.0,
             fps[0].delta,
             &Settings::default(),
+            &exec(),
         )
         .unwrap();
         for p in &b.points {
@@ -1146,7 +1106,7 @@ mod tests {
             .filter(|s| s.kind == Kind::SaddleNode)
             .collect();
         assert_eq!(folds.len(), 1, "{:?}", b.special);
-        let v_sn = fixed_points::saddle_node_speed(&h, &model, 6.0, 14.0, 64, 512)
+        let v_sn = fixed_points::saddle_node_speed(&h, &model, 6.0, 14.0, 64, 512, &exec())
             .unwrap()
             .unwrap();
         assert!(
@@ -1166,8 +1126,10 @@ mod tests {
             &Model::GravityFree,
             (40.0, 200.0),
             50.0,
-            fixed_points::fixed_points(&h, 10.0, &Model::GravityFree, 512).unwrap()[0].delta,
+            fixed_points::fixed_points(&h, 10.0, &Model::GravityFree, 512, &exec()).unwrap()[0]
+                .delta,
             &Settings::default(),
+            &exec(),
         )
         .unwrap();
         assert!(b.points.len() > 10);
@@ -1188,7 +1150,6 @@ mod tests {
     #[test]
     fn the_diagram_finds_both_branches_once() {
         let h = fig8a();
-        let mut between = no_progress();
         let d = diagram(
             &h,
             1.0,
@@ -1202,7 +1163,6 @@ mod tests {
                 gap_grid: 64,
             },
             &Executor::default(),
-            &mut between,
         )
         .unwrap();
         // One curve through the fold carries both branches.

@@ -14,12 +14,8 @@ use crate::status::Status;
 use crate::sweep::{in_closed_range, sweep_angle, turning_point};
 use num_dual::Dual64;
 
-/// Points per chunk between interruption checks (about a millisecond of work).
+/// Points per chunk between progress records (about a millisecond of work).
 pub const CHUNK: usize = 4096;
-
-/// The callback run around each chunk: it must call the work closure, and may check for
-/// interruption or report progress afterwards (the second argument is the number of points done).
-pub type Between<'a> = &'a mut dyn FnMut(&mut (dyn FnMut() + Send), usize) -> Result<(), Error>;
 
 /// One evaluated step of a map, flattened for transfer into arrays.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -244,7 +240,6 @@ pub fn gravity_free_batch<S: Spring>(
     delta: &[f64],
     exec: &Executor,
     out: &mut StepColumns<'_>,
-    between: Between<'_>,
 ) -> Result<(), Error> {
     check_map_inputs(hopper, v, delta, out)?;
     let derivative = out.ddelta.is_some() || out.dsweep.is_some();
@@ -261,13 +256,7 @@ pub fn gravity_free_batch<S: Spring>(
             record(&step_of(hopper, stage, v[i], delta[i]), |_| f64::NAN)
         }
     };
-    exec.map_chunked(
-        v.len(),
-        CHUNK,
-        &eval,
-        |start, recs| out.write(start, recs),
-        between,
-    )
+    exec.map_chunked(v.len(), CHUNK, &eval, |start, recs| out.write(start, recs))
 }
 
 /// Δψ and, when `derivatives` is given, ∂Δψ/∂δ at every point. δ must lie in the closed touchdown range.
@@ -279,7 +268,6 @@ pub fn sweep_batch<S: Spring>(
     exec: &Executor,
     values: &mut [f64],
     mut derivatives: Option<&mut [f64]>,
-    between: Between<'_>,
 ) -> Result<(), Error> {
     check_range(hopper, v, delta)?;
     if values.len() != v.len() || derivatives.as_ref().is_some_and(|d| d.len() != v.len()) {
@@ -305,7 +293,7 @@ pub fn sweep_batch<S: Spring>(
             }
         }
     };
-    exec.map_chunked(v.len(), CHUNK, &eval, write, between)?;
+    exec.map_chunked(v.len(), CHUNK, &eval, write)?;
     overflow_check("the sweep angle", v, delta, values.iter().copied())
 }
 
@@ -332,7 +320,6 @@ pub fn turning_point_batch<S: Spring>(
     delta: &[f64],
     exec: &Executor,
     out: &mut [f64],
-    between: Between<'_>,
 ) -> Result<(), Error> {
     check_range(hopper, v, delta)?;
     let beta = hopper.params().beta;
@@ -354,7 +341,7 @@ pub fn turning_point_batch<S: Spring>(
         ));
     }
     let write = |start: usize, zs: &[f64]| out[start..start + zs.len()].copy_from_slice(zs);
-    exec.map_chunked(v.len(), CHUNK, &eval, write, between)?;
+    exec.map_chunked(v.len(), CHUNK, &eval, write)?;
     overflow_check("the turning point", v, delta, out.iter().copied())
 }
 

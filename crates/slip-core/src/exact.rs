@@ -3,7 +3,7 @@
 
 use crate::batch::Executor;
 use crate::error::Error;
-use crate::evaluate::{Between, Stage, check_angles, check_speeds, check_stance_options};
+use crate::evaluate::{Stage, check_angles, check_speeds, check_stance_options};
 use crate::gravity::{self, StanceOptions};
 use crate::hopper::Hopper;
 use crate::ode::OdeError;
@@ -11,7 +11,7 @@ use crate::pitch::{self, Touchdown};
 use crate::spring::Spring;
 use crate::status::Status;
 
-/// Points per chunk between interruption checks (a pitching map with its Jacobian takes about
+/// Points per chunk between progress records (a pitching map with its Jacobian takes about
 /// 0.1 ms).
 pub const EXACT_CHUNK: usize = 512;
 
@@ -164,20 +164,15 @@ pub fn exact_batch<S: Spring>(
     opts: &StanceOptions,
     exec: &Executor,
     out: &mut ExactColumns<'_>,
-    between: Between<'_>,
 ) -> Result<(), Error> {
     let n = check_exact(hopper, &inputs, opts)?;
     let dim = state_dimension(hopper);
     out.check(n, dim)?;
     let derivative = out.jacobian.is_some() || out.dliftoff.is_some();
     let eval = |i: usize| exact_point(hopper, stage, &inputs, i, derivative, opts);
-    exec.map_chunked(
-        n,
-        EXACT_CHUNK,
-        &eval,
-        |start, recs| out.write(start, dim, recs),
-        between,
-    )
+    exec.map_chunked(n, EXACT_CHUNK, &eval, |start, recs| {
+        out.write(start, dim, recs)
+    })
 }
 
 /// The checks of an exact batch: input lengths and values, tolerances. Returns the length.

@@ -9,6 +9,7 @@
 //! polished by a safeguarded Newton iteration with the exact derivative (dual numbers through
 //! the quadrature for the gravity-free map, the variational equations for the exact one).
 
+use crate::batch::Executor;
 use crate::error::Error;
 use crate::gravity::{self, StanceOptions};
 use crate::gravity_free;
@@ -18,7 +19,6 @@ use crate::scalar::{gradient, seeded};
 use crate::spring::Spring;
 use crate::status::Status;
 use num_dual::Dual64;
-use rayon::prelude::*;
 
 /// Which map's gaits.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -181,15 +181,20 @@ pub(crate) fn clustered(lo: f64, hi: f64, u: f64) -> f64 {
     lo + (hi - lo) * u * u * (3.0 - 2.0 * u)
 }
 
+/// The most grid points of a search (of Pⁿ: `period` × `grid`), a few seconds of work for the
+/// gravity-free map and a minute with gravity in stance.
+pub const MAX_GRID: usize = 10_000_000;
+
 /// Every period-1 fixed point at speed `v` with δ̄ in (0, β), in increasing δ̄, searched on a
-/// grid of `n` points (≥ 16).
+/// grid of `n` points (16 ≤ n ≤ [`MAX_GRID`]) evaluated on `exec`.
 pub fn fixed_points<S: Spring>(
     hopper: &Hopper<S>,
     v: f64,
     model: &Model,
     n: usize,
+    exec: &Executor,
 ) -> Result<Vec<FixedPoint>, Error> {
-    roots_of_iterate(hopper, v, model, n, 1)
+    roots_of_iterate(hopper, v, model, n, 1, exec)
 }
 
 /// The roots δ ∈ (0, β) of Pⁿ(δ) = δ (n = `period`) with (Pⁿ)′ there.
@@ -199,19 +204,28 @@ fn roots_of_iterate<S: Spring>(
     model: &Model,
     n: usize,
     period: usize,
+    exec: &Executor,
 ) -> Result<Vec<FixedPoint>, Error> {
-    if !(v.is_finite() && v > 0.0) {
+    if v.is_nan() {
         return Err(Error::InvalidParameter {
             name: "v",
             value: v,
             range: "finite and > 0",
         });
     }
+    crate::evaluate::check_speeds(hopper.params().m, &[v])?;
     if n < 16 {
         return Err(Error::InvalidParameter {
             name: "grid",
             value: n as f64,
             range: "at least 16 points",
+        });
+    }
+    if n > MAX_GRID {
+        return Err(Error::InvalidParameter {
+            name: "grid",
+            value: n as f64,
+            range: "at most 10000000 points (times the period for periodic orbits)",
         });
     }
     if hopper.params().d != 0.0 {
@@ -222,11 +236,10 @@ fn roots_of_iterate<S: Spring>(
     let beta = hopper.params().beta;
     let f = |d: f64| residual(hopper, v, d, model, period).ok();
     // The grid's maps are independent: evaluated in parallel (most of the search's time).
-    let points: Vec<f64> = grid(beta, n).collect();
-    let samples: Vec<Sample> = points
-        .par_iter()
-        .map(|&d| (d, residual(hopper, v, d, model, period)))
-        .collect();
+    let mut points = crate::memory::with_capacity(n)?;
+    points.extend(grid(beta, n));
+    let samples: Vec<Sample> =
+        exec.map(&points, &|&d| (d, residual(hopper, v, d, model, period)))?;
     let mut roots: Vec<f64> = Vec::new();
     let newton = |a: f64, b: f64| -> Option<f64> {
         // F is defined at both ends; a gap inside would make the Newton iteration meet NaN.
@@ -371,9 +384,10 @@ pub fn saddle_node_speed<S: Spring>(
     v_hi: f64,
     scan: usize,
     grid: usize,
+    exec: &Executor,
 ) -> Result<Option<f64>, Error> {
-    lowest_speed(v_lo, v_hi, scan, &|v| {
-        Ok(!fixed_points(hopper, v, model, grid)?.is_empty())
+    lowest_speed(v_lo, v_hi, scan, exec, &|v| {
+        Ok(!fixed_points(hopper, v, model, grid, exec)?.is_empty())
     })
 }
 
@@ -410,9 +424,10 @@ pub fn periodic_orbits<S: Spring>(
     model: &Model,
     period: usize,
     n: usize,
+    exec: &Executor,
 ) -> Result<Vec<PeriodicOrbit>, Error> {
     check_period("period", period)?;
-    let roots = roots_of_iterate(hopper, v, model, n.saturating_mul(period), period)?;
+    let roots = roots_of_iterate(hopper, v, model, n.saturating_mul(period), period, exec)?;
     let mut orbits: Vec<PeriodicOrbit> = Vec::new();
     for root in roots {
         let mut points = vec![root.delta];
@@ -500,19 +515,27 @@ pub(crate) fn stumble_margin<S: Spring>(
 }
 
 /// The smallest stumble margin over the touchdown range at speed v: a grid of `n` points
-/// clustered at both ends, refined around its smallest value by golden-section search.
-pub(crate) fn least_margin<S: Spring>(hopper: &Hopper<S>, v: f64, model: &Model, n: usize) -> f64 {
+/// clustered at both ends (evaluated on `exec`), refined around its smallest value by
+/// golden-section search.
+pub(crate) fn least_margin<S: Spring>(
+    hopper: &Hopper<S>,
+    v: f64,
+    model: &Model,
+    n: usize,
+    exec: &Executor,
+) -> Result<f64, Error> {
     let beta = hopper.params().beta;
     let lo = beta - std::f64::consts::FRAC_PI_2;
     let at = |u: f64| clustered(lo, beta, u);
     let m = |u: f64| stumble_margin(hopper, v, at(u), model).unwrap_or(f64::INFINITY);
-    let us: Vec<f64> = (1..n).map(|i| i as f64 / n as f64).collect();
-    let vals: Vec<f64> = us.iter().map(|&u| m(u)).collect();
+    let mut us = crate::memory::with_capacity(n)?;
+    us.extend((1..n).map(|i| i as f64 / n as f64));
+    let vals: Vec<f64> = exec.map(&us, &|&u| m(u))?;
     let Some((k, &best)) = vals.iter().enumerate().min_by(|a, b| a.1.total_cmp(b.1)) else {
-        return f64::INFINITY;
+        return Ok(f64::INFINITY);
     };
     if best < 0.0 || !best.is_finite() {
-        return best;
+        return Ok(best);
     }
     // Golden-section search in the cell around the smallest sample.
     let (mut a, mut b) = (
@@ -533,7 +556,7 @@ pub(crate) fn least_margin<S: Spring>(hopper: &Hopper<S>, v: f64, model: &Model,
             fd = m(d);
         }
     }
-    best.min(fc).min(fd)
+    Ok(best.min(fc).min(fd))
 }
 
 /// The gap's onset v̄_GP: the lowest speed in [v_lo, v_hi] at which the map stumbles
@@ -548,18 +571,31 @@ pub fn gap_onset_speed<S: Spring>(
     v_hi: f64,
     scan: usize,
     grid: usize,
+    exec: &Executor,
 ) -> Result<Option<f64>, Error> {
-    lowest_speed(v_lo, v_hi, scan, &|v| {
-        Ok(least_margin(hopper, v, model, grid) < 0.0)
+    if !(2..=MAX_GRID).contains(&grid) {
+        return Err(Error::InvalidParameter {
+            name: "grid",
+            value: grid as f64,
+            range: "an integer in [2, 10000000]",
+        });
+    }
+    lowest_speed(v_lo, v_hi, scan, exec, &|v| {
+        Ok(least_margin(hopper, v, model, grid, exec)? < 0.0)
     })
 }
 
+/// The most speeds of a critical-speed scan.
+pub const MAX_SCAN: usize = 1_000_000;
+
 /// The lowest speed in [v_lo, v_hi] where `holds` becomes true: a geometric scan of `scan`
-/// steps, then bisection to a relative 1e-10. `None` if it holds at `v_lo` or nowhere.
+/// steps (1 ≤ scan ≤ [`MAX_SCAN`]), then bisection to a relative 1e-10. `None` if it holds at
+/// `v_lo` or nowhere. The scan records its speeds done in `exec`'s control.
 fn lowest_speed(
     v_lo: f64,
     v_hi: f64,
     scan: usize,
+    exec: &Executor,
     holds: &dyn Fn(f64) -> Result<bool, Error>,
 ) -> Result<Option<f64>, Error> {
     if !(v_lo.is_finite() && v_lo > 0.0 && v_hi.is_finite() && v_hi > v_lo) {
@@ -569,13 +605,22 @@ fn lowest_speed(
             range: "0 < v_min < v_max, finite",
         });
     }
+    if !(1..=MAX_SCAN).contains(&scan) {
+        return Err(Error::InvalidParameter {
+            name: "scan",
+            value: scan as f64,
+            range: "an integer in [1, 1000000]",
+        });
+    }
     if holds(v_lo)? {
         return Ok(None);
     }
-    let ratio = (v_hi / v_lo).powf(1.0 / scan.max(1) as f64);
+    let ratio = (v_hi / v_lo).powf(1.0 / scan as f64);
     let (mut below, mut above) = (v_lo, None);
     let mut v = v_lo;
-    for _ in 0..scan.max(1) {
+    for i in 0..scan {
+        exec.check()?;
+        exec.record(i);
         v *= ratio;
         if holds(v)? {
             above = Some(v);
@@ -587,6 +632,7 @@ fn lowest_speed(
         return Ok(None);
     };
     while above - below > 1e-10 * above {
+        exec.check()?;
         let mid = 0.5 * (below + above);
         if holds(mid)? {
             above = mid;
@@ -603,6 +649,10 @@ mod tests {
     use crate::hopper::Params;
     use crate::spring::LinearSpring;
 
+    fn exec() -> Executor {
+        Executor::default()
+    }
+
     fn fig7() -> Hopper<LinearSpring> {
         Hopper::new(LinearSpring { k: 100.0 }, Params::new(1.0, 1.5, 1.25)).unwrap()
     }
@@ -610,7 +660,7 @@ mod tests {
     #[test]
     fn fixed_points_are_fixed_and_symmetric() {
         let h = fig7();
-        let fps = fixed_points(&h, 5.0, &Model::GravityFree, DEFAULT_GRID).unwrap();
+        let fps = fixed_points(&h, 5.0, &Model::GravityFree, DEFAULT_GRID, &exec()).unwrap();
         assert!(!fps.is_empty());
         for fp in &fps {
             let step = gravity_free::return_map(&h, 5.0, fp.delta);
@@ -628,11 +678,33 @@ mod tests {
     #[test]
     fn the_saddle_node_is_where_the_pair_is_born() {
         let h = fig7();
-        let v = saddle_node_speed(&h, &Model::GravityFree, 1.0, 20.0, 64, DEFAULT_GRID)
-            .unwrap()
-            .unwrap();
-        let above = fixed_points(&h, v * (1.0 + 1e-8), &Model::GravityFree, DEFAULT_GRID).unwrap();
-        let below = fixed_points(&h, v * (1.0 - 1e-8), &Model::GravityFree, DEFAULT_GRID).unwrap();
+        let v = saddle_node_speed(
+            &h,
+            &Model::GravityFree,
+            1.0,
+            20.0,
+            64,
+            DEFAULT_GRID,
+            &exec(),
+        )
+        .unwrap()
+        .unwrap();
+        let above = fixed_points(
+            &h,
+            v * (1.0 + 1e-8),
+            &Model::GravityFree,
+            DEFAULT_GRID,
+            &exec(),
+        )
+        .unwrap();
+        let below = fixed_points(
+            &h,
+            v * (1.0 - 1e-8),
+            &Model::GravityFree,
+            DEFAULT_GRID,
+            &exec(),
+        )
+        .unwrap();
         assert!(below.is_empty() && above.len() == 2, "{below:?} {above:?}");
         // λ = 1 at the fold (2.27).
         assert!(
@@ -643,7 +715,7 @@ mod tests {
 
     #[test]
     fn slow_hoppers_have_no_gait() {
-        let fps = fixed_points(&fig7(), 1.75, &Model::GravityFree, DEFAULT_GRID).unwrap();
+        let fps = fixed_points(&fig7(), 1.75, &Model::GravityFree, DEFAULT_GRID, &exec()).unwrap();
         assert!(fps.is_empty(), "{fps:?}");
     }
 }

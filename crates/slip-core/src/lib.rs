@@ -16,6 +16,7 @@
 pub mod basins;
 pub mod batch;
 pub mod continuation;
+pub mod control;
 pub mod custom;
 pub mod eft;
 pub mod error;
@@ -27,6 +28,7 @@ pub mod gravity_free;
 pub mod hopper;
 pub mod hybrid;
 pub mod lyapunov;
+pub mod memory;
 pub mod ode;
 pub mod orbit_diagram;
 pub mod pitch;
@@ -42,6 +44,7 @@ pub mod status;
 pub mod sweep;
 
 pub use batch::Executor;
+pub use control::Control;
 pub use custom::{CallableSpring, CustomSpring, Potential};
 pub use error::Error;
 pub use hopper::{Hopper, Params, Protocol};

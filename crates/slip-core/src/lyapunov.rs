@@ -2,8 +2,8 @@
 //! (3.2), from exact derivatives along the orbit.
 
 use crate::batch::Executor;
+use crate::control::{Control, poll_due};
 use crate::error::Error;
-use crate::evaluate::Between;
 use crate::fixed_points::Model;
 use crate::hopper::Hopper;
 use crate::spring::Spring;
@@ -42,13 +42,15 @@ pub struct Rule {
     pub full: bool,
 }
 
-/// The Lyapunov exponent (3.1) of the orbit of δ0 at speed v, with the rule (3.2).
+/// The Lyapunov exponent (3.1) of the orbit of δ0 at speed v, with the rule (3.2). A stop asked
+/// of `control` ends the orbit early (its exponent is then meaningless).
 pub fn exponent<S: Spring>(
     hopper: &Hopper<S>,
     v: f64,
     delta0: f64,
     model: &Model,
     rule: &Rule,
+    control: &Control,
 ) -> Exponent {
     if v.is_nan() || delta0.is_nan() {
         return Exponent::default();
@@ -57,6 +59,9 @@ pub fn exponent<S: Spring>(
     let mut sum = 0.0;
     let mut previous = f64::NAN;
     for k in 1..=rule.n_max {
+        if poll_due(k) && control.stopped() {
+            return Exponent::default();
+        }
         let (next, slope) = match model.step_with_slope(hopper, v, delta) {
             Ok(s) => s,
             Err(status) => {
@@ -86,7 +91,7 @@ pub fn exponent<S: Spring>(
     }
 }
 
-/// Speeds per chunk between interruption checks: an orbit of 10⁴ gravity-free steps takes a few
+/// Speeds per chunk between progress records: an orbit of 10⁴ gravity-free steps takes a few
 /// milliseconds, one with gravity in stance about 50 ms.
 pub fn chunk(model: &Model) -> usize {
     match model {
@@ -105,7 +110,6 @@ pub fn exponents<S: Spring>(
     rule: &Rule,
     exec: &Executor,
     out: &mut [Exponent],
-    between: Between<'_>,
 ) -> Result<(), Error> {
     if v.len() != delta0.len() || out.len() != v.len() {
         return Err(Error::InvalidInput(
@@ -133,14 +137,10 @@ pub fn exponents<S: Spring>(
             "Lyapunov exponents of the pitching map (d > 0) are not available",
         ));
     }
-    let eval = |i: usize| exponent(hopper, v[i], delta0[i], model, rule);
-    exec.map_chunked(
-        v.len(),
-        chunk(model),
-        &eval,
-        |start, recs: &[Exponent]| out[start..start + recs.len()].copy_from_slice(recs),
-        between,
-    )
+    let eval = |i: usize| exponent(hopper, v[i], delta0[i], model, rule, exec.control());
+    exec.map_chunked(v.len(), chunk(model), &eval, |start, recs: &[Exponent]| {
+        out[start..start + recs.len()].copy_from_slice(recs)
+    })
 }
 
 #[cfg(test)]
@@ -152,14 +152,28 @@ mod tests {
     #[test]
     fn a_stable_gait_has_the_log_of_its_multiplier() {
         let h = Hopper::new(LinearSpring { k: 100.0 }, Params::new(1.0, 1.5, 1.25)).unwrap();
-        let fps = crate::fixed_points::fixed_points(&h, 5.0, &Model::GravityFree, 512).unwrap();
+        let fps = crate::fixed_points::fixed_points(
+            &h,
+            5.0,
+            &Model::GravityFree,
+            512,
+            &Executor::default(),
+        )
+        .unwrap();
         let stable = fps.iter().find(|f| f.stable()).unwrap();
         let rule = Rule {
             n_max: 20_000,
             tol: 1e-6,
             full: true,
         };
-        let e = exponent(&h, 5.0, stable.delta + 1e-3, &Model::GravityFree, &rule);
+        let e = exponent(
+            &h,
+            5.0,
+            stable.delta + 1e-3,
+            &Model::GravityFree,
+            &rule,
+            &Control::new(),
+        );
         assert_eq!(e.status, Status::Ok);
         assert_eq!(e.iterations, 20_000);
         // The orbit converges: λ → ln |λ₂| as the transient's weight decays like 1/N.

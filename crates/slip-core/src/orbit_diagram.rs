@@ -3,13 +3,12 @@
 //! gap).
 
 use crate::batch::Executor;
+use crate::control::{Control, poll_due};
 use crate::error::Error;
-use crate::evaluate::Between;
 use crate::fixed_points::Model;
 use crate::hopper::Hopper;
 use crate::spring::Spring;
 use crate::status::Status;
-use rayon::prelude::*;
 
 /// How many strides to discard and how many to keep per speed.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -22,6 +21,7 @@ pub struct Sampling {
 
 /// One speed's orbit: `keep` points after `transient` strides from δ0, into `points`; NaN
 /// from the stride where the map became undefined, whose status is returned (`Ok` otherwise).
+/// A stop asked of `control` ends the orbit early (its points are then meaningless).
 pub fn orbit<S: Spring>(
     hopper: &Hopper<S>,
     v: f64,
@@ -29,19 +29,26 @@ pub fn orbit<S: Spring>(
     model: &Model,
     sampling: &Sampling,
     points: &mut [f64],
+    control: &Control,
 ) -> Status {
     points.fill(f64::NAN);
     if v.is_nan() || delta0.is_nan() {
         return Status::NanInput;
     }
     let mut delta = delta0;
-    for _ in 0..sampling.transient {
+    for n in 0..sampling.transient {
+        if poll_due(n) && control.stopped() {
+            return Status::NanInput;
+        }
         match model.step(hopper, v, delta) {
             Ok(next) => delta = next,
             Err(status) => return status,
         }
     }
-    for p in points.iter_mut() {
+    for (n, p) in points.iter_mut().enumerate() {
+        if poll_due(n) && control.stopped() {
+            return Status::NanInput;
+        }
         match model.step(hopper, v, delta) {
             Ok(next) => delta = next,
             Err(status) => return status,
@@ -87,7 +94,6 @@ pub fn orbits<S: Spring>(
     exec: &Executor,
     points: &mut [f64],
     status: &mut [Status],
-    between: Between<'_>,
 ) -> Result<(), Error> {
     check_size(v.len(), sampling)?;
     let keep = sampling.keep;
@@ -103,7 +109,8 @@ pub fn orbits<S: Spring>(
             "orbit diagrams of the pitching map (d > 0) are not available",
         ));
     }
-    // Chunks of about 2·10⁴ gravity-free strides (a few ms) or 200 integrated ones.
+    // Chunks of about 2·10⁴ gravity-free strides (a few ms) or 200 integrated ones between
+    // progress records.
     let strides = (sampling.transient + keep).max(1);
     let budget = match model {
         Model::GravityFree => 20_000,
@@ -113,21 +120,24 @@ pub fn orbits<S: Spring>(
     let mut start = 0;
     while start < v.len() {
         let end = (start + chunk).min(v.len());
-        let rows = &mut points[start * keep..end * keep];
-        let codes = &mut status[start..end];
-        let mut work = || {
-            exec.install(|| {
-                rows.par_chunks_mut(keep)
-                    .zip(codes.par_iter_mut())
-                    .enumerate()
-                    .for_each(|(i, (row, code))| {
-                        let k = start + i;
-                        *code = orbit(hopper, v[k], delta0[k], model, sampling, row);
-                    });
-            })
-        };
-        between(&mut work, end)?;
+        let mut rows: Vec<(&mut [f64], &mut Status)> = points[start * keep..end * keep]
+            .chunks_mut(keep)
+            .zip(status[start..end].iter_mut())
+            .collect();
+        exec.for_each_mut(&mut rows, &|i, (row, code)| {
+            let k = start + i;
+            **code = orbit(
+                hopper,
+                v[k],
+                delta0[k],
+                model,
+                sampling,
+                row,
+                exec.control(),
+            );
+        })?;
         start = end;
+        exec.record(end);
     }
     Ok(())
 }
@@ -148,7 +158,15 @@ mod tests {
         };
         let mut row = [0.0; 4];
         assert_eq!(
-            orbit(&h, 3.9, 0.3, &Model::GravityFree, &s, &mut row),
+            orbit(
+                &h,
+                3.9,
+                0.3,
+                &Model::GravityFree,
+                &s,
+                &mut row,
+                &Control::new()
+            ),
             Status::Ok
         );
         let mut d = 0.3;

@@ -18,9 +18,9 @@
 //! neutral saddle, not a bifurcation, and is skipped). Each is located by Illinois iteration on
 //! the arclength between the two branch points it lies between.
 
+use crate::batch::Executor;
 use crate::continuation::{self, End, Parameter, Settings};
 use crate::error::Error;
-use crate::evaluate::Between;
 use crate::gravity::StanceOptions;
 use crate::hopper::Hopper;
 use crate::pitch::Touchdown;
@@ -98,8 +98,6 @@ const NEWTON_MAX: usize = 15;
 const STEP_MIN: f64 = 1e-9;
 /// Successive tangents must turn by less than this angle's cosine (about 25°).
 const TURN_COS: f64 = 0.9;
-/// Points between calls of `between` (interruption).
-const CHECK_EVERY: usize = 25;
 /// Relative step of the central difference in a hopper parameter.
 const FD_STEP: f64 = 1e-6;
 
@@ -275,7 +273,7 @@ fn follow<S: Spring + Clone>(
     direction: f64,
     settings: &Settings,
     budget: usize,
-    between: &mut dyn FnMut(usize) -> Result<(), Error>,
+    exec: &Executor,
 ) -> Result<(Vec<Here>, End), Error> {
     let mut out: Vec<Here> = Vec::new();
     let Some(t0) = null_vector(&start.a) else {
@@ -288,9 +286,7 @@ fn follow<S: Spring + Clone>(
         if out.len() >= budget {
             return Ok((out, End::MaxPoints));
         }
-        if out.len() % CHECK_EVERY == CHECK_EVERY - 1 {
-            between(out.len())?;
-        }
+        exec.check()?;
         let pred = cur_u + t * h;
         // The range's end: the last point is corrected onto the bound itself.
         if !(0.0..=1.0).contains(&pred[3]) {
@@ -389,7 +385,7 @@ fn locate<S: Spring + Clone>(pb: &Problem<'_, S>, a: &Here, b: &Here, k: usize) 
 
 /// The branch of period-1 pitching gaits through the one near `start` (δ, θ, θ̇) at parameter
 /// value `at`, over `range`, in both directions. `v` is the touchdown speed when the parameter
-/// is the hopper's. `between(points)` is called every few points, to honour interruption.
+/// is the hopper's. A stop asked of `exec` is honoured at every point.
 #[allow(clippy::too_many_arguments)]
 pub fn pitch_branch<S: Spring + Clone>(
     hopper: &Hopper<S>,
@@ -400,7 +396,7 @@ pub fn pitch_branch<S: Spring + Clone>(
     range: (f64, f64),
     opts: &StanceOptions,
     settings: &Settings,
-    between: Between<'_>,
+    exec: &Executor,
 ) -> Result<PitchBranch, Error> {
     let (lo, hi) = range;
     continuation::check_interval(range, at)?;
@@ -423,19 +419,8 @@ pub fn pitch_branch<S: Spring + Clone>(
         }
         PitchParameter::Hopper(par) => (par.apply(hopper, v, at)?.0, Level::Speed(v)),
     };
-    let mut quiet = |work: &mut (dyn FnMut() + Send), _: usize| -> Result<(), Error> {
-        work();
-        Ok(())
-    };
-    let found = pitch_gaits::pitch_orbits_from(
-        &level_hopper,
-        level,
-        1,
-        opts,
-        &[start],
-        &crate::Executor::default(),
-        &mut quiet,
-    )?;
+    let found =
+        pitch_gaits::pitch_orbits_from(&level_hopper, level, 1, opts, &[start], &exec.quiet())?;
     let Some(gait) = found.first() else {
         return Err(Error::InvalidInput(
             "no pitching gait converged from the start: give a gait from fixed_points",
@@ -461,9 +446,8 @@ pub fn pitch_branch<S: Spring + Clone>(
         )
         .map_err(|_| Error::InvalidInput("the start gait does not converge at `at`"))?;
     let budget = settings.max_points;
-    let mut count = |n: usize| between(&mut || {}, n);
-    let (back, back_end) = follow(&pb, &first, -1.0, settings, budget / 2, &mut count)?;
-    let (fwd, fwd_end) = follow(&pb, &first, 1.0, settings, budget / 2, &mut count)?;
+    let (back, back_end) = follow(&pb, &first, -1.0, settings, budget / 2, exec)?;
+    let (fwd, fwd_end) = follow(&pb, &first, 1.0, settings, budget / 2, exec)?;
     let mut chain: Vec<Here> = back.into_iter().rev().collect();
     chain.push(first);
     chain.extend(fwd);
@@ -525,10 +509,6 @@ mod tests {
     fn speed_branch_points_are_gaits_and_bifurcations_are_on_the_circle() {
         let h = figure5a();
         let opts = StanceOptions::default();
-        let mut quiet = |work: &mut (dyn FnMut() + Send), _: usize| -> Result<(), Error> {
-            work();
-            Ok(())
-        };
         let b = pitch_branch(
             &h,
             &PitchParameter::Speed,
@@ -538,7 +518,7 @@ mod tests {
             (7.0, 9.0),
             &opts,
             &Settings::default(),
-            &mut quiet,
+            &Executor::default(),
         )
         .unwrap();
         assert!(b.points.len() > 10);

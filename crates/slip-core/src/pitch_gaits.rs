@@ -30,8 +30,8 @@
 //! the iteration would otherwise end up (the map is then near the identity in pitch).
 
 use crate::batch::Executor;
+use crate::control::Control;
 use crate::error::Error;
-use crate::evaluate::Between;
 use crate::fixed_points::{self, Model};
 use crate::gravity::{self, StanceOptions};
 use crate::hopper::{Hopper, Params, Protocol};
@@ -40,7 +40,6 @@ use crate::pitch_symmetric::{Scan, symmetric_starts};
 use crate::spring::Spring;
 use crate::status::Status;
 use nalgebra::{Complex, Matrix3, Matrix4, Matrix4x3, RowVector3, Vector3};
-use rayon::prelude::*;
 use std::f64::consts::{PI, TAU};
 
 /// The level the gaits are solved on.
@@ -271,11 +270,15 @@ pub(crate) fn solve<S: Spring>(
     period: usize,
     start: Vector3<f64>,
     opts: &StanceOptions,
+    control: &Control,
 ) -> Option<(Vector3<f64>, Evaluation)> {
     let noise = 1e3 * opts.tol.rtol.max(f64::EPSILON);
     let mut x = start;
     let mut here = evaluate(hopper, level, period, &x, opts).ok()?;
     for _ in 0..MAX_ITERATIONS {
+        if control.stopped() {
+            return None;
+        }
         let mut step = here.jacobian.lu().solve(&(-here.residual))?;
         if !step.iter().all(|s| s.is_finite()) {
             return None;
@@ -367,6 +370,7 @@ pub fn starts<S: Spring + Clone>(
     period: usize,
     opts: &StanceOptions,
     search: &Search,
+    exec: &Executor,
 ) -> Result<Vec<[f64; 3]>, Error> {
     check(hopper, level, period, &search.guesses)?;
     if let Some(scan) = &search.scan {
@@ -398,7 +402,7 @@ pub fn starts<S: Spring + Clone>(
         let model = Model::Gravity(*opts);
         let grid = fixed_points::DEFAULT_GRID / 4;
         for m in (1..=period).filter(|m| period.is_multiple_of(*m)) {
-            for o in fixed_points::periodic_orbits(&point_mass, v, &model, m, grid)? {
+            for o in fixed_points::periodic_orbits(&point_mass, v, &model, m, grid, exec)? {
                 let delta = o.points[0];
                 let t_flight = gravity::return_map(&point_mass, v, delta, opts).t_flight;
                 if !(t_flight.is_finite() && t_flight > 0.0) {
@@ -463,12 +467,12 @@ fn check<S: Spring>(
     Ok(())
 }
 
-/// Starts solved per chunk between calls of `between`.
+/// Starts solved per chunk between progress records.
 const CHUNK: usize = 32;
 
 /// Every orbit of least period `period` found from the search's [`starts`] on `level` and, for
 /// period 1, the [`symmetric_starts`] of its scan, each once, ordered by its first point's
-/// (δ, θ, θ̇). `between` sees the solving of the starts (the scan runs without it).
+/// (δ, θ, θ̇). The progress recorded is the solving of the starts (the scan records none).
 pub fn pitch_orbits<S: Spring + Clone>(
     hopper: &Hopper<S>,
     level: Level,
@@ -476,26 +480,22 @@ pub fn pitch_orbits<S: Spring + Clone>(
     opts: &StanceOptions,
     search: &Search,
     exec: &Executor,
-    between: Between<'_>,
 ) -> Result<Vec<PitchOrbit>, Error> {
     let mut all = match search.scan {
         Some(scan) if period == 1 => {
             check(hopper, level, period, &search.guesses)?;
-            symmetric_starts(hopper, level, opts, &scan, exec, &mut |work, _| {
-                work();
-                Ok(())
-            })?
+            symmetric_starts(hopper, level, opts, &scan, &exec.quiet())?
         }
         _ => Vec::new(),
     };
-    all.extend(starts(hopper, level, period, opts, search)?);
-    pitch_orbits_from(hopper, level, period, opts, &all, exec, between)
+    all.extend(starts(hopper, level, period, opts, search, &exec.quiet())?);
+    pitch_orbits_from(hopper, level, period, opts, &all, exec)
 }
 
 /// Every orbit of least period `period` reached from `starts` (δ, θ, θ̇) on `level`, each once,
-/// ordered by its first point's (δ, θ, θ̇). Starts are solved in parallel, in chunks; `between`
-/// is called after each chunk with the number of starts done, to honour interruption and
-/// report progress. The result does not depend on the thread count of `exec`.
+/// ordered by its first point's (δ, θ, θ̇). Starts are solved in parallel, in chunks, after each
+/// of which the number of starts done is recorded in `exec`. The result does not depend on the
+/// thread count of `exec`.
 pub fn pitch_orbits_from<S: Spring>(
     hopper: &Hopper<S>,
     level: Level,
@@ -503,24 +503,23 @@ pub fn pitch_orbits_from<S: Spring>(
     opts: &StanceOptions,
     starts: &[[f64; 3]],
     exec: &Executor,
-    between: Between<'_>,
 ) -> Result<Vec<PitchOrbit>, Error> {
     check(hopper, level, period, starts)?;
     let mut solved: Vec<Option<PitchOrbit>> = Vec::with_capacity(starts.len());
+    let one = |s: &[f64; 3]| {
+        solve(
+            hopper,
+            level,
+            period,
+            Vector3::from(*s),
+            opts,
+            exec.control(),
+        )
+        .map(|(_, e)| orbit(hopper, e))
+    };
     for (k, chunk) in starts.chunks(CHUNK).enumerate() {
-        let mut work = || {
-            let part: Vec<Option<PitchOrbit>> = exec.install(|| {
-                chunk
-                    .par_iter()
-                    .map(|s| {
-                        solve(hopper, level, period, Vector3::from(*s), opts)
-                            .map(|(_, e)| orbit(hopper, e))
-                    })
-                    .collect()
-            });
-            solved.extend(part);
-        };
-        between(&mut work, k * CHUNK + chunk.len())?;
+        solved.extend(exec.map(chunk, &one)?);
+        exec.record(k * CHUNK + chunk.len());
     }
     let mut orbits: Vec<PitchOrbit> = Vec::new();
     for o in solved.into_iter().flatten() {
@@ -560,13 +559,6 @@ mod tests {
         Hopper::new(LinearSpring { k: 100.0 }, p).unwrap()
     }
 
-    fn quiet() -> impl FnMut(&mut (dyn FnMut() + Send), usize) -> Result<(), Error> {
-        |work, _| {
-            work();
-            Ok(())
-        }
-    }
-
     #[test]
     fn orbits_return_to_themselves_with_an_energy_eigenvalue_of_one() {
         // Tight tolerances: the somersaulting gaits' multipliers reach −200, and the map's error
@@ -585,18 +577,18 @@ mod tests {
             let level = Level::Speed(v);
             let starts = match guess {
                 Some(g) => vec![g],
-                None => starts(&h, level, 1, &opts, &Search::default()).unwrap(),
+                None => starts(
+                    &h,
+                    level,
+                    1,
+                    &opts,
+                    &Search::default(),
+                    &Executor::default(),
+                )
+                .unwrap(),
             };
-            let found = pitch_orbits_from(
-                &h,
-                level,
-                1,
-                &opts,
-                &starts,
-                &Executor::default(),
-                &mut quiet(),
-            )
-            .unwrap();
+            let found =
+                pitch_orbits_from(&h, level, 1, &opts, &starts, &Executor::default()).unwrap();
             assert!(!found.is_empty());
             for o in &found {
                 let td = o.points[0];
@@ -628,7 +620,6 @@ mod tests {
             &opts,
             &Search::default(),
             &Executor::default(),
-            &mut quiet(),
         )
         .unwrap();
         for o in &at_speed {
@@ -643,7 +634,6 @@ mod tests {
                     scan: None,
                 },
                 &Executor::default(),
-                &mut quiet(),
             )
             .unwrap();
             let same = on_level
@@ -675,7 +665,6 @@ mod tests {
             &StanceOptions::default(),
             &Search::default(),
             &Executor::default(),
-            &mut quiet(),
         );
         assert!(matches!(r, Err(Error::InvalidInput(_))));
     }

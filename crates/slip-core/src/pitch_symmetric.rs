@@ -34,7 +34,6 @@
 
 use crate::batch::Executor;
 use crate::error::Error;
-use crate::evaluate::Between;
 use crate::fixed_points::clustered;
 use crate::gravity::{StanceOptions, stance_time_bound, step_capped};
 use crate::hopper::{Hopper, Params};
@@ -43,7 +42,6 @@ use crate::ode::State;
 use crate::pitch::{self, RigidBody, Touchdown};
 use crate::pitch_gaits::{Level, same_start, touchdown_height};
 use crate::spring::Spring;
-use rayon::prelude::*;
 use std::f64::consts::PI;
 
 /// The grid of the symmetric scan.
@@ -216,9 +214,9 @@ pub(crate) fn check_scan(scan: &Scan) -> Result<(), Error> {
     Ok(())
 }
 
-/// Rows evaluated between calls of `between`.
+/// Rows evaluated between progress records.
 const CHUNK: usize = 8;
-/// Cells refined between calls of `between`.
+/// Cells refined between progress records.
 const REFINE_CHUNK: usize = 64;
 /// Multiples of π a cell's pitches may span; beyond, the cell is not resolved and is skipped.
 const MAX_LEVELS: usize = 64;
@@ -228,16 +226,15 @@ const REFINE_ITERATIONS: usize = 20;
 /// Starting points (δ, θ, θ̇) of the symmetric period-1 gaits on `level`, in a fixed order: the
 /// grid's cells are halved until the residuals are resolved (see [`resolved`]), and every
 /// resolved cell where both residuals change sign is refined in (δ, s) (see the module's
-/// documentation). The grid's rows, then its cells, are evaluated in parallel, in chunks;
-/// `between` is called after each chunk with the work done (of [`scan_rows`]). The result does
-/// not depend on the thread count.
+/// documentation). The grid's rows, then its cells, are evaluated in parallel, in chunks, after
+/// each of which the work done (of [`scan_rows`]) is recorded in `exec`. The result does not
+/// depend on the thread count.
 pub fn symmetric_starts<S: Spring>(
     hopper: &Hopper<S>,
     level: Level,
     opts: &StanceOptions,
     scan: &Scan,
     exec: &Executor,
-    between: Between<'_>,
 ) -> Result<Vec<[f64; 3]>, Error> {
     check_scan(scan)?;
     let p = *hopper.params();
@@ -251,20 +248,13 @@ pub fn symmetric_starts<S: Spring>(
         residual(hopper, &td, opts)
     };
     let mut values: Vec<Vec<Option<Node>>> = Vec::with_capacity(rows.len());
+    let row = |&(sheet, i): &(usize, usize)| -> Vec<Option<Node>> {
+        let f = |d: f64, s: f64| eval(sheets[sheet], d, s);
+        turns.iter().map(|&s| node(&f, deltas[i], s)).collect()
+    };
     for (k, chunk) in rows.chunks(CHUNK).enumerate() {
-        let mut work = || {
-            let part: Vec<Vec<Option<Node>>> = exec.install(|| {
-                chunk
-                    .par_iter()
-                    .map(|&(sheet, i)| {
-                        let f = |d: f64, s: f64| eval(sheets[sheet], d, s);
-                        turns.iter().map(|&s| node(&f, deltas[i], s)).collect()
-                    })
-                    .collect()
-            });
-            values.extend(part);
-        };
-        between(&mut work, k * CHUNK + chunk.len())?;
+        values.extend(exec.map(chunk, &row)?);
+        exec.record(k * CHUNK + chunk.len());
     }
     let at = |sheet: usize, i: usize, j: usize| values[sheet * deltas.len() + i][j];
     let cells: Vec<(usize, [f64; 4], [Option<Node>; 4])> = (0..sheets.len())
@@ -286,34 +276,30 @@ pub fn symmetric_starts<S: Spring>(
         .collect();
     let mut refined: Vec<(bool, [f64; 3])> = Vec::new();
     let total_cells = cells.len().max(1);
+    let refine_cell = |&(sheet, cell, corners): &(usize, [f64; 4], [Option<Node>; 4])| {
+        let sheet = sheets[sheet];
+        let f = |d: f64, s: f64| eval(sheet, d, s);
+        let mut leaves = Vec::new();
+        resolve(&f, cell, corners, 0, &mut leaves);
+        let mut found = Vec::new();
+        for (leaf, values) in leaves {
+            bracket_levels(&f, leaf, values, &mut found);
+        }
+        found
+            .into_iter()
+            .filter_map(|(converged, delta, s)| {
+                let td = touchdown(&p, level, sheet, delta, s)?;
+                Some((converged, [td.delta, td.theta, td.omega]))
+            })
+            .collect::<Vec<_>>()
+    };
     for (k, chunk) in cells.chunks(REFINE_CHUNK).enumerate() {
         let done = (k * REFINE_CHUNK + chunk.len()) * rows.len() / total_cells;
-        let mut work = || {
-            let part: Vec<(bool, [f64; 3])> = exec.install(|| {
-                chunk
-                    .par_iter()
-                    .flat_map_iter(|&(sheet, cell, corners)| {
-                        let sheet = sheets[sheet];
-                        let f = |d: f64, s: f64| eval(sheet, d, s);
-                        let mut leaves = Vec::new();
-                        resolve(&f, cell, corners, 0, &mut leaves);
-                        let mut found = Vec::new();
-                        for (leaf, values) in leaves {
-                            bracket_levels(&f, leaf, values, &mut found);
-                        }
-                        found.into_iter().filter_map(move |(converged, delta, s)| {
-                            let td = touchdown(&p, level, sheet, delta, s)?;
-                            Some((converged, [td.delta, td.theta, td.omega]))
-                        })
-                    })
-                    .collect()
-            });
-            refined.extend(part);
-        };
-        between(&mut work, rows.len() + done)?;
+        refined.extend(exec.map(chunk, &refine_cell)?.into_iter().flatten());
+        exec.record(rows.len() + done);
     }
     if cells.is_empty() {
-        between(&mut || {}, 2 * rows.len())?;
+        exec.record(2 * rows.len());
     }
     // Neighbouring cells of one crossing refine to one gait: it is solved once.
     let mut out: Vec<[f64; 3]> = Vec::with_capacity(refined.len());
@@ -617,6 +603,7 @@ fn refine(f: &dyn Fn(f64, f64) -> Option<[f64; 2]>, cell: [f64; 4]) -> Refined {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::control::Control;
     use crate::hopper::Protocol;
     use crate::pitch_gaits::{energy, solve};
     use crate::spring::LinearSpring;
@@ -663,26 +650,15 @@ mod tests {
         let h = figure5a(Protocol::Inertial);
         let opts = StanceOptions::default();
         let level = Level::Speed(7.93);
-        let (x, _) = solve(&h, level, 1, Vector3::new(0.147, -0.0103, -0.0871), &opts).unwrap();
+        let start = Vector3::new(0.147, -0.0103, -0.0871);
+        let (x, _) = solve(&h, level, 1, start, &opts, &Control::new()).unwrap();
         let scan = Scan {
             deltas: 16,
             turns: 16,
         };
-        let mut rows = 0;
-        let starts = symmetric_starts(
-            &h,
-            level,
-            &opts,
-            &scan,
-            &Executor::default(),
-            &mut |w, n| {
-                w();
-                rows = n;
-                Ok(())
-            },
-        )
-        .unwrap();
-        assert_eq!(rows, scan_rows(level, &scan));
+        let exec = Executor::default();
+        let starts = symmetric_starts(&h, level, &opts, &scan, &exec).unwrap();
+        assert_eq!(exec.control().done(), scan_rows(level, &scan));
         // The refined start is the gait to the integration's accuracy.
         let nearest = starts
             .iter()

@@ -7,6 +7,7 @@
 //! integrable one (g = 0 in stance) and the liftoff state is the mixed approximation's
 //! ((2.14)–(2.16)): the trajectory then follows the gravity-free map's strides exactly.
 
+use crate::control::Control;
 use crate::error::Error;
 use crate::evaluate::{check_speeds, check_stance_options};
 use crate::gravity::{PointMass, StanceOptions, stance_time_bound, step_capped};
@@ -224,10 +225,16 @@ fn hip_ground_time(lo: &[f64; 6], g: f64, d: f64) -> f64 {
 
 /// Most strides of one run.
 pub const MAX_STRIDES: usize = 1_000_000;
+/// Most samples per phase.
+pub const MAX_POINTS: usize = 10_000_000;
+/// Most samples per phase times strides: a run holds two phases of samples per stride, 72
+/// bytes each, so this bounds it near 1.4 GB.
+pub const MAX_SAMPLES: usize = 10_000_000;
 
 /// [`simulate`] with its inputs checked: a finite positive speed, finite angles and rates,
-/// 1..=[`MAX_STRIDES`] strides, at least 2 points per phase, valid tolerances, and the
-/// gravity-free stance only for d = 0.
+/// 1..=[`MAX_STRIDES`] strides, 2..=[`MAX_POINTS`] points per phase with strides × points at
+/// most [`MAX_SAMPLES`], valid tolerances, and the gravity-free stance only for d = 0. A stop
+/// asked of `control` is honoured at every stride.
 pub fn run<S: Spring>(
     hopper: &Hopper<S>,
     td: Touchdown,
@@ -235,6 +242,7 @@ pub fn run<S: Spring>(
     model: StanceModel,
     opts: &StanceOptions,
     points: usize,
+    control: &Control,
 ) -> Result<Trajectory, Error> {
     check_speeds(hopper.params().m, &[td.v])?;
     if td.v.is_nan() {
@@ -264,11 +272,18 @@ pub fn run<S: Spring>(
             range: "an integer in [1, 1000000]",
         });
     }
-    if points < 2 {
+    if !(2..=MAX_POINTS).contains(&points) {
         return Err(Error::InvalidParameter {
             name: "points",
             value: points as f64,
-            range: "an integer >= 2 (samples per phase)",
+            range: "an integer in [2, 10000000] (samples per phase)",
+        });
+    }
+    if strides.saturating_mul(points) > MAX_SAMPLES {
+        return Err(Error::InvalidParameter {
+            name: "points",
+            value: points as f64,
+            range: "such that strides * points <= 10000000 (simulate fewer strides per call)",
         });
     }
     check_stance_options(opts)?;
@@ -277,7 +292,24 @@ pub fn run<S: Spring>(
             "the gravity-free stance of section 2.1 needs d = 0; use stance='gravity'",
         ));
     }
-    Ok(simulate(hopper, td, strides, model, opts, points))
+    let mut samples = crate::memory::with_capacity(2 * strides * points)?;
+    let mut run = Run {
+        hopper,
+        opts: *opts,
+        stance_opts: *opts,
+        points,
+        out: Trajectory {
+            samples: Vec::new(),
+            events: crate::memory::with_capacity(2 * strides)?,
+            touchdowns: crate::memory::with_capacity(strides + 1)?,
+            status: Status::Ok,
+        },
+    };
+    std::mem::swap(&mut run.out.samples, &mut samples);
+    run.out.touchdowns.push(td);
+    run.out.status = strides_loop(&mut run, td, strides, model, control);
+    control.check()?;
+    Ok(run.out)
 }
 
 /// Simulates `strides` strides from the touchdown state `td` (θ and θ̇ matter for d > 0 only),
@@ -302,7 +334,7 @@ pub fn simulate<S: Spring>(
             status: Status::Ok,
         },
     };
-    run.out.status = strides_loop(&mut run, td, strides, model);
+    run.out.status = strides_loop(&mut run, td, strides, model, &Control::new());
     run.out
 }
 
@@ -311,12 +343,17 @@ fn strides_loop<S: Spring>(
     mut td: Touchdown,
     strides: usize,
     model: StanceModel,
+    control: &Control,
 ) -> Status {
     let hopper = run.hopper;
     let p = *hopper.params();
     let pitching = p.d > 0.0;
     let (mut t, mut foot) = (0.0, 0.0);
     for stride in 0..strides as u32 {
+        if control.stopped() {
+            // The caller sees the stop; the status is not reported.
+            return Status::NanInput;
+        }
         if [td.v, td.delta, td.theta, td.omega]
             .iter()
             .any(|x| x.is_nan())

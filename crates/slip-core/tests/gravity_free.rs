@@ -107,12 +107,7 @@ fn batch_equals_pointwise_and_marks_bad_points() {
     let d = vec![0.3, 2.0, 0.3, 0.62];
     let mut cols = Columns::new(4);
     let exec = Executor::new(Some(2)).expect("pool");
-    let mut run = |work: &mut (dyn FnMut() + Send), _| {
-        work();
-        Ok(())
-    };
-    gravity_free_batch(&h, Stage::Return, &v, &d, &exec, &mut cols.view(), &mut run)
-        .expect("valid inputs");
+    gravity_free_batch(&h, Stage::Return, &v, &d, &exec, &mut cols.view()).expect("valid inputs");
     assert_eq!(cols.status[0], 0);
     assert_eq!(cols.delta[0], gravity_free::return_map(&h, 5.0, 0.3).delta);
     assert_eq!(cols.status[1], Status::TouchdownOutOfRange.code());
@@ -120,14 +115,6 @@ fn batch_equals_pointwise_and_marks_bad_points() {
     assert!(cols.delta[1].is_nan() && cols.delta[2].is_nan());
     // v ≤ 0 is an input error, not a status.
     let mut one = Columns::new(1);
-    let err = gravity_free_batch(
-        &h,
-        Stage::Return,
-        &[-1.0],
-        &[0.3],
-        &exec,
-        &mut one.view(),
-        &mut run,
-    );
+    let err = gravity_free_batch(&h, Stage::Return, &[-1.0], &[0.3], &exec, &mut one.view());
     assert!(err.is_err());
 }

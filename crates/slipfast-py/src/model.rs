@@ -1,23 +1,23 @@
 //! Spring laws and hoppers as immutable Python objects.
 
 use crate::branches::{BranchTuple, DiagramTuple, branch_tuple, diagram_tuple};
-use crate::callable::{Pending, PyPotential, raise_pending};
+use crate::callable::{PyPotential, scoped};
 use crate::errors::{IntegrationError, to_py};
 use crate::gaits::{OrbitTuple, PitchBranchTuple, orbit_tuple, pitch_branch_tuple};
-use crate::run::run_detached;
-use numpy::{PyArray1, PyArrayMethods, PyReadonlyArray1};
-use pyo3::exceptions::PyValueError;
+use crate::run::{Work, run_here, run_watched};
+use numpy::{Element, PyArray1, PyReadonlyArray1};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 use slip_core::basins::{self, Fate, Settling};
 use slip_core::continuation::{self, Parameter, Sampling, Settings};
-use slip_core::evaluate::{self, Stage, StepColumns};
+use slip_core::evaluate::{self, CHUNK, Stage, StepColumns};
 use slip_core::exact::{
-    ExactColumns, ExactInputs, check_exact, exact_batch, exact_point, state_dimension,
+    EXACT_CHUNK, ExactColumns, ExactInputs, check_exact, exact_batch, exact_point, state_dimension,
 };
 use slip_core::fixed_points::{self, Model as FixedPointModel};
 use slip_core::gravity::StanceOptions;
 use slip_core::lyapunov::{self, Exponent, Rule as LyapunovRule};
+use slip_core::memory::filled;
 use slip_core::ode::{Limits, Method, Tolerances};
 use slip_core::orbit_diagram;
 use slip_core::pitch::Touchdown;
@@ -110,22 +110,20 @@ impl PySpring {
                 range: "finite and > 0",
             }));
         }
-        let law = self.law.clone().bind(eta0);
-        raise_pending()?;
-        let law = law.map_err(to_py)?;
         let eta = eta.as_slice()?;
-        let out: Vec<f64> = eta
-            .iter()
-            .map(|&e| {
+        let out = scoped(|| {
+            let law = self.law.clone().bind(eta0).map_err(to_py)?;
+            let mut out = filled(eta.len(), f64::NAN).map_err(to_py)?;
+            for (o, &e) in out.iter_mut().zip(eta) {
                 let s = eta0 - e;
-                match order {
+                *o = match order {
                     0 => law.potential(e, s, eta0),
                     1 => law.dpotential(e, s, eta0),
                     _ => law.d2potential(e, s, eta0),
-                }
-            })
-            .collect();
-        raise_pending()?;
+                };
+            }
+            Ok(out)
+        })?;
         Ok(PyArray1::from_vec(py, out))
     }
 
@@ -161,8 +159,21 @@ type LyapunovArrays<'py> = (
 /// Values and, when asked for, their derivatives.
 type ValuesAndDerivatives<'py> = (Bound<'py, PyArray1<f64>>, Option<Bound<'py, PyArray1<f64>>>);
 
-fn executor(n_threads: Option<usize>) -> PyResult<Executor> {
-    Executor::new(n_threads).map_err(to_py)
+/// A vector as a numpy array, without a copy (numpy's own allocation would panic on failure;
+/// the vector's is fallible).
+fn column<T: Element>(py: Python<'_>, values: Vec<T>) -> PyResult<Bound<'_, PyArray1<T>>> {
+    Ok(PyArray1::from_vec(py, values))
+}
+
+/// `f` of each item as a numpy array, allocated fallibly (the item count comes from the user).
+fn column_of<'py, T: Element, I>(
+    py: Python<'py>,
+    items: &[I],
+    f: impl Fn(&I) -> T,
+) -> PyResult<Bound<'py, PyArray1<T>>> {
+    let mut out = slip_core::memory::with_capacity(items.len()).map_err(to_py)?;
+    out.extend(items.iter().map(f));
+    column(py, out)
 }
 
 fn parse_stage(stage: &str) -> PyResult<Stage> {
@@ -175,19 +186,6 @@ fn parse_stage(stage: &str) -> PyResult<Stage> {
             allowed: "'stance', 'return'",
         })),
     }
-}
-
-/// Runs a one-point batch on the calling thread (no GIL release: it takes microseconds).
-fn one_point(
-    job: impl FnOnce(&Executor, slip_core::evaluate::Between<'_>) -> Result<(), slip_core::Error>,
-) -> PyResult<()> {
-    let exec = executor(None)?;
-    job(&exec, &mut |work, _| {
-        work();
-        Ok(())
-    })
-    .map_err(to_py)
-    .pending()
 }
 
 /// One step as a tuple (status, v, delta, v_lo, delta_lo, sweep, ddelta, dsweep).
@@ -272,64 +270,57 @@ fn continuation_settings(
     (settings, sampling)
 }
 
-/// Allocates the output columns of a map batch of `n` points as numpy arrays, lets `fill` write
-/// them (with the GIL released by the caller's helper) and returns them by name.
-fn map_columns<'py>(
-    py: Python<'py>,
-    n: usize,
-    derivative: bool,
-    fill: impl FnOnce(&mut StepColumns<'_>) -> PyResult<()>,
-) -> PyResult<Bound<'py, PyDict>> {
-    let status = PyArray1::<i8>::zeros(py, n, false);
-    let names = ["v", "delta", "v_lo", "delta_lo", "sweep"];
-    let floats: Vec<_> = names.iter().map(|_| zeros(py, n)).collect();
-    let derivs: Vec<_> = if derivative {
-        vec![zeros(py, n), zeros(py, n)]
-    } else {
-        Vec::new()
-    };
-    {
-        let mut st = status.readwrite();
-        let mut fl: Vec<_> = floats.iter().map(|a| a.readwrite()).collect();
-        let mut de: Vec<_> = derivs.iter().map(|a| a.readwrite()).collect();
-        let fl: Vec<&mut [f64]> = fl
-            .iter_mut()
-            .map(|g| g.as_slice_mut())
-            .collect::<Result<_, _>>()?;
-        let [v_next, delta_next, v_lo, delta_lo, sweep]: [&mut [f64]; 5] = fl
-            .try_into()
-            .map_err(|_| PyValueError::new_err("internal: five output columns expected"))?;
-        let mut de = de
-            .iter_mut()
-            .map(|g| g.as_slice_mut())
-            .collect::<Result<Vec<_>, _>>()?
-            .into_iter();
-        let mut cols = StepColumns {
-            status: st.as_slice_mut()?,
-            v: v_next,
-            delta: delta_next,
+/// The output columns of a map batch of `n` points, allocated fallibly.
+struct MapColumns {
+    status: Vec<i8>,
+    floats: [Vec<f64>; 5],
+    derivs: Option<[Vec<f64>; 2]>,
+}
+
+const MAP_COLUMNS: [&str; 5] = ["v", "delta", "v_lo", "delta_lo", "sweep"];
+
+impl MapColumns {
+    fn new(n: usize, derivative: bool) -> PyResult<Self> {
+        let f = || filled(n, 0.0).map_err(to_py);
+        Ok(Self {
+            status: filled(n, 0i8).map_err(to_py)?,
+            floats: [f()?, f()?, f()?, f()?, f()?],
+            derivs: if derivative { Some([f()?, f()?]) } else { None },
+        })
+    }
+
+    fn view(&mut self) -> StepColumns<'_> {
+        let [v, delta, v_lo, delta_lo, sweep] = &mut self.floats;
+        let (ddelta, dsweep) = match &mut self.derivs {
+            Some([a, b]) => (Some(&mut a[..]), Some(&mut b[..])),
+            None => (None, None),
+        };
+        StepColumns {
+            status: &mut self.status,
+            v,
+            delta,
             v_lo,
             delta_lo,
             sweep,
-            ddelta: de.next(),
-            dsweep: de.next(),
-        };
-        fill(&mut cols)?;
+            ddelta,
+            dsweep,
+        }
     }
-    let dict = PyDict::new(py);
-    dict.set_item("status", status)?;
-    for (name, arr) in names.iter().zip(floats) {
-        dict.set_item(*name, arr)?;
-    }
-    for (name, arr) in ["ddelta", "dsweep"].iter().zip(derivs) {
-        dict.set_item(*name, arr)?;
-    }
-    Ok(dict)
-}
 
-/// A fresh zeroed float64 array of length `n`.
-fn zeros<'py>(py: Python<'py>, n: usize) -> Bound<'py, PyArray1<f64>> {
-    PyArray1::zeros(py, n, false)
+    fn into_dict(self, py: Python<'_>) -> PyResult<Bound<'_, PyDict>> {
+        let dict = PyDict::new(py);
+        dict.set_item("status", column(py, self.status)?)?;
+        for (name, c) in MAP_COLUMNS.iter().zip(self.floats) {
+            dict.set_item(*name, column(py, c)?)?;
+        }
+        for (name, c) in ["ddelta", "dsweep"]
+            .iter()
+            .zip(self.derivs.into_iter().flatten())
+        {
+            dict.set_item(*name, column(py, c)?)?;
+        }
+        Ok(dict)
+    }
 }
 
 #[pymethods]
@@ -356,11 +347,8 @@ impl PyHopper {
             inertia,
             protocol: protocol.parse().map_err(to_py)?,
         };
-        let hopper = Hopper::new(spring.law.clone(), params);
-        raise_pending()?;
-        Ok(Self {
-            hopper: hopper.map_err(to_py)?,
-        })
+        let hopper = scoped(|| Hopper::new(spring.law.clone(), params).map_err(to_py))?;
+        Ok(Self { hopper })
     }
 
     /// Δψ (and ∂Δψ/∂δ when `derivative`) at each point; 1-D float64 arrays of equal length.
@@ -375,24 +363,20 @@ impl PyHopper {
         progress: Option<Bound<'py, PyAny>>,
     ) -> PyResult<ValuesAndDerivatives<'py>> {
         let (v, delta) = (v.as_slice()?, delta.as_slice()?);
-        let exec = self.executor(n_threads)?;
-        let values = zeros(py, v.len());
-        let derivs = derivative.then(|| zeros(py, v.len()));
-        {
-            let mut vals = values.readwrite();
-            let mut ders = derivs.as_ref().map(|d| d.readwrite());
-            let vals = vals.as_slice_mut()?;
-            let ders = match ders.as_mut() {
-                Some(d) => Some(d.as_slice_mut()?),
-                None => None,
-            };
-            run_detached(
-                py,
-                progress.as_ref(),
-                |between| for_law!(self.hopper, h => evaluate::sweep_batch(h, v, delta, &exec, vals, ders, between)),
-            )?;
-        }
-        Ok((values, derivs))
+        let mut values = filled(v.len(), 0.0).map_err(to_py)?;
+        let mut derivs = match derivative {
+            true => Some(filled(v.len(), 0.0).map_err(to_py)?),
+            false => None,
+        };
+        self.batch(py, v.len(), CHUNK, n_threads, progress, |exec| {
+            for_law!(self.hopper, h => evaluate::sweep_batch(
+                h, v, delta, exec, &mut values, derivs.as_deref_mut()
+            ))
+        })?;
+        Ok((
+            column(py, values)?,
+            derivs.map(|d| column(py, d)).transpose()?,
+        ))
     }
 
     /// The midstance leg length ζ_b at each point.
@@ -406,18 +390,11 @@ impl PyHopper {
         progress: Option<Bound<'py, PyAny>>,
     ) -> PyResult<Bound<'py, PyArray1<f64>>> {
         let (v, delta) = (v.as_slice()?, delta.as_slice()?);
-        let exec = self.executor(n_threads)?;
-        let out = zeros(py, v.len());
-        {
-            let mut guard = out.readwrite();
-            let slice = guard.as_slice_mut()?;
-            run_detached(
-                py,
-                progress.as_ref(),
-                |between| for_law!(self.hopper, h => evaluate::turning_point_batch(h, v, delta, &exec, slice, between)),
-            )?;
-        }
-        Ok(out)
+        let mut out = filled(v.len(), 0.0).map_err(to_py)?;
+        self.batch(py, v.len(), CHUNK, n_threads, progress, |exec| {
+            for_law!(self.hopper, h => evaluate::turning_point_batch(h, v, delta, exec, &mut out))
+        })?;
+        column(py, out)
     }
 
     /// The gravity-free stance map (`stage="stance"`) or return map (`"return"`) as a dict of
@@ -436,14 +413,14 @@ impl PyHopper {
     ) -> PyResult<Bound<'py, PyDict>> {
         let stage = parse_stage(stage)?;
         let (v, delta) = (v.as_slice()?, delta.as_slice()?);
-        let exec = self.executor(n_threads)?;
-        map_columns(py, v.len(), derivative, |cols| {
-            run_detached(
-                py,
-                progress.as_ref(),
-                |between| for_law!(self.hopper, h => evaluate::gravity_free_batch(h, stage, v, delta, &exec, cols, between)),
-            )
-        })
+        let mut out = MapColumns::new(v.len(), derivative)?;
+        let mut cols = out.view();
+        self.batch(py, v.len(), CHUNK, n_threads, progress, |exec| {
+            for_law!(self.hopper, h => evaluate::gravity_free_batch(
+                h, stage, v, delta, exec, &mut cols
+            ))
+        })?;
+        out.into_dict(py)
     }
 
     /// The exact stance or return map (gravity in stance) as a dict of 1-D arrays: status, v,
@@ -476,62 +453,50 @@ impl PyHopper {
             theta: theta.as_ref().map(|a| a.as_slice()).transpose()?,
             omega: omega.as_ref().map(|a| a.as_slice()).transpose()?,
         };
-        let exec = self.executor(n_threads)?;
         let n = inputs.v.len();
         let dim = state_dimension(&self.hopper);
         let pitch_n = if dim == 4 { n } else { 0 };
-        let status = PyArray1::<i8>::zeros(py, n, false);
-        let evaluations = PyArray1::<u64>::zeros(py, n, false);
-        let sizes = [n, n, pitch_n, pitch_n, n, n, n, n, n];
+        let f = |k: usize| filled(k, 0.0).map_err(to_py);
+        let mut status = filled(n, 0i8).map_err(to_py)?;
+        let mut evaluations = filled(n, 0u64).map_err(to_py)?;
         let names = [
             "v", "delta", "theta", "omega", "v_lo", "delta_lo", "sweep", "t_stance", "t_flight",
         ];
-        let floats: Vec<_> = sizes.iter().map(|&k| zeros(py, k)).collect();
-        let derivs: Vec<_> = if derivative {
-            vec![zeros(py, n * dim * dim), zeros(py, n * 3 * dim)]
-        } else {
-            Vec::new()
+        let mut next = [f(n)?, f(n)?, f(pitch_n)?, f(pitch_n)?];
+        let mut liftoff = [f(n)?, f(n)?, f(n)?];
+        let mut times = [f(n)?, f(n)?];
+        let mut derivs: Vec<Vec<f64>> = match derivative {
+            true => vec![f(n * dim * dim)?, f(n * 3 * dim)?],
+            false => Vec::new(),
         };
         {
-            let mut st = status.readwrite();
-            let mut ev = evaluations.readwrite();
-            let mut fl: Vec<_> = floats.iter().map(|a| a.readwrite()).collect();
-            let mut de: Vec<_> = derivs.iter().map(|a| a.readwrite()).collect();
-            let fl: Vec<&mut [f64]> = fl
-                .iter_mut()
-                .map(|g| g.as_slice_mut())
-                .collect::<Result<_, _>>()?;
-            let [v1, d1, t1, o1, vlo, dlo, sw, ts, tf]: [&mut [f64]; 9] = fl
-                .try_into()
-                .map_err(|_| PyValueError::new_err("internal: nine output columns expected"))?;
-            let mut de = de
-                .iter_mut()
-                .map(|g| g.as_slice_mut())
-                .collect::<Result<Vec<_>, _>>()?
-                .into_iter();
+            let mut de = derivs.iter_mut().map(|d| &mut d[..]);
+            let [v1, d1, t1, o1] = &mut next;
+            let [vlo, dlo, sw] = &mut liftoff;
+            let [ts, tf] = &mut times;
             let mut cols = ExactColumns {
-                status: st.as_slice_mut()?,
+                status: &mut status,
                 next: [v1, d1, t1, o1],
                 liftoff: [vlo, dlo, sw],
                 times: [ts, tf],
-                evaluations: ev.as_slice_mut()?,
+                evaluations: &mut evaluations,
                 jacobian: de.next(),
                 dliftoff: de.next(),
             };
-            run_detached(py, progress.as_ref(), |between| {
-                for_law!(self.hopper, h => exact_batch(
-                    h, stage, inputs, &opts, &exec, &mut cols, between
-                ))
+            // A chunk of exact maps takes ~1 ms: a batch of fewer runs on the calling thread.
+            self.batch(py, n, EXACT_CHUNK / 8, n_threads, progress, |exec| {
+                for_law!(self.hopper, h => exact_batch(h, stage, inputs, &opts, exec, &mut cols))
             })?;
         }
         let dict = PyDict::new(py);
-        dict.set_item("status", status)?;
-        dict.set_item("evaluations", evaluations)?;
-        for (name, arr) in names.iter().zip(floats) {
-            dict.set_item(*name, arr)?;
+        dict.set_item("status", column(py, status)?)?;
+        dict.set_item("evaluations", column(py, evaluations)?)?;
+        let floats = next.into_iter().chain(liftoff).chain(times);
+        for (name, c) in names.iter().zip(floats) {
+            dict.set_item(*name, column(py, c)?)?;
         }
-        for (name, arr) in ["jacobian", "dliftoff"].iter().zip(derivs) {
-            dict.set_item(*name, arr)?;
+        for (name, c) in ["jacobian", "dliftoff"].iter().zip(derivs) {
+            dict.set_item(*name, column(py, c)?)?;
         }
         dict.set_item("dim", dim)?;
         Ok(dict)
@@ -545,6 +510,7 @@ impl PyHopper {
     #[allow(clippy::too_many_arguments)]
     fn exact_scalar(
         &self,
+        py: Python<'_>,
         stage: &str,
         v: f64,
         delta: f64,
@@ -568,15 +534,17 @@ impl PyHopper {
         // The same checks as a batch, then the point itself (keeping the integrator's error).
         check_exact(&self.hopper, &inputs, &opts).map_err(to_py)?;
         let dim = state_dimension(&self.hopper);
-        let r = for_law!(self.hopper, h => exact_point(h, stage, &inputs, 0, derivative, &opts));
-        raise_pending()?;
+        let r = run_here(py, self.scalar_work(), false, |_| {
+            Ok(for_law!(self.hopper, h => exact_point(h, stage, &inputs, 0, derivative, &opts)))
+        })?;
         if r.status == slip_core::Status::NoLiftoff.code() {
             let why = r.error.map_or_else(
                 || "the stance did not end within its time bound".to_owned(),
                 |e| e.to_string(),
             );
+            // The exact state: near the ends of the touchdown range every digit matters.
             return Err(IntegrationError::new_err(format!(
-                "no liftoff from v = {v}, delta = {delta}: {why}"
+                "no liftoff from v = {v:?}, delta = {delta:?}: {why}"
             )));
         }
         let jac = derivative.then(|| r.jacobian[..dim * dim].to_vec());
@@ -629,30 +597,21 @@ impl PyHopper {
             theta,
             omega,
         };
-        let run = py
-            .detach(
-                || for_law!(self.hopper, h => simulate::run(h, td, strides, model, &opts, points)),
-            )
-            .map_err(to_py)
-            .pending()?;
+        let run = run_watched(
+            py,
+            self.work(None)?,
+            None,
+            |exec| for_law!(self.hopper, h => simulate::run(h, td, strides, model, &opts, points, exec.control())),
+        )?;
         let columns = |xs: &[Sample]| -> PyResult<Bound<'py, PyDict>> {
             let d = PyDict::new(py);
-            d.set_item("t", PyArray1::from_iter(py, xs.iter().map(|s| s.t)))?;
-            d.set_item(
-                "stride",
-                PyArray1::from_iter(py, xs.iter().map(|s| s.stride)),
-            )?;
-            d.set_item(
-                "phase",
-                PyArray1::from_iter(py, xs.iter().map(|s| s.phase as u8)),
-            )?;
+            d.set_item("t", column_of(py, xs, |s| s.t)?)?;
+            d.set_item("stride", column_of(py, xs, |s| s.stride)?)?;
+            d.set_item("phase", column_of(py, xs, |s| s.phase as u8)?)?;
             for (k, name) in ["x", "y", "theta", "vx", "vy", "omega"].iter().enumerate() {
-                d.set_item(
-                    *name,
-                    PyArray1::from_iter(py, xs.iter().map(|s| s.state[k])),
-                )?;
+                d.set_item(*name, column_of(py, xs, |s| s.state[k])?)?;
             }
-            d.set_item("foot", PyArray1::from_iter(py, xs.iter().map(|s| s.foot)))?;
+            d.set_item("foot", column_of(py, xs, |s| s.foot)?)?;
             Ok(d)
         };
         let out = PyDict::new(py);
@@ -661,10 +620,10 @@ impl PyHopper {
         out.set_item("events", columns(&run.events)?)?;
         let tds = PyDict::new(py);
         let t = &run.touchdowns;
-        tds.set_item("v", PyArray1::from_iter(py, t.iter().map(|x| x.v)))?;
-        tds.set_item("delta", PyArray1::from_iter(py, t.iter().map(|x| x.delta)))?;
-        tds.set_item("theta", PyArray1::from_iter(py, t.iter().map(|x| x.theta)))?;
-        tds.set_item("omega", PyArray1::from_iter(py, t.iter().map(|x| x.omega)))?;
+        tds.set_item("v", column_of(py, t, |x| x.v)?)?;
+        tds.set_item("delta", column_of(py, t, |x| x.delta)?)?;
+        tds.set_item("theta", column_of(py, t, |x| x.theta)?)?;
+        tds.set_item("omega", column_of(py, t, |x| x.omega)?)?;
         out.set_item("touchdowns", tds)?;
         Ok(out)
     }
@@ -684,10 +643,12 @@ impl PyHopper {
         method: &str,
     ) -> PyResult<(Vec<f64>, Vec<f64>)> {
         let model = fixed_point_model(stance, rtol, atol, max_steps, method)?;
-        let fps = py
-            .detach(|| for_law!(self.hopper, h => fixed_points::fixed_points(h, v, &model, grid)))
-            .map_err(to_py)
-            .pending()?;
+        let fps = run_watched(
+            py,
+            self.work(None)?,
+            None,
+            |exec| for_law!(self.hopper, h => fixed_points::fixed_points(h, v, &model, grid, exec)),
+        )?;
         Ok(fps.iter().map(|f| (f.delta, f.multiplier)).unzip())
     }
 
@@ -713,7 +674,6 @@ impl PyHopper {
         n_threads: Option<usize>,
         progress: Option<Bound<'_, PyAny>>,
     ) -> PyResult<Vec<OrbitTuple>> {
-        let exec = self.executor(n_threads)?;
         let level = match level {
             "v" => Level::Speed(value),
             "energy" => Level::Energy(value),
@@ -733,9 +693,12 @@ impl PyHopper {
             guesses,
             scan,
         };
-        let mut starts = py
-            .detach(|| for_law!(self.hopper, h => pitch_gaits::starts(h, level, period, &opts, &search)))
-            .map_err(to_py).pending()?;
+        let mut starts = run_watched(
+            py,
+            self.work(n_threads)?,
+            None,
+            |exec| for_law!(self.hopper, h => pitch_gaits::starts(h, level, period, &opts, &search, exec)),
+        )?;
         // `progress(total, unit)` makes each phase's callback once its total is known.
         let bar = |total: usize, unit: &str| -> PyResult<Option<Bound<'_, PyAny>>> {
             Ok(match &progress {
@@ -745,20 +708,22 @@ impl PyHopper {
         };
         if let Some(scan) = scan.filter(|_| period == 1) {
             let callback = bar(pitch_symmetric::scan_rows(level, &scan), "row")?;
-            let mut symmetric = Vec::new();
-            run_detached(py, callback.as_ref(), |between| {
-                symmetric = for_law!(self.hopper, h => pitch_symmetric::symmetric_starts(h, level, &opts, &scan, &exec, between))?;
-                Ok(())
-            })?;
+            let mut symmetric = run_watched(
+                py,
+                self.work(n_threads)?,
+                callback.as_ref(),
+                |exec| for_law!(self.hopper, h => pitch_symmetric::symmetric_starts(h, level, &opts, &scan, exec)),
+            )?;
             symmetric.append(&mut starts);
             starts = symmetric;
         }
         let callback = bar(starts.len(), "start")?;
-        let mut found = Vec::new();
-        run_detached(py, callback.as_ref(), |between| {
-            found = for_law!(self.hopper, h => pitch_gaits::pitch_orbits_from(h, level, period, &opts, &starts, &exec, between))?;
-            Ok(())
-        })?;
+        let found = run_watched(
+            py,
+            self.work(n_threads)?,
+            callback.as_ref(),
+            |exec| for_law!(self.hopper, h => pitch_gaits::pitch_orbits_from(h, level, period, &opts, &starts, exec)),
+        )?;
         Ok(found.iter().map(orbit_tuple).collect())
     }
 
@@ -795,11 +760,12 @@ impl PyHopper {
         method: &str,
     ) -> PyResult<Vec<(Vec<f64>, f64)>> {
         let model = fixed_point_model(stance, rtol, atol, max_steps, method)?;
-        let orbits = py
-            .detach(|| {
-                for_law!(self.hopper, h => fixed_points::periodic_orbits(h, v, &model, period, grid))
-            })
-            .map_err(to_py).pending()?;
+        let orbits = run_watched(
+            py,
+            self.work(None)?,
+            None,
+            |exec| for_law!(self.hopper, h => fixed_points::periodic_orbits(h, v, &model, period, grid, exec)),
+        )?;
         Ok(orbits
             .into_iter()
             .map(|o| (o.points, o.multiplier))
@@ -833,14 +799,11 @@ impl PyHopper {
             max_points,
             grid,
         };
-        let b = py
-            .detach(|| {
-                for_law!(self.hopper, h => continuation::branch(
-                    h, v, &parameter, &model, range, at, delta, &settings
-                ))
-            })
-            .map_err(to_py)
-            .pending()?;
+        let b = run_watched(py, self.work(None)?, None, |exec| {
+            for_law!(self.hopper, h => continuation::branch(
+                h, v, &parameter, &model, range, at, delta, &settings, exec
+            ))
+        })?;
         Ok(branch_tuple(&b))
     }
 
@@ -875,14 +838,12 @@ impl PyHopper {
             max_points,
             ..Settings::default()
         };
-        let mut found = None;
-        run_detached(py, None, |between| {
-            found = Some(for_law!(self.hopper, h => pitch_branches::pitch_branch(
-                h, &parameter, v, start, at, range, &opts, &settings, between
-            ))?);
-            Ok(())
+        let found = run_watched(py, self.work(None)?, None, |exec| {
+            for_law!(self.hopper, h => pitch_branches::pitch_branch(
+                h, &parameter, v, start, at, range, &opts, &settings, exec
+            ))
         })?;
-        Ok(found.as_ref().map(pitch_branch_tuple).unwrap_or_default())
+        Ok(pitch_branch_tuple(&found))
     }
 
     /// The bifurcation diagram of period-1 gaits over `range` of `parameter`.
@@ -911,15 +872,12 @@ impl PyHopper {
         let parameter = Parameter::parse(parameter);
         let (settings, sampling) =
             continuation_settings(step, max_points, grid, seeds, gap_samples);
-        let exec = self.executor(n_threads)?;
-        let mut out = None;
-        run_detached(py, progress.as_ref(), |between| {
-            out = Some(for_law!(self.hopper, h => continuation::diagram(
-                h, v, &parameter, &model, range, &settings, &sampling, &exec, between
-            ))?);
-            Ok(())
+        let out = run_watched(py, self.work(n_threads)?, progress.as_ref(), |exec| {
+            for_law!(self.hopper, h => continuation::diagram(
+                h, v, &parameter, &model, range, &settings, &sampling, exec
+            ))
         })?;
-        Ok(out.as_ref().map(diagram_tuple).unwrap_or_default())
+        Ok(diagram_tuple(&out))
     }
 
     /// A two-parameter sheet: one bifurcation diagram in `parameter` per value of g.
@@ -949,13 +907,10 @@ impl PyHopper {
         let parameter = Parameter::parse(parameter);
         let (settings, sampling) =
             continuation_settings(step, max_points, grid, seeds, gap_samples);
-        let exec = self.executor(n_threads)?;
-        let mut out = Vec::new();
-        run_detached(py, progress.as_ref(), |between| {
-            out = for_law!(self.hopper, h => continuation::sheet(
-                h, v, &parameter, &model, range, &g_values, &settings, &sampling, &exec, between
-            ))?;
-            Ok(())
+        let out = run_watched(py, self.work(n_threads)?, progress.as_ref(), |exec| {
+            for_law!(self.hopper, h => continuation::sheet(
+                h, v, &parameter, &model, range, &g_values, &settings, &sampling, exec
+            ))
         })?;
         Ok(out.iter().map(diagram_tuple).collect())
     }
@@ -1023,17 +978,16 @@ impl PyHopper {
         let model = fixed_point_model(stance, rtol, atol, max_steps, method)?;
         let rule = LyapunovRule { n_max, tol, full };
         let (v, delta0) = (v.as_slice()?, delta0.as_slice()?);
-        let exec = self.executor(n_threads)?;
-        let mut out = vec![Exponent::default(); v.len()];
-        run_detached(py, progress.as_ref(), |between| {
+        let mut out = filled(v.len(), Exponent::default()).map_err(to_py)?;
+        run_watched(py, self.work(n_threads)?, progress.as_ref(), |exec| {
             for_law!(self.hopper, h => lyapunov::exponents(
-                h, v, delta0, &model, &rule, &exec, &mut out, between
+                h, v, delta0, &model, &rule, exec, &mut out
             ))
         })?;
         Ok((
-            PyArray1::from_iter(py, out.iter().map(|e| e.exponent)),
-            PyArray1::from_iter(py, out.iter().map(|e| e.iterations as u64)),
-            PyArray1::from_iter(py, out.iter().map(|e| e.status.code())),
+            column_of(py, &out, |e| e.exponent)?,
+            column_of(py, &out, |e| e.iterations as u64)?,
+            column_of(py, &out, |e| e.status.code())?,
         ))
     }
 
@@ -1059,19 +1013,15 @@ impl PyHopper {
         let model = fixed_point_model(stance, rtol, atol, max_steps, method)?;
         let sampling = orbit_diagram::Sampling { transient, keep };
         let (v, delta0) = (v.as_slice()?, delta0.as_slice()?);
-        let exec = self.executor(n_threads)?;
         orbit_diagram::check_size(v.len(), &sampling).map_err(to_py)?;
-        let mut points = vec![f64::NAN; v.len() * keep];
-        let mut status = vec![slip_core::Status::NanInput; v.len()];
-        run_detached(py, progress.as_ref(), |between| {
+        let mut points = filled(v.len() * keep, f64::NAN).map_err(to_py)?;
+        let mut status = filled(v.len(), slip_core::Status::NanInput).map_err(to_py)?;
+        run_watched(py, self.work(n_threads)?, progress.as_ref(), |exec| {
             for_law!(self.hopper, h => orbit_diagram::orbits(
-                h, v, delta0, &model, &sampling, &exec, &mut points, &mut status, between
+                h, v, delta0, &model, &sampling, exec, &mut points, &mut status
             ))
         })?;
-        Ok((
-            PyArray1::from_vec(py, points),
-            PyArray1::from_iter(py, status.iter().map(|s| s.code())),
-        ))
+        Ok((column(py, points)?, column_of(py, &status, |s| s.code())?))
     }
 
     /// Fates of the starts (v[i], delta0[i]): (period, status, strides, delta) arrays.
@@ -1096,36 +1046,48 @@ impl PyHopper {
         let model = fixed_point_model(stance, rtol, atol, max_steps, method)?;
         let how = Settling { n_max, k_max, tol };
         let (v, delta0) = (v.as_slice()?, delta0.as_slice()?);
-        let exec = self.executor(n_threads)?;
-        let mut out = vec![Fate::default(); v.len()];
-        run_detached(
+        let mut out = filled(v.len(), Fate::default()).map_err(to_py)?;
+        run_watched(
             py,
+            self.work(n_threads)?,
             progress.as_ref(),
-            |between| for_law!(self.hopper, h => basins::fates(h, v, delta0, &model, &how, &exec, &mut out, between)),
+            |exec| for_law!(self.hopper, h => basins::fates(h, v, delta0, &model, &how, exec, &mut out)),
         )?;
         Ok((
-            PyArray1::from_iter(py, out.iter().map(|f| f.period)),
-            PyArray1::from_iter(py, out.iter().map(|f| f.status.code())),
-            PyArray1::from_iter(py, out.iter().map(|f| f.strides)),
-            PyArray1::from_iter(py, out.iter().map(|f| f.delta)),
+            column_of(py, &out, |f| f.period)?,
+            column_of(py, &out, |f| f.status.code())?,
+            column_of(py, &out, |f| f.strides)?,
+            column_of(py, &out, |f| f.delta)?,
         ))
     }
 
     /// Δψ and ∂Δψ/∂δ (NaN unless `derivative`) at one point, without numpy.
-    fn sweep_angle_scalar(&self, v: f64, delta: f64, derivative: bool) -> PyResult<(f64, f64)> {
+    fn sweep_angle_scalar(
+        &self,
+        py: Python<'_>,
+        v: f64,
+        delta: f64,
+        derivative: bool,
+    ) -> PyResult<(f64, f64)> {
         let (mut x, mut dx) = ([f64::NAN], [f64::NAN]);
         let dx_out = derivative.then_some(&mut dx[..]);
-        one_point(
-            |exec, between| for_law!(self.hopper, h => evaluate::sweep_batch(h, &[v], &[delta], exec, &mut x, dx_out, between)),
+        run_here(
+            py,
+            self.scalar_work(),
+            false,
+            |exec| for_law!(self.hopper, h => evaluate::sweep_batch(h, &[v], &[delta], exec, &mut x, dx_out)),
         )?;
         Ok((x[0], dx[0]))
     }
 
     /// ζ_b at one point, without numpy.
-    fn turning_point_scalar(&self, v: f64, delta: f64) -> PyResult<f64> {
+    fn turning_point_scalar(&self, py: Python<'_>, v: f64, delta: f64) -> PyResult<f64> {
         let mut z = [f64::NAN];
-        one_point(
-            |exec, between| for_law!(self.hopper, h => evaluate::turning_point_batch(h, &[v], &[delta], exec, &mut z, between)),
+        run_here(
+            py,
+            self.scalar_work(),
+            false,
+            |exec| for_law!(self.hopper, h => evaluate::turning_point_batch(h, &[v], &[delta], exec, &mut z)),
         )?;
         Ok(z[0])
     }
@@ -1133,6 +1095,7 @@ impl PyHopper {
     /// One gravity-free step as (status, v, delta, v_lo, delta_lo, sweep, ddelta, dsweep).
     fn gravity_free_scalar(
         &self,
+        py: Python<'_>,
         stage: &str,
         v: f64,
         delta: f64,
@@ -1152,9 +1115,9 @@ impl PyHopper {
             ddelta: derivative.then_some(&mut cdd[..]),
             dsweep: derivative.then_some(&mut cds[..]),
         };
-        one_point(|exec, between| {
+        run_here(py, self.scalar_work(), false, |exec| {
             for_law!(self.hopper, h => evaluate::gravity_free_batch(
-                h, stage, &[v], &[delta], exec, &mut cols, between
+                h, stage, &[v], &[delta], exec, &mut cols
             ))
         })?;
         Ok((
@@ -1171,17 +1134,50 @@ enum Speed {
 }
 
 impl PyHopper {
-    /// The batch executor: `n_threads` threads, or the calling thread alone for a law of Python
+    /// Where a call's work runs: on `n_threads` threads, or on one for a law of Python
     /// functions. Those hold the GIL for every evaluation, so other threads gain nothing, and
     /// each call from a thread Python does not know sets up and tears down a thread state.
-    fn executor(&self, n_threads: Option<usize>) -> PyResult<Executor> {
-        match self.hopper.spring() {
-            SpringLaw::Callable(_) => executor(Some(1)),
-            _ => executor(n_threads),
+    fn work(&self, n_threads: Option<usize>) -> PyResult<Work> {
+        let exec = Executor::new(n_threads).map_err(to_py)?;
+        Ok(match self.hopper.spring() {
+            SpringLaw::Callable(_) => Work {
+                exec: Executor::inline(),
+                python_law: true,
+            },
+            _ => Work {
+                exec,
+                python_law: false,
+            },
+        })
+    }
+
+    /// Where one point runs: on the calling thread.
+    fn scalar_work(&self) -> Work {
+        Work {
+            exec: Executor::inline(),
+            python_law: matches!(self.hopper.spring(), SpringLaw::Callable(_)),
         }
     }
 
-    /// A critical-speed search in the core, with the GIL released.
+    /// Runs a batch of `n` points: on the calling thread when it is at most `small` points
+    /// (too short to need a watch) and no progress is asked for, else watched.
+    fn batch<T: Send>(
+        &self,
+        py: Python<'_>,
+        n: usize,
+        small: usize,
+        n_threads: Option<usize>,
+        progress: Option<Bound<'_, PyAny>>,
+        job: impl FnOnce(&Executor) -> Result<T, slip_core::Error> + Send,
+    ) -> PyResult<T> {
+        let work = self.work(n_threads)?;
+        match progress {
+            None if n <= small => run_here(py, work, true, job),
+            _ => run_watched(py, work, progress.as_ref(), job),
+        }
+    }
+
+    /// A critical-speed search in the core, watched.
     fn speed(
         &self,
         py: Python<'_>,
@@ -1189,12 +1185,11 @@ impl PyHopper {
         model: &FixedPointModel,
         (v_lo, v_hi, scan, grid): (f64, f64, usize, usize),
     ) -> PyResult<Option<f64>> {
-        py.detach(|| {
+        run_watched(py, self.work(None)?, None, |exec| {
             for_law!(self.hopper, h => match which {
-                Speed::SaddleNode => fixed_points::saddle_node_speed(h, model, v_lo, v_hi, scan, grid),
-                Speed::GapOnset => fixed_points::gap_onset_speed(h, model, v_lo, v_hi, scan, grid),
+                Speed::SaddleNode => fixed_points::saddle_node_speed(h, model, v_lo, v_hi, scan, grid, exec),
+                Speed::GapOnset => fixed_points::gap_onset_speed(h, model, v_lo, v_hi, scan, grid, exec),
             })
         })
-        .map_err(to_py).pending()
     }
 }
