@@ -15,9 +15,10 @@ use std::sync::{Arc, Mutex, OnceLock};
 /// built in milliseconds and its stacks fit in memory.
 pub const MAX_THREADS: usize = 1024;
 
-/// Pools kept for reuse, the most recently used first; older ones are dropped (their threads
-/// end once no running call holds them).
-const CACHED_POOLS: usize = 4;
+/// Pools kept for reuse (the most recently used first) hold at most this many threads in all;
+/// older ones are dropped, and their threads end once no running call holds them. A loop over
+/// thread counts thus leaves a bounded number of idle threads behind.
+const CACHED_THREADS: usize = 256;
 
 #[derive(Clone)]
 enum Threads {
@@ -83,7 +84,11 @@ fn pool(n: usize) -> Result<Arc<rayon::ThreadPool>, Error> {
         .map_err(|_| Error::ThreadPool(n))?;
     let pool = Arc::new(pool);
     cache.insert(0, (n, pool.clone()));
-    cache.truncate(CACHED_POOLS);
+    let mut kept = 0;
+    cache.retain(|(k, _)| {
+        kept += k;
+        kept <= CACHED_THREADS
+    });
     Ok(pool)
 }
 
@@ -350,11 +355,11 @@ mod tests {
         assert!(Executor::new(Some(0)).is_err());
         assert!(Executor::new(Some(MAX_THREADS + 1)).is_err());
         assert!(Executor::new(Some(usize::MAX)).is_err());
-        for n in 1..=3 * CACHED_POOLS {
+        for n in (1..=64).chain([MAX_THREADS]) {
             assert_eq!(Executor::new(Some(n)).unwrap().threads(), n);
         }
-        let cached = pools().lock().unwrap().len();
-        assert!(cached <= CACHED_POOLS, "{cached} pools kept");
+        let kept: usize = pools().lock().unwrap().iter().map(|(k, _)| k).sum();
+        assert!(kept <= CACHED_THREADS, "{kept} threads kept");
         assert_eq!(Executor::inline().threads(), 1);
     }
 }

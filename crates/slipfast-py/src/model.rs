@@ -17,7 +17,6 @@ use slip_core::exact::{
 use slip_core::fixed_points::{self, Model as FixedPointModel};
 use slip_core::gravity::StanceOptions;
 use slip_core::lyapunov::{self, Exponent, Rule as LyapunovRule};
-use slip_core::memory::filled;
 use slip_core::ode::{Limits, Method, Tolerances};
 use slip_core::orbit_diagram;
 use slip_core::pitch::Touchdown;
@@ -113,7 +112,7 @@ impl PySpring {
         let eta = eta.as_slice()?;
         let out = scoped(|| {
             let law = self.law.clone().bind(eta0).map_err(to_py)?;
-            let mut out = filled(eta.len(), f64::NAN).map_err(to_py)?;
+            let mut out = filled_checked(py, eta.len(), f64::NAN)?;
             for (o, &e) in out.iter_mut().zip(eta) {
                 let s = eta0 - e;
                 *o = match order {
@@ -158,6 +157,20 @@ type LyapunovArrays<'py> = (
 
 /// Values and, when asked for, their derivatives.
 type ValuesAndDerivatives<'py> = (Bound<'py, PyArray1<f64>>, Option<Bound<'py, PyArray1<f64>>>);
+
+/// `n` copies of `value` in a vector allocated fallibly (the size comes from the user) and
+/// filled a block at a time, with the GIL released, and a check for Ctrl-C after each: touching
+/// gigabytes of output takes a while.
+fn filled_checked<T: Clone + Send + Sync>(py: Python<'_>, n: usize, value: T) -> PyResult<Vec<T>> {
+    const BLOCK: usize = 1 << 20;
+    let mut out = slip_core::memory::with_capacity(n).map_err(to_py)?;
+    while out.len() < n {
+        let k = (n - out.len()).min(BLOCK);
+        py.detach(|| out.extend(std::iter::repeat_n(value.clone(), k)));
+        py.check_signals()?;
+    }
+    Ok(out)
+}
 
 /// A vector as a numpy array, without a copy (numpy's own allocation would panic on failure;
 /// the vector's is fallible).
@@ -280,10 +293,10 @@ struct MapColumns {
 const MAP_COLUMNS: [&str; 5] = ["v", "delta", "v_lo", "delta_lo", "sweep"];
 
 impl MapColumns {
-    fn new(n: usize, derivative: bool) -> PyResult<Self> {
-        let f = || filled(n, 0.0).map_err(to_py);
+    fn new(py: Python<'_>, n: usize, derivative: bool) -> PyResult<Self> {
+        let f = || filled_checked(py, n, 0.0);
         Ok(Self {
-            status: filled(n, 0i8).map_err(to_py)?,
+            status: filled_checked(py, n, 0i8)?,
             floats: [f()?, f()?, f()?, f()?, f()?],
             derivs: if derivative { Some([f()?, f()?]) } else { None },
         })
@@ -363,9 +376,9 @@ impl PyHopper {
         progress: Option<Bound<'py, PyAny>>,
     ) -> PyResult<ValuesAndDerivatives<'py>> {
         let (v, delta) = (v.as_slice()?, delta.as_slice()?);
-        let mut values = filled(v.len(), 0.0).map_err(to_py)?;
+        let mut values = filled_checked(py, v.len(), 0.0)?;
         let mut derivs = match derivative {
-            true => Some(filled(v.len(), 0.0).map_err(to_py)?),
+            true => Some(filled_checked(py, v.len(), 0.0)?),
             false => None,
         };
         self.batch(py, v.len(), CHUNK, n_threads, progress, |exec| {
@@ -390,7 +403,7 @@ impl PyHopper {
         progress: Option<Bound<'py, PyAny>>,
     ) -> PyResult<Bound<'py, PyArray1<f64>>> {
         let (v, delta) = (v.as_slice()?, delta.as_slice()?);
-        let mut out = filled(v.len(), 0.0).map_err(to_py)?;
+        let mut out = filled_checked(py, v.len(), 0.0)?;
         self.batch(py, v.len(), CHUNK, n_threads, progress, |exec| {
             for_law!(self.hopper, h => evaluate::turning_point_batch(h, v, delta, exec, &mut out))
         })?;
@@ -413,7 +426,7 @@ impl PyHopper {
     ) -> PyResult<Bound<'py, PyDict>> {
         let stage = parse_stage(stage)?;
         let (v, delta) = (v.as_slice()?, delta.as_slice()?);
-        let mut out = MapColumns::new(v.len(), derivative)?;
+        let mut out = MapColumns::new(py, v.len(), derivative)?;
         let mut cols = out.view();
         self.batch(py, v.len(), CHUNK, n_threads, progress, |exec| {
             for_law!(self.hopper, h => evaluate::gravity_free_batch(
@@ -456,9 +469,9 @@ impl PyHopper {
         let n = inputs.v.len();
         let dim = state_dimension(&self.hopper);
         let pitch_n = if dim == 4 { n } else { 0 };
-        let f = |k: usize| filled(k, 0.0).map_err(to_py);
-        let mut status = filled(n, 0i8).map_err(to_py)?;
-        let mut evaluations = filled(n, 0u64).map_err(to_py)?;
+        let f = |k: usize| filled_checked(py, k, 0.0);
+        let mut status = filled_checked(py, n, 0i8)?;
+        let mut evaluations = filled_checked(py, n, 0u64)?;
         let names = [
             "v", "delta", "theta", "omega", "v_lo", "delta_lo", "sweep", "t_stance", "t_flight",
         ];
@@ -978,7 +991,7 @@ impl PyHopper {
         let model = fixed_point_model(stance, rtol, atol, max_steps, method)?;
         let rule = LyapunovRule { n_max, tol, full };
         let (v, delta0) = (v.as_slice()?, delta0.as_slice()?);
-        let mut out = filled(v.len(), Exponent::default()).map_err(to_py)?;
+        let mut out = filled_checked(py, v.len(), Exponent::default())?;
         run_watched(py, self.work(n_threads)?, progress.as_ref(), |exec| {
             for_law!(self.hopper, h => lyapunov::exponents(
                 h, v, delta0, &model, &rule, exec, &mut out
@@ -1014,8 +1027,8 @@ impl PyHopper {
         let sampling = orbit_diagram::Sampling { transient, keep };
         let (v, delta0) = (v.as_slice()?, delta0.as_slice()?);
         orbit_diagram::check_size(v.len(), &sampling).map_err(to_py)?;
-        let mut points = filled(v.len() * keep, f64::NAN).map_err(to_py)?;
-        let mut status = filled(v.len(), slip_core::Status::NanInput).map_err(to_py)?;
+        let mut points = filled_checked(py, v.len() * keep, f64::NAN)?;
+        let mut status = filled_checked(py, v.len(), slip_core::Status::NanInput)?;
         run_watched(py, self.work(n_threads)?, progress.as_ref(), |exec| {
             for_law!(self.hopper, h => orbit_diagram::orbits(
                 h, v, delta0, &model, &sampling, exec, &mut points, &mut status
@@ -1046,7 +1059,7 @@ impl PyHopper {
         let model = fixed_point_model(stance, rtol, atol, max_steps, method)?;
         let how = Settling { n_max, k_max, tol };
         let (v, delta0) = (v.as_slice()?, delta0.as_slice()?);
-        let mut out = filled(v.len(), Fate::default()).map_err(to_py)?;
+        let mut out = filled_checked(py, v.len(), Fate::default())?;
         run_watched(
             py,
             self.work(n_threads)?,
