@@ -117,11 +117,15 @@ impl CustomSpring {
         }
         let refs: Vec<&str> = names.iter().map(String::as_str).collect();
         let node = parse(source, &refs).map_err(|e| {
+            // A formula over a limit is long: one line says where, a picture of it would not.
+            let picture = if e.limit {
+                String::new()
+            } else {
+                format!(":{}", pointed(source, e.position))
+            };
             Error::InvalidLaw(format!(
-                "expression: {} at position {}:{}",
-                e.message,
-                e.position,
-                pointed(source, e.position)
+                "expression: {} at position {}{picture}",
+                e.message, e.position
             ))
         })?;
         if let Some(i) = (0..names.len()).find(|&i| !uses(&node, i)) {

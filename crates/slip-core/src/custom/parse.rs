@@ -88,11 +88,52 @@ pub enum Node {
     If(Cmp, Box<[Node; 4]>),
 }
 
+impl Node {
+    /// The operands, in order.
+    pub fn children(&self) -> impl DoubleEndedIterator<Item = &Node> {
+        let c: [Option<&Node>; 4] = match self {
+            Node::Num(_) | Node::Eta | Node::Eta0 | Node::Param(_) => [None; 4],
+            Node::Neg(a) | Node::Call(_, a) => [Some(a), None, None, None],
+            Node::Bin(_, a, b) => [Some(a), Some(b), None, None],
+            Node::If(_, p) => [Some(&p[0]), Some(&p[1]), Some(&p[2]), Some(&p[3])],
+        };
+        c.into_iter().flatten()
+    }
+}
+
+/// `f` of every node of the tree, children first (in order), given its children's values: a
+/// pass over the tree with explicit stacks, whatever its depth.
+pub fn fold<T>(root: &Node, mut f: impl FnMut(&Node, &[T]) -> T) -> Option<T> {
+    enum Step<'a> {
+        Enter(&'a Node),
+        Leave(&'a Node, usize),
+    }
+    let mut steps = vec![Step::Enter(root)];
+    let mut values: Vec<T> = Vec::new();
+    while let Some(step) = steps.pop() {
+        match step {
+            Step::Enter(n) => {
+                steps.push(Step::Leave(n, values.len()));
+                steps.extend(n.children().rev().map(Step::Enter));
+            }
+            Step::Leave(n, start) => {
+                let v = f(n, &values[start..]);
+                values.truncate(start);
+                values.push(v);
+            }
+        }
+    }
+    values.pop()
+}
+
 /// A syntax error or an unknown name, at a character position (0-based, in characters).
 #[derive(Debug, Clone, PartialEq)]
 pub struct SyntaxError {
     pub position: usize,
     pub message: String,
+    /// Whether the formula is too long or too deep ([`MAX_CHARS`], [`MAX_DEPTH`]) rather than
+    /// malformed.
+    pub limit: bool,
 }
 
 impl fmt::Display for SyntaxError {
@@ -183,6 +224,7 @@ fn lex(src: &str) -> Result<Lexer, SyntaxError> {
             let value: f64 = text.parse().map_err(|_| SyntaxError {
                 position: start,
                 message: format!("malformed number '{text}'"),
+                limit: false,
             })?;
             toks.push((Tok::Num(value), start));
             continue;
@@ -214,6 +256,7 @@ fn lex(src: &str) -> Result<Lexer, SyntaxError> {
                     return Err(SyntaxError {
                         position: start,
                         message: format!("unexpected character '{other}'"),
+                        limit: false,
                     });
                 }
             },
@@ -223,12 +266,6 @@ fn lex(src: &str) -> Result<Lexer, SyntaxError> {
     }
     toks.push((Tok::End, chars.len()));
     Ok(Lexer { toks })
-}
-
-struct Parser<'a> {
-    toks: Vec<(Tok, usize)>,
-    at: usize,
-    params: &'a [&'a str],
 }
 
 fn describe(tok: &Tok) -> String {
@@ -241,6 +278,109 @@ fn describe(tok: &Tok) -> String {
         Tok::Comma => "','".into(),
         Tok::End => "the end of the formula".into(),
     }
+}
+
+/// The longest formula accepted, in characters (a real law takes a few hundred at most).
+pub const MAX_CHARS: usize = 10_000;
+
+/// The deepest parse tree accepted: operations, function calls and `if`s nested in one another,
+/// where a sum or product of n terms nests n − 1 operations (it is read left to right). Real laws
+/// nest a few dozen at most; the bound keeps every pass over the tree, and dropping it, far from
+/// the end of a thread's stack.
+pub const MAX_DEPTH: usize = 256;
+
+/// A parsed operand with the depth of its tree (a leaf is 0 deep).
+struct Operand {
+    node: Node,
+    depth: usize,
+}
+
+/// What a function call's parentheses hold.
+#[derive(Clone, Copy)]
+enum Callee {
+    Func(Func),
+    /// `min`, `max` or `pow`.
+    Bin(Bin),
+    If,
+}
+
+/// An operator waiting for its operands, or an open parenthesis; `at` is its position.
+enum Pending {
+    Neg {
+        at: usize,
+    },
+    Infix {
+        op: Bin,
+        at: usize,
+    },
+    Paren,
+    Call {
+        callee: Callee,
+        name: String,
+        at: usize,
+        /// The arguments read so far (whole, on the operand stack).
+        done: usize,
+        /// The condition's comparison, for `if`.
+        cmp: Option<Cmp>,
+    },
+}
+
+impl Pending {
+    /// The binding strength of an operator (a parenthesis binds nothing across it).
+    fn precedence(&self) -> u8 {
+        match self {
+            Pending::Infix {
+                op: Bin::Add | Bin::Sub,
+                ..
+            } => 1,
+            Pending::Infix {
+                op: Bin::Mul | Bin::Div,
+                ..
+            } => 2,
+            Pending::Neg { .. } => 3,
+            Pending::Infix { .. } => 4,
+            Pending::Paren | Pending::Call { .. } => 0,
+        }
+    }
+}
+
+fn infix(tok: &Tok) -> Option<Bin> {
+    Some(match tok {
+        Tok::Op("+") => Bin::Add,
+        Tok::Op("-") => Bin::Sub,
+        Tok::Op("*") => Bin::Mul,
+        Tok::Op("/") => Bin::Div,
+        Tok::Op("^") => Bin::Pow,
+        _ => return None,
+    })
+}
+
+fn comparison(tok: &Tok) -> Option<Cmp> {
+    Some(match tok {
+        Tok::Op("<") => Cmp::Lt,
+        Tok::Op("<=") => Cmp::Le,
+        Tok::Op(">") => Cmp::Gt,
+        Tok::Op(">=") => Cmp::Ge,
+        _ => return None,
+    })
+}
+
+/// The grammar above read with explicit stacks (operator precedence), not by recursion, so
+/// that no formula, however nested, runs the parser out of stack.
+struct Parser<'a> {
+    toks: Vec<(Tok, usize)>,
+    at: usize,
+    params: &'a [&'a str],
+    operands: Vec<Operand>,
+    pending: Vec<Pending>,
+}
+
+/// What comes after a complete operand.
+enum Next {
+    /// An infix operator was read: an operand follows.
+    Operand,
+    /// The formula is complete.
+    Done,
 }
 
 impl Parser<'_> {
@@ -264,6 +404,7 @@ impl Parser<'_> {
         Err(SyntaxError {
             position: self.pos(),
             message,
+            limit: false,
         })
     }
 
@@ -276,82 +417,252 @@ impl Parser<'_> {
         }
     }
 
-    fn sum(&mut self) -> Result<Node, SyntaxError> {
-        let mut lhs = self.product()?;
+    fn formula(&mut self) -> Result<Node, SyntaxError> {
         loop {
-            let op = match self.peek() {
-                Tok::Op("+") => Bin::Add,
-                Tok::Op("-") => Bin::Sub,
-                _ => return Ok(lhs),
-            };
-            self.bump();
-            let rhs = self.product()?;
-            lhs = Node::Bin(op, Box::new(lhs), Box::new(rhs));
-        }
-    }
-
-    fn product(&mut self) -> Result<Node, SyntaxError> {
-        let mut lhs = self.unary()?;
-        loop {
-            let op = match self.peek() {
-                Tok::Op("*") => Bin::Mul,
-                Tok::Op("/") => Bin::Div,
-                _ => return Ok(lhs),
-            };
-            self.bump();
-            let rhs = self.unary()?;
-            lhs = Node::Bin(op, Box::new(lhs), Box::new(rhs));
-        }
-    }
-
-    fn unary(&mut self) -> Result<Node, SyntaxError> {
-        match self.peek() {
-            Tok::Op("-") => {
-                self.bump();
-                Ok(Node::Neg(Box::new(self.unary()?)))
+            self.operand()?;
+            if let Next::Done = self.after_operand()? {
+                let Some(Operand { node, .. }) = self.operands.pop() else {
+                    unreachable!("a complete formula leaves one operand");
+                };
+                return Ok(node);
             }
-            Tok::Op("+") => {
-                self.bump();
-                self.unary()
-            }
-            _ => self.power(),
         }
     }
 
-    fn power(&mut self) -> Result<Node, SyntaxError> {
-        let base = self.atom()?;
-        if self.peek() == &Tok::Op("^") {
-            self.bump();
-            let exponent = self.unary()?;
-            return Ok(Node::Bin(Bin::Pow, Box::new(base), Box::new(exponent)));
-        }
-        Ok(base)
-    }
-
-    fn atom(&mut self) -> Result<Node, SyntaxError> {
-        let start = self.pos();
-        match self.bump() {
-            Tok::Num(x) => Ok(Node::Num(x)),
-            Tok::LParen => {
-                let inner = self.sum()?;
-                self.expect(&Tok::RParen, "')'")?;
-                Ok(inner)
-            }
-            Tok::Name(name) => {
-                if self.peek() == &Tok::LParen {
+    /// Reads prefix signs and open parentheses up to an atom, and pushes the atom.
+    fn operand(&mut self) -> Result<(), SyntaxError> {
+        let node = loop {
+            let start = self.pos();
+            match self.bump() {
+                Tok::Op("-") => self.pending.push(Pending::Neg { at: start }),
+                Tok::Op("+") => {}
+                Tok::LParen => self.pending.push(Pending::Paren),
+                Tok::Num(x) => break Node::Num(x),
+                Tok::Name(name) => {
+                    if self.peek() != &Tok::LParen {
+                        break self.name(&name, start)?;
+                    }
                     self.bump();
-                    return self.call(&name, start);
+                    self.open_call(name, start)?;
                 }
-                self.name(&name, start)
+                other => {
+                    return Err(SyntaxError {
+                        position: start,
+                        message: format!(
+                            "expected a number, a name or '(', found {}",
+                            describe(&other)
+                        ),
+                        limit: false,
+                    });
+                }
             }
-            other => Err(SyntaxError {
-                position: start,
-                message: format!(
-                    "expected a number, a name or '(', found {}",
-                    describe(&other)
-                ),
-            }),
+        };
+        self.operands.push(Operand { node, depth: 0 });
+        Ok(())
+    }
+
+    fn open_call(&mut self, name: String, start: usize) -> Result<(), SyntaxError> {
+        let callee = match function(&name) {
+            Some(f) => Callee::Func(f),
+            None => match name.as_str() {
+                "min" => Callee::Bin(Bin::Min),
+                "max" => Callee::Bin(Bin::Max),
+                "pow" => Callee::Bin(Bin::Pow),
+                "if" => Callee::If,
+                _ => {
+                    return Err(SyntaxError {
+                        position: start,
+                        message: format!("unknown function '{name}'"),
+                        limit: false,
+                    });
+                }
+            },
+        };
+        self.pending.push(Pending::Call {
+            callee,
+            name,
+            at: start,
+            done: 0,
+            cmp: None,
+        });
+        Ok(())
+    }
+
+    /// After an operand: an infix operator, or what closes the innermost parenthesis (or the
+    /// formula), reducing the operators bound tighter first.
+    fn after_operand(&mut self) -> Result<Next, SyntaxError> {
+        loop {
+            let at = self.pos();
+            if let Some(op) = infix(self.peek()) {
+                self.bump();
+                // `^` is right-associative; the others are left-associative.
+                let strength = Pending::Infix { op, at }.precedence();
+                while self.pending.last().is_some_and(|p| {
+                    let q = p.precedence();
+                    q > strength || (q == strength && op != Bin::Pow)
+                }) {
+                    self.reduce()?;
+                }
+                self.pending.push(Pending::Infix { op, at });
+                return Ok(Next::Operand);
+            }
+            while self.pending.last().is_some_and(|p| p.precedence() > 0) {
+                self.reduce()?;
+            }
+            match self.pending.last_mut() {
+                None => return self.end().map(|()| Next::Done),
+                Some(Pending::Paren) => {
+                    self.expect(&Tok::RParen, "')'")?;
+                    self.pending.pop();
+                }
+                Some(Pending::Call { .. }) => {
+                    if self.argument()? {
+                        return Ok(Next::Operand);
+                    }
+                }
+                Some(Pending::Neg { .. } | Pending::Infix { .. }) => {
+                    unreachable!("operators were reduced")
+                }
+            }
         }
+    }
+
+    /// The end of the whole formula, or why it is not.
+    fn end(&self) -> Result<(), SyntaxError> {
+        match self.peek() {
+            Tok::End => Ok(()),
+            Tok::Op(o) if ["<", "<=", ">", ">="].contains(o) => self.error(format!(
+                "a comparison '{o}' may stand only in if(condition, a, b)"
+            )),
+            Tok::RParen => self.error("unmatched ')'".into()),
+            other => self.error(format!(
+                "expected an operator, found {} (multiplication is written '*')",
+                describe(other)
+            )),
+        }
+    }
+
+    /// An argument of the innermost call is complete: reads what follows it. True when another
+    /// argument follows, false when the call is complete (it is then an operand).
+    fn argument(&mut self) -> Result<bool, SyntaxError> {
+        let Some(Pending::Call { callee, done, .. }) = self.pending.last_mut() else {
+            unreachable!("the innermost parenthesis is a call");
+        };
+        *done += 1;
+        let (callee, done) = (*callee, *done);
+        let n = match callee {
+            Callee::Func(_) => 1,
+            Callee::Bin(_) => 2,
+            Callee::If => 4,
+        };
+        if let (Callee::If, 1) = (callee, done) {
+            let Some(c) = comparison(self.peek()) else {
+                return self.error(format!(
+                    "expected a comparison (<, <=, >, >=) as the condition of if, found {}",
+                    describe(self.peek())
+                ));
+            };
+            if let Some(Pending::Call { cmp, .. }) = self.pending.last_mut() {
+                *cmp = Some(c);
+            }
+            self.bump();
+            return Ok(true);
+        }
+        let more = done < n;
+        let want = if more { Tok::Comma } else { Tok::RParen };
+        if self.peek() != &want {
+            let name = match self.pending.last() {
+                Some(Pending::Call { name, .. }) => name.as_str(),
+                _ => "",
+            };
+            let what = match (callee, more) {
+                (Callee::If, true) => "',' (if takes a condition, a value and a value)".to_owned(),
+                (Callee::If, false) => "')' (if takes three arguments)".to_owned(),
+                (_, true) => format!("',' ({name} takes {n} arguments)"),
+                (_, false) => format!("')' ({name} takes {n} argument(s))"),
+            };
+            return self.error(format!("expected {what}, found {}", describe(self.peek())));
+        }
+        self.bump();
+        if !more {
+            self.close_call()?;
+        }
+        Ok(more)
+    }
+
+    /// Replaces the innermost call and its arguments by the call's node.
+    fn close_call(&mut self) -> Result<(), SyntaxError> {
+        let Some(Pending::Call {
+            callee, at, cmp, ..
+        }) = self.pending.pop()
+        else {
+            unreachable!("the innermost parenthesis is a call");
+        };
+        let n = match callee {
+            Callee::Func(_) => 1,
+            Callee::Bin(_) => 2,
+            Callee::If => 4,
+        };
+        let args = self.operands.split_off(self.operands.len() - n);
+        let depth = args.iter().map(|a| a.depth).max().unwrap_or(0);
+        let mut nodes = args.into_iter().map(|a| a.node);
+        let node = match (
+            callee,
+            cmp,
+            nodes.next(),
+            nodes.next(),
+            nodes.next(),
+            nodes.next(),
+        ) {
+            (Callee::Func(f), _, Some(x), None, None, None) => Node::Call(f, Box::new(x)),
+            (Callee::Bin(op), _, Some(x), Some(y), None, None) => {
+                Node::Bin(op, Box::new(x), Box::new(y))
+            }
+            (Callee::If, Some(c), Some(a), Some(b), Some(x), Some(y)) => {
+                Node::If(c, Box::new([a, b, x, y]))
+            }
+            _ => unreachable!("a call has its arguments"),
+        };
+        self.nest(node, depth, at)
+    }
+
+    /// Applies the innermost operator to its operands.
+    fn reduce(&mut self) -> Result<(), SyntaxError> {
+        match self.pending.pop() {
+            Some(Pending::Neg { at }) => {
+                let Some(a) = self.operands.pop() else {
+                    unreachable!("an operator has its operand");
+                };
+                self.nest(Node::Neg(Box::new(a.node)), a.depth, at)
+            }
+            Some(Pending::Infix { op, at }) => {
+                let (Some(b), Some(a)) = (self.operands.pop(), self.operands.pop()) else {
+                    unreachable!("an operator has its operands");
+                };
+                let node = Node::Bin(op, Box::new(a.node), Box::new(b.node));
+                self.nest(node, a.depth.max(b.depth), at)
+            }
+            _ => unreachable!("only operators are reduced"),
+        }
+    }
+
+    /// Pushes `node`, whose deepest operand is `depth` deep, unless that makes it too deep.
+    fn nest(&mut self, node: Node, depth: usize, at: usize) -> Result<(), SyntaxError> {
+        if depth >= MAX_DEPTH {
+            return Err(SyntaxError {
+                position: at,
+                message: format!(
+                    "the formula nests more than {MAX_DEPTH} operations in one another \
+                     (a sum or product of n terms nests n - 1)"
+                ),
+                limit: true,
+            });
+        }
+        self.operands.push(Operand {
+            node,
+            depth: depth + 1,
+        });
+        Ok(())
     }
 
     fn name(&self, name: &str, start: usize) -> Result<Node, SyntaxError> {
@@ -380,97 +691,37 @@ impl Parser<'_> {
         Err(SyntaxError {
             position: start,
             message: format!("unknown name '{name}' (the formula may use {known}){hint}"),
-        })
-    }
-
-    fn args(&mut self, name: &str, n: usize) -> Result<Vec<Node>, SyntaxError> {
-        let mut out = Vec::with_capacity(n);
-        for i in 0..n {
-            if i > 0 {
-                self.expect(&Tok::Comma, &format!("',' ({name} takes {n} arguments)"))?;
-            }
-            out.push(self.sum()?);
-        }
-        self.expect(&Tok::RParen, &format!("')' ({name} takes {n} argument(s))"))?;
-        Ok(out)
-    }
-
-    fn call(&mut self, name: &str, start: usize) -> Result<Node, SyntaxError> {
-        if let Some(f) = function(name) {
-            let mut a = self.args(name, 1)?;
-            return Ok(Node::Call(f, Box::new(a.remove(0))));
-        }
-        let bin = match name {
-            "min" => Some(Bin::Min),
-            "max" => Some(Bin::Max),
-            "pow" => Some(Bin::Pow),
-            _ => None,
-        };
-        if let Some(op) = bin {
-            let mut a = self.args(name, 2)?;
-            let y = a.remove(1);
-            let x = a.remove(0);
-            return Ok(Node::Bin(op, Box::new(x), Box::new(y)));
-        }
-        if name == "if" {
-            let a = self.sum()?;
-            let cmp = match self.peek() {
-                Tok::Op("<") => Cmp::Lt,
-                Tok::Op("<=") => Cmp::Le,
-                Tok::Op(">") => Cmp::Gt,
-                Tok::Op(">=") => Cmp::Ge,
-                other => {
-                    return self.error(format!(
-                        "expected a comparison (<, <=, >, >=) as the condition of if, found {}",
-                        describe(other)
-                    ));
-                }
-            };
-            self.bump();
-            let b = self.sum()?;
-            self.expect(
-                &Tok::Comma,
-                "',' (if takes a condition, a value and a value)",
-            )?;
-            let then = self.sum()?;
-            self.expect(
-                &Tok::Comma,
-                "',' (if takes a condition, a value and a value)",
-            )?;
-            let other = self.sum()?;
-            self.expect(&Tok::RParen, "')' (if takes three arguments)")?;
-            return Ok(Node::If(cmp, Box::new([a, b, then, other])));
-        }
-        Err(SyntaxError {
-            position: start,
-            message: format!("unknown function '{name}'"),
+            limit: false,
         })
     }
 }
 
-/// Parses `src`, resolving names against `params`.
+/// Parses `src`, resolving names against `params`. A formula longer than [`MAX_CHARS`]
+/// characters or nested deeper than [`MAX_DEPTH`] is refused, so that the tree returned is at
+/// most [`MAX_DEPTH`] deep.
 pub fn parse(src: &str, params: &[&str]) -> Result<Node, SyntaxError> {
+    if src.chars().nth(MAX_CHARS).is_some() {
+        return Err(SyntaxError {
+            position: MAX_CHARS,
+            message: format!(
+                "the formula is longer than {MAX_CHARS} characters (it has {})",
+                src.chars().count()
+            ),
+            limit: true,
+        });
+    }
     let lexer = lex(src)?;
     let mut p = Parser {
         toks: lexer.toks,
         at: 0,
         params,
+        operands: Vec::new(),
+        pending: Vec::new(),
     };
     if p.peek() == &Tok::End {
         return p.error("the formula is empty".into());
     }
-    let node = p.sum()?;
-    match p.peek() {
-        Tok::End => Ok(node),
-        Tok::Op(o) if ["<", "<=", ">", ">="].contains(o) => p.error(format!(
-            "a comparison '{o}' may stand only in if(condition, a, b)"
-        )),
-        Tok::RParen => p.error("unmatched ')'".into()),
-        other => p.error(format!(
-            "expected an operator, found {} (multiplication is written '*')",
-            describe(other)
-        )),
-    }
+    p.formula()
 }
 
 #[cfg(test)]
