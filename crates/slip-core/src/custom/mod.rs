@@ -13,8 +13,9 @@ use crate::error::Error;
 use crate::scalar::Scalar;
 use crate::spring::{Kinetic, Spring};
 use num_dual::{Dual2_64, Dual3_64, Dual64};
-use parse::{Node, RESERVED, parse};
+use parse::{Node, RESERVED, fold, parse};
 use std::any::Any;
+use std::collections::HashSet;
 use std::fmt;
 use std::sync::Arc;
 use tape::Tape;
@@ -25,6 +26,16 @@ use tape::Tape;
 /// The formula is parsed once and compiled to a tape with the parameters folded in; a hopper
 /// binds it to its rest length η0 ([`Spring::bind`]), which folds η0 in too and checks the law
 /// on (0, η0]. Cloning is cheap (the compiled law is shared).
+///
+/// Limits, far beyond real laws (a few hundred characters, a few dozen levels) and checked
+/// before any other work: a formula has at most [`parse::MAX_CHARS`] (10 000) characters, nests
+/// at most [`parse::MAX_DEPTH`] (256) operations, function calls and `if`s in one another (a sum
+/// or product of n terms nests n − 1, as it is read left to right; parentheses alone do not
+/// count), and compiles to at most [`tape::MAX_LEN`] (512) instructions. A formula beyond them
+/// is refused with [`Error::InvalidLaw`], which names the limit and the position where it was
+/// passed. Within them, parsing and compiling take time linear in the formula's length, and no
+/// pass over it, nor dropping it, goes deep into the stack: the deepest law is built, bound and
+/// run within 256 KiB of stack, in a debug build too (a thread's default is 2 MiB).
 #[derive(Clone)]
 pub struct CustomSpring {
     law: Arc<Law>,
@@ -35,7 +46,8 @@ struct Law {
     names: Vec<String>,
     values: Vec<f64>,
     checked: bool,
-    node: Node,
+    /// The parse tree, shared by the law's bindings.
+    node: Arc<Node>,
     /// η0 as an input: what an unbound law evaluates.
     free: Tape,
     /// The tape with η0 folded in, for the hopper's η0.
@@ -68,14 +80,15 @@ fn is_identifier(name: &str) -> bool {
         && chars.all(|c| c.is_alphanumeric() || c == '_')
 }
 
-fn uses(node: &Node, i: usize) -> bool {
-    match node {
-        Node::Param(j) => *j == i,
-        Node::Num(_) | Node::Eta | Node::Eta0 => false,
-        Node::Neg(a) | Node::Call(_, a) => uses(a, i),
-        Node::Bin(_, a, b) => uses(a, i) || uses(b, i),
-        Node::If(_, parts) => parts.iter().any(|p| uses(p, i)),
-    }
+/// Which of `n` parameters the formula uses, in one pass.
+fn used(node: &Node, n: usize) -> Vec<bool> {
+    let mut used = vec![false; n];
+    fold(node, |node, _: &[()]| {
+        if let Node::Param(i) = node {
+            used[*i] = true;
+        }
+    });
+    used
 }
 
 /// The formula with a caret under character `position`.
@@ -95,6 +108,7 @@ impl CustomSpring {
     /// the leg outwards at every sampled η in (0, η0).
     pub fn new(source: &str, params: &[(&str, f64)], checked: bool) -> Result<Self, Error> {
         let mut names: Vec<String> = Vec::with_capacity(params.len());
+        let mut seen = HashSet::with_capacity(params.len());
         for &(name, value) in params {
             if !is_identifier(name) || RESERVED.contains(&name) {
                 return Err(Error::InvalidLaw(format!(
@@ -103,7 +117,7 @@ impl CustomSpring {
                     RESERVED.join(", ")
                 )));
             }
-            if names.iter().any(|n| n == name) {
+            if !seen.insert(name) {
                 return Err(Error::InvalidLaw(format!(
                     "parameter {name} is given twice"
                 )));
@@ -128,7 +142,7 @@ impl CustomSpring {
                 e.message, e.position
             ))
         })?;
-        if let Some(i) = (0..names.len()).find(|&i| !uses(&node, i)) {
+        if let Some(i) = used(&node, names.len()).iter().position(|u| !u) {
             return Err(Error::InvalidLaw(format!(
                 "parameter {} does not appear in the expression {source:?}",
                 names[i]
@@ -142,7 +156,7 @@ impl CustomSpring {
                 names,
                 values,
                 checked,
-                node,
+                node: Arc::new(node),
                 free,
                 bound: None,
             }),
@@ -222,7 +236,7 @@ impl Spring for CustomSpring {
                 names: law.names.clone(),
                 values: law.values.clone(),
                 checked: law.checked,
-                node: law.node.clone(),
+                node: Arc::clone(&law.node),
                 free: law.free.clone(),
                 bound: Some((eta0, tape)),
             }),

@@ -7,8 +7,9 @@
 //! dual numbers (values and exact derivatives) and by [`Tape::slope`] in divided-difference
 //! arithmetic (the cancellation-free W[x, y] of the sweep quadrature).
 
-use super::parse::{Bin, Cmp, Func, Node};
+use super::parse::{Bin, Cmp, Func, Node, fold};
 use num_dual::DualNum;
+use std::collections::HashMap;
 
 /// One instruction; operands index earlier instructions.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -92,13 +93,97 @@ enum Val {
     R(u16),
 }
 
+/// The deepest nesting of differences from rest length read as such ([`Op::FromRest`] within
+/// the subtape of another): each level is a nested call when the tape runs, so deeper ones are
+/// plain subtractions. Laws nest two or three.
+const MAX_REST_NESTING: usize = 2;
+
+/// f(η0) for each left operand f of a subtraction that depends on η, by the operand's address.
+type RestValues = HashMap<*const Node, f64>;
+
+/// The values at rest length that the compiler needs, in one pass over the tree: what compiling
+/// each subexpression with η replaced by η0 would fold to.
+fn rest_values(root: &Node, params: &[f64], eta0: f64) -> RestValues {
+    let mut out = RestValues::new();
+    // (whether the subexpression depends on η, its value at rest length) for each node.
+    fold(root, |n, c: &[(bool, f64)]| {
+        let v = |i: usize| c[i].1;
+        let value = match n {
+            Node::Num(x) => *x,
+            Node::Param(i) => params[*i],
+            Node::Eta | Node::Eta0 => eta0,
+            Node::Neg(_) => -v(0),
+            Node::Call(f, _) => call(*f, v(0)),
+            Node::Bin(op, a, _) => {
+                if *op == Bin::Sub && c[0].0 {
+                    out.insert(std::ptr::from_ref::<Node>(a), v(0));
+                }
+                constant(*op, v(0), v(1))
+            }
+            Node::If(cmp, _) => {
+                if cmp.holds(v(0), v(1)) {
+                    v(2)
+                } else {
+                    v(3)
+                }
+            }
+        };
+        (*n == Node::Eta || c.iter().any(|x| x.0), value)
+    });
+    out
+}
+
+/// A binary operation on constants, as folded.
+fn constant(op: Bin, a: f64, b: f64) -> f64 {
+    match op {
+        Bin::Add => a + b,
+        Bin::Sub => a - b,
+        Bin::Mul => a * b,
+        Bin::Div => a / b,
+        Bin::Pow => a.powf(b),
+        Bin::Min => a.min(b),
+        Bin::Max => a.max(b),
+    }
+}
+
 struct Builder<'a> {
     ops: Vec<Op>,
     subs: Vec<(Tape, f64)>,
     params: &'a [f64],
     eta0: Option<f64>,
-    /// Whether to read differences from rest length as such ([`Op::FromRest`]).
-    rest: bool,
+    /// The values at rest length, when differences from rest length are read as such
+    /// ([`Op::FromRest`]).
+    rest: Option<&'a RestValues>,
+    /// How deep this tape is within subtapes of [`Op::FromRest`].
+    nesting: usize,
+}
+
+/// What remains to be done with the values of compiled subexpressions: the compiler walks the
+/// tree with an explicit stack (whatever its depth), in the order of a recursive descent.
+enum Task<'n> {
+    Node(&'n Node),
+    Neg,
+    Call(Func),
+    Bin(Bin),
+    /// The right operand of a − b is compiled: read a difference from rest length or compile a.
+    SubRight {
+        a: &'n Node,
+        at_rest: Option<f64>,
+    },
+    /// a − y, a compiled.
+    SubLeft(Val),
+    /// The condition's sides are compiled.
+    IfCondition {
+        cmp: Cmp,
+        then: &'n Node,
+        other: &'n Node,
+    },
+    /// The branches are compiled too.
+    IfBranches {
+        cmp: Cmp,
+        a: Val,
+        b: Val,
+    },
 }
 
 impl Builder<'_> {
@@ -126,77 +211,145 @@ impl Builder<'_> {
         }
     }
 
-    fn node(&mut self, n: &Node) -> Result<Val, String> {
+    fn node(&mut self, root: &Node) -> Result<Val, String> {
+        let mut tasks = vec![Task::Node(root)];
+        let mut vals: Vec<Val> = Vec::new();
+        while let Some(task) = tasks.pop() {
+            if let Task::Node(n) = task {
+                self.enter(n, &mut tasks, &mut vals)?;
+                continue;
+            }
+            let Some(y) = vals.pop() else {
+                unreachable!("a task follows its operands");
+            };
+            let v = match task {
+                Task::Node(_) => unreachable!("handled above"),
+                Task::Neg => match y {
+                    Val::C(c) => Val::C(-c),
+                    Val::R(r) => self.push(Op::Neg(r))?,
+                },
+                Task::Call(f) => match y {
+                    Val::C(c) => Val::C(call(f, c)),
+                    Val::R(r) => self.push(Op::Call(f, r))?,
+                },
+                Task::SubRight { a, at_rest } => match (at_rest, y) {
+                    (Some(fa), Val::C(cb)) if fa == cb => self.push_rest_difference(a, fa)?,
+                    _ => {
+                        tasks.push(Task::SubLeft(y));
+                        tasks.push(Task::Node(a));
+                        continue;
+                    }
+                },
+                Task::SubLeft(right) => self.binary(Bin::Sub, y, right)?,
+                Task::Bin(op) => {
+                    let Some(x) = vals.pop() else {
+                        unreachable!("a task follows its operands");
+                    };
+                    self.binary(op, x, y)?
+                }
+                Task::IfCondition { cmp, then, other } => {
+                    let Some(a) = vals.pop() else {
+                        unreachable!("a task follows its operands");
+                    };
+                    if let (Val::C(a), Val::C(b)) = (a, y) {
+                        tasks.push(Task::Node(if cmp.holds(a, b) { then } else { other }));
+                    } else {
+                        tasks.push(Task::IfBranches { cmp, a, b: y });
+                        tasks.push(Task::Node(other));
+                        tasks.push(Task::Node(then));
+                    }
+                    continue;
+                }
+                Task::IfBranches { cmp, a, b } => {
+                    let Some(t) = vals.pop() else {
+                        unreachable!("a task follows its operands");
+                    };
+                    let (a, b, t, o) = (self.reg(a)?, self.reg(b)?, self.reg(t)?, self.reg(y)?);
+                    self.push(Op::Select(cmp, a, b, t, o))?
+                }
+            };
+            vals.push(v);
+        }
+        match (vals.pop(), vals.is_empty()) {
+            (Some(v), true) => Ok(v),
+            _ => unreachable!("the formula leaves one value"),
+        }
+    }
+
+    /// Compiles a leaf, or schedules a node's operands and then the node.
+    fn enter<'n>(
+        &mut self,
+        n: &'n Node,
+        tasks: &mut Vec<Task<'n>>,
+        vals: &mut Vec<Val>,
+    ) -> Result<(), String> {
         // The compression, read from s: η0 − η, −η + η0, and (negated) η − η0.
         if let Some(sign) = compression(n) {
             let s = self.push(Op::S)?;
-            return if sign > 0.0 {
-                Ok(s)
+            let v = if sign > 0.0 {
+                s
             } else {
                 let r = self.reg(s)?;
-                self.push(Op::Neg(r))
+                self.push(Op::Neg(r))?
             };
+            vals.push(v);
+            return Ok(());
         }
-        match n {
-            Node::Num(x) => Ok(Val::C(*x)),
-            Node::Param(i) => Ok(Val::C(self.params[*i])),
-            Node::Eta => self.push(Op::Eta),
+        let v = match n {
+            Node::Num(x) => Val::C(*x),
+            Node::Param(i) => Val::C(self.params[*i]),
+            Node::Eta => self.push(Op::Eta)?,
             Node::Eta0 => match self.eta0 {
-                Some(e) => Ok(Val::C(e)),
-                None => self.push(Op::Eta0),
+                Some(e) => Val::C(e),
+                None => self.push(Op::Eta0)?,
             },
-            Node::Neg(a) => match self.node(a)? {
-                Val::C(c) => Ok(Val::C(-c)),
-                Val::R(r) => self.push(Op::Neg(r)),
-            },
-            Node::Call(f, a) => match self.node(a)? {
-                Val::C(c) => Ok(Val::C(call(*f, c))),
-                Val::R(r) => self.push(Op::Call(*f, r)),
-            },
+            Node::Neg(a) => {
+                tasks.extend([Task::Neg, Task::Node(a)]);
+                return Ok(());
+            }
+            Node::Call(f, a) => {
+                tasks.extend([Task::Call(*f), Task::Node(a)]);
+                return Ok(());
+            }
             Node::Bin(Bin::Sub, a, b) => {
-                // f(η) − f(η0), written out: read it from rest length instead of subtracting.
-                let at_rest = if self.rest { self.rest_value(a) } else { None };
-                let y = self.node(b)?;
-                match (at_rest, y) {
-                    (Some(fa), Val::C(cb)) if fa == cb => self.push_rest_difference(a, fa),
-                    _ => {
-                        let x = self.node(a)?;
-                        self.binary(Bin::Sub, x, y)
-                    }
-                }
+                // f(η) − f(η0), written out: read it from rest length instead of subtracting
+                // (b first, then, unless it is f(η0), a).
+                let at_rest = self.rest_value(a);
+                tasks.extend([Task::SubRight { a, at_rest }, Task::Node(b)]);
+                return Ok(());
             }
             Node::Bin(op, a, b) => {
-                let (x, y) = (self.node(a)?, self.node(b)?);
-                self.binary(*op, x, y)
+                tasks.extend([Task::Bin(*op), Task::Node(b), Task::Node(a)]);
+                return Ok(());
             }
             Node::If(cmp, parts) => {
                 let [a, b, then, other] = &**parts;
-                let (a, b) = (self.node(a)?, self.node(b)?);
-                if let (Val::C(a), Val::C(b)) = (a, b) {
-                    return self.node(if cmp.holds(a, b) { then } else { other });
-                }
-                let (t, o) = (self.node(then)?, self.node(other)?);
-                let (a, b, t, o) = (self.reg(a)?, self.reg(b)?, self.reg(t)?, self.reg(o)?);
-                self.push(Op::Select(*cmp, a, b, t, o))
+                let cmp = *cmp;
+                tasks.extend([
+                    Task::IfCondition { cmp, then, other },
+                    Task::Node(b),
+                    Task::Node(a),
+                ]);
+                return Ok(());
             }
-        }
+        };
+        vals.push(v);
+        Ok(())
     }
 
-    /// f(η0) for a subexpression f of η that is not itself constant, when η0 is bound.
+    /// f(η0) for a subexpression f of η that is not itself constant, when η0 is bound and
+    /// differences from rest length are read as such here.
     fn rest_value(&self, f: &Node) -> Option<f64> {
-        let eta0 = self.eta0?;
-        if !depends_on_eta(f) {
+        if self.nesting >= MAX_REST_NESTING {
             return None;
         }
-        let at_rest = Tape::compile(&at_rest_length(f), self.params, Some(eta0)).ok()?;
-        match at_rest.ops.as_slice() {
-            [Op::Const(c)] => Some(*c),
-            _ => None,
-        }
+        self.rest?.get(&std::ptr::from_ref(f)).copied()
     }
 
     fn push_rest_difference(&mut self, f: &Node, at_rest: f64) -> Result<Val, String> {
-        let sub = Tape::compile(f, self.params, self.eta0)?;
+        // Only the tape itself runs the differences (not their flat form), so a subtape needs
+        // none of its own.
+        let sub = Tape::build(f, self.params, self.eta0, self.rest, self.nesting + 1)?;
         let k = u16::try_from(self.subs.len()).map_err(|_| "the formula is too long".to_owned())?;
         self.subs.push((sub, at_rest));
         self.push(Op::FromRest(k))
@@ -205,13 +358,7 @@ impl Builder<'_> {
     fn binary(&mut self, op: Bin, x: Val, y: Val) -> Result<Val, String> {
         use Val::{C, R};
         Ok(match (op, x, y) {
-            (Bin::Add, C(a), C(b)) => C(a + b),
-            (Bin::Sub, C(a), C(b)) => C(a - b),
-            (Bin::Mul, C(a), C(b)) => C(a * b),
-            (Bin::Div, C(a), C(b)) => C(a / b),
-            (Bin::Pow, C(a), C(b)) => C(a.powf(b)),
-            (Bin::Min, C(a), C(b)) => C(a.min(b)),
-            (Bin::Max, C(a), C(b)) => C(a.max(b)),
+            (op, C(a), C(b)) => C(constant(op, a, b)),
             (Bin::Add, R(r), C(c)) | (Bin::Add, C(c), R(r)) => {
                 if c == 0.0 {
                     R(r)
@@ -287,43 +434,6 @@ fn near_rest<A: Arith>(s: A, eta0: f64) -> bool {
     s.re().abs() < 0.25 * eta0
 }
 
-fn depends_on_eta(n: &Node) -> bool {
-    match n {
-        Node::Eta => true,
-        Node::Num(_) | Node::Eta0 | Node::Param(_) => false,
-        Node::Neg(a) | Node::Call(_, a) => depends_on_eta(a),
-        Node::Bin(_, a, b) => depends_on_eta(a) || depends_on_eta(b),
-        Node::If(_, parts) => parts.iter().any(depends_on_eta),
-    }
-}
-
-/// `n` with η replaced by η0.
-fn at_rest_length(n: &Node) -> Node {
-    match n {
-        Node::Eta => Node::Eta0,
-        Node::Num(_) | Node::Eta0 | Node::Param(_) => n.clone(),
-        Node::Neg(a) => Node::Neg(Box::new(at_rest_length(a))),
-        Node::Call(f, a) => Node::Call(*f, Box::new(at_rest_length(a))),
-        Node::Bin(op, a, b) => Node::Bin(
-            *op,
-            Box::new(at_rest_length(a)),
-            Box::new(at_rest_length(b)),
-        ),
-        Node::If(c, parts) => {
-            let [a, b, x, y] = &**parts;
-            Node::If(
-                *c,
-                Box::new([
-                    at_rest_length(a),
-                    at_rest_length(b),
-                    at_rest_length(x),
-                    at_rest_length(y),
-                ]),
-            )
-        }
-    }
-}
-
 /// ±1 when `n` is the compression η0 − η (+1) or η − η0 (−1).
 fn compression(n: &Node) -> Option<f64> {
     match n {
@@ -392,23 +502,33 @@ fn call<A: Arith>(f: Func, x: A) -> A {
 
 impl Tape {
     /// Compiles `node` with the parameter values `params`, and η0 folded in when given.
+    ///
+    /// The work is linear in the size of the tree, and no pass recurses over it.
     pub fn compile(node: &Node, params: &[f64], eta0: Option<f64>) -> Result<Self, String> {
-        let mut tape = Self::build(node, params, eta0, true)?;
+        let rest = eta0.map(|e| rest_values(node, params, e));
+        let mut tape = Self::build(node, params, eta0, rest.as_ref(), 0)?;
         if !tape.subs.is_empty() {
             // Divided differences need only the differences' slopes (a constant apart), so
             // they run a flat tape with the differences written out.
-            tape.flat = Some(Box::new(Self::build(node, params, eta0, false)?));
+            tape.flat = Some(Box::new(Self::build(node, params, eta0, None, 0)?));
         }
         Ok(tape)
     }
 
-    fn build(node: &Node, params: &[f64], eta0: Option<f64>, rest: bool) -> Result<Self, String> {
+    fn build(
+        node: &Node,
+        params: &[f64],
+        eta0: Option<f64>,
+        rest: Option<&RestValues>,
+        nesting: usize,
+    ) -> Result<Self, String> {
         let mut b = Builder {
             ops: Vec::new(),
             subs: Vec::new(),
             params,
             eta0,
             rest,
+            nesting,
         };
         let out = b.node(node)?;
         // The result is the last instruction.
@@ -943,5 +1063,32 @@ fn asinhc<T: Arith>(t: T) -> T {
         -(t * t) / 6.0 + 1.0
     } else {
         t.asinh() / t
+    }
+}
+
+#[cfg(test)]
+impl Tape {
+    /// The instructions, the subtapes with their values at rest length, and (at the top) the
+    /// flat tape, as text.
+    pub(crate) fn describe(&self) -> String {
+        let mut s = self.describe_ops();
+        if let Some(f) = &self.flat {
+            s += &format!(" flat[{}]", f.describe_ops());
+        }
+        s
+    }
+
+    fn describe_ops(&self) -> String {
+        let mut s = format!("{:?}", self.ops);
+        for (sub, r) in &self.subs {
+            s += &format!(" sub[{r:?}: {}]", sub.describe_ops());
+        }
+        s
+    }
+
+    /// How deep subtapes nest within this one.
+    pub(crate) fn rest_nesting(&self) -> usize {
+        let subs = self.subs.iter().map(|(sub, _)| 1 + sub.rest_nesting());
+        subs.max().unwrap_or(0)
     }
 }
