@@ -298,3 +298,294 @@ fn near_glancing_contact_formulas_sweep_like_the_built_ins() {
         }
     }
 }
+
+use super::parse::{MAX_CHARS, MAX_DEPTH, parse};
+
+#[test]
+fn tapes_of_ordinary_formulas_are_those_of_the_recursive_compiler() {
+    // (formula, tape with η0 free, tape bound to η0 = 1.3), as compiled before the compiler
+    // walked the tree with explicit stacks.
+    let cases = [
+        (
+            "k/2*(eta0-eta)^2 + a/4*(eta0 - eta)^4",
+            "[S, Powi(0, 2), Powi(0, 4), MulC(2, 0.75), Add(1, 3)]",
+            "[S, Powi(0, 2), Powi(0, 4), MulC(2, 0.75), Add(1, 3)]",
+        ),
+        (
+            "k/2*(1/eta - 1/eta0)^2",
+            "[Eta0, CDiv(1.0, 0), Eta, CDiv(1.0, 2), Sub(3, 1), Powi(4, 2)]",
+            "[FromRest(0), Powi(0, 2)] sub[0.7692307692307692: [Eta, CDiv(1.0, 0)]] flat[[Eta, CDiv(1.0, 0), AddC(1, -0.7692307692307692), Powi(2, 2)]]",
+        ),
+        (
+            "k*a^2*(exp((eta0-eta)/a) - 1 - (eta0-eta)/a)",
+            "[S, DivC(0, 3.0), Call(Exp, 1), AddC(2, -1.0), Sub(3, 1), MulC(4, 18.0)]",
+            "[S, DivC(0, 3.0), FromRest(0), Sub(2, 1), MulC(3, 18.0)] sub[1.0: [S, DivC(0, 3.0), Call(Exp, 1)]] flat[[S, DivC(0, 3.0), Call(Exp, 1), AddC(2, -1.0), Sub(3, 1), MulC(4, 18.0)]]",
+        ),
+        (
+            "k*(exp(1/eta - 1/eta0) - 1)",
+            "[Eta0, CDiv(1.0, 0), Eta, CDiv(1.0, 2), Sub(3, 1), Call(Exp, 4), AddC(5, -1.0), MulC(6, 2.0)]",
+            "[FromRest(0), MulC(0, 2.0)] sub[1.0: [FromRest(0), Call(Exp, 0)] sub[0.7692307692307692: [Eta, CDiv(1.0, 0)]]] flat[[Eta, CDiv(1.0, 0), AddC(1, -0.7692307692307692), Call(Exp, 2), AddC(3, -1.0), MulC(4, 2.0)]]",
+        ),
+        (
+            "if(eta < 1, k*(eta0-eta)^2 + a*(1-eta)^3, k*(eta0-eta)^2)",
+            "[Eta, S, Powi(1, 2), MulC(2, 2.0), CSub(1.0, 0), Powi(4, 3), MulC(5, 3.0), Add(3, 6), Const(1.0), Select(Lt, 0, 8, 7, 3)]",
+            "[Eta, S, Powi(1, 2), MulC(2, 2.0), CSub(1.0, 0), Powi(4, 3), MulC(5, 3.0), Add(3, 6), Const(1.0), Select(Lt, 0, 8, 7, 3)]",
+        ),
+        (
+            "eta^eta + min(eta, 0.6) - max(eta0 - eta, 0.1) + a - k",
+            "[S, Const(0.1), Max(0, 1), Eta, Call(Ln, 3), Mul(3, 4), Call(Exp, 5), Const(0.6), Min(3, 7), Add(6, 8), Sub(9, 2), AddC(10, 3.0), AddC(11, -2.0)]",
+            "[S, Const(0.1), Max(0, 1), Eta, Call(Ln, 3), Mul(3, 4), Call(Exp, 5), Const(0.6), Min(3, 7), Add(6, 8), Sub(9, 2), AddC(10, 3.0), AddC(11, -2.0)]",
+        ),
+        (
+            "k*(eta0/eta)^1.7 - k + 0*a",
+            "[Eta0, Eta, Div(0, 1), Powf(2, 1.7), MulC(3, 2.0), AddC(4, -2.0)]",
+            "[FromRest(0)] sub[2.0: [Eta, CDiv(1.3, 0), Powf(1, 1.7), MulC(2, 2.0)]] flat[[Eta, CDiv(1.3, 0), Powf(1, 1.7), MulC(2, 2.0), AddC(3, -2.0)]]",
+        ),
+        (
+            "k*log(eta0/eta) - k*(eta0-eta)/eta0 + a*sin(eta0-eta)^2",
+            "[S, MulC(0, 2.0), Eta0, Div(1, 2), Eta, Div(2, 4), Call(Ln, 5), MulC(6, 2.0), Sub(7, 3), Call(Sin, 0), Powi(9, 2), MulC(10, 3.0), Add(8, 11)]",
+            "[S, MulC(0, 2.0), DivC(1, 1.3), Eta, CDiv(1.3, 3), Call(Ln, 4), MulC(5, 2.0), Sub(6, 2), Call(Sin, 0), Powi(8, 2), MulC(9, 3.0), Add(7, 10)]",
+        ),
+    ];
+    for (src, free, bound) in cases {
+        let node = parse(src, &["k", "a"]).unwrap();
+        assert_eq!(
+            Tape::compile(&node, &[2.0, 3.0], None).unwrap().describe(),
+            free,
+            "{src}"
+        );
+        let tape = Tape::compile(&node, &[2.0, 3.0], Some(1.3)).unwrap();
+        assert_eq!(tape.describe(), bound, "{src}");
+    }
+}
+
+/// A formula of `n` operations nested in one another, of the given shape; for the shapes that
+/// end in a law, `(eta0-eta)^2` counts 2 of them and the formula is V = m s² for some m.
+fn nested(shape: &str, n: usize) -> String {
+    let law = "(eta0-eta)^2";
+    match shape {
+        "sum" => format!("{law}{}", "+(eta0-eta)^2".repeat(n - 2)),
+        "product" => format!("{law}{}", "*1".repeat(n - 2)),
+        "difference" => format!("{law}{}", "-0".repeat(n - 2)),
+        "minus" => format!("{}{law}", "-".repeat(n - 2)),
+        "power" => format!("(eta0-eta){}", "^1".repeat(n)).replacen("^1", "^2", 1),
+        "call" => format!("{}{law}{}", "abs(".repeat(n - 2), ")".repeat(n - 2)),
+        "if" => format!("{}{law}{}", "if(eta<2,".repeat(n - 2), ",0)".repeat(n - 2)),
+        "right sum" => format!("{}{law}{}", "(0*eta+".repeat(n - 2), ")".repeat(n - 2)),
+        _ => unreachable!(),
+    }
+}
+
+const SHAPES: [&str; 8] = [
+    "sum",
+    "product",
+    "difference",
+    "minus",
+    "power",
+    "call",
+    "if",
+    "right sum",
+];
+
+/// m of V = m s² for [`nested`].
+fn multiple(shape: &str, n: usize) -> f64 {
+    match shape {
+        "sum" => (n - 1) as f64,
+        "minus" if n % 2 == 1 => -1.0,
+        _ => 1.0,
+    }
+}
+
+#[test]
+fn formulas_nested_too_deep_are_refused_at_the_operation_with_the_limit() {
+    for shape in SHAPES {
+        assert!(parse(&nested(shape, MAX_DEPTH), &[]).is_ok(), "{shape}");
+        let src = nested(shape, MAX_DEPTH + 1);
+        let e = parse(&src, &[]).unwrap_err();
+        assert!(e.limit, "{shape}");
+        assert!(e.message.contains(&format!("more than {MAX_DEPTH}")), "{e}");
+        let at = src.chars().nth(e.position).unwrap();
+        let operation = "+-*^".contains(at) || at.is_alphabetic();
+        assert!(operation, "{shape}: {at:?} at {}", e.position);
+    }
+    // A sum of MAX_DEPTH + 2 terms: the error is at the operator that nests one too many.
+    let src = format!("eta{}", "+1".repeat(MAX_DEPTH + 1));
+    let e = CustomSpring::new(&src, &[], false).unwrap_err().to_string();
+    let at = 3 + 2 * MAX_DEPTH;
+    assert!(e.contains(&format!("at position {at}")), "{e}");
+    assert!(e.contains("more than 256 operations"), "{e}");
+    assert!(!e.contains('\n'), "one line: {e}");
+}
+
+#[test]
+fn formulas_longer_than_the_limit_are_refused_with_the_position_and_the_limit() {
+    let law = "k/2*(eta0-eta)^2";
+    let longest = format!("{law}{}", " ".repeat(MAX_CHARS - law.len()));
+    assert!(CustomSpring::new(&longest, &[("k", 1.0)], false).is_ok());
+    let e = CustomSpring::new(&format!("{longest}+"), &[("k", 1.0)], false)
+        .unwrap_err()
+        .to_string();
+    assert!(
+        e.contains("longer than 10000 characters (it has 10001)"),
+        "{e}"
+    );
+    assert!(e.contains("at position 10000"), "{e}");
+    assert!(!e.contains('\n'), "one line: {e}");
+    // Characters, not bytes.
+    let wide = format!("{law}{}", "\u{a0}".repeat(MAX_CHARS - law.len()));
+    assert_eq!(wide.chars().count(), MAX_CHARS);
+    assert!(CustomSpring::new(&wide, &[("k", 1.0)], false).is_ok());
+    // A syntax error keeps its picture.
+    let e = CustomSpring::new("eta +", &[], false)
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("position 5:\n"), "{e}");
+}
+
+/// Runs `f` on a thread with a small stack: the deepest formulas must not need more.
+fn on_small_stack(f: impl FnOnce() + Send + 'static) {
+    std::thread::Builder::new()
+        .stack_size(256 * 1024)
+        .spawn(f)
+        .unwrap()
+        .join()
+        .unwrap();
+}
+
+#[test]
+fn the_deepest_formulas_compile_bind_evaluate_and_drop_on_a_small_stack() {
+    on_small_stack(|| {
+        for shape in SHAPES {
+            let n = MAX_DEPTH;
+            let src = nested(shape, n);
+            let law = CustomSpring::new(&src, &[], false).unwrap();
+            let law = law.bind(1.5).unwrap();
+            let m = multiple(shape, n);
+            for &eta in &[0.2, 1.0, 1.5 - 1e-9] {
+                let s: f64 = 1.5 - eta;
+                let v = law.potential(eta, s, 1.5);
+                assert_relative_eq!(v, m * s * s, max_relative = 1e-12);
+                let dv = law.dpotential(eta, s, 1.5);
+                assert_relative_eq!(dv, -2.0 * m * s, max_relative = 1e-12);
+                let w = law.w_divided_difference(eta, s, 0.7, 0.8, 1.5);
+                assert!(w.is_finite(), "{shape}");
+            }
+            if m > 0.0 {
+                let h = Hopper::new(SpringLaw::Custom(law), Params::new(1.0, 1.5, 1.25)).unwrap();
+                let a: f64 = sweep_angle(&h, 5.0, 0.1);
+                assert!(a.is_finite(), "{shape}");
+            }
+        }
+    });
+}
+
+#[test]
+fn parentheses_nest_as_deep_as_the_length_allows() {
+    on_small_stack(|| {
+        let n = (MAX_CHARS - 12) / 2;
+        let src = format!("{}(eta0-eta)^2{}", "(".repeat(n), ")".repeat(n));
+        let law = CustomSpring::new(&src, &[], false)
+            .unwrap()
+            .bind(1.5)
+            .unwrap();
+        assert_relative_eq!(law.potential(1.0, 0.5, 1.5), 0.25, max_relative = 1e-15);
+        // Signs in front of an operand are read without recursion too.
+        let src = format!("{}(eta0-eta)^2", "+".repeat(MAX_CHARS - 12));
+        assert_eq!(parse(&src, &[]), parse("(eta0-eta)^2", &[]));
+    });
+}
+
+#[test]
+fn the_hostile_formulas_of_the_issue_are_refused_without_a_crash() {
+    on_small_stack(|| {
+        for src in [
+            format!("{}eta{}", "(".repeat(9000), ")".repeat(9000)),
+            format!("{}+eta", ["1"; 40000].join("+")),
+            format!("{}eta", "-".repeat(40000)),
+            format!("{}eta", "2^".repeat(40000)),
+            format!("{}eta", "-".repeat(9000)),
+            format!("{}eta", "2^".repeat(4000)),
+            format!("{}+eta", ["1"; 4000].join("+")),
+            format!("{}eta{}", "sqrt(".repeat(1500), ")".repeat(1500)),
+        ] {
+            let e = CustomSpring::new(&src, &[], false).unwrap_err().to_string();
+            let limit = e.contains("more than 256") || e.contains("longer than 10000");
+            assert!(e.contains("at position") && limit, "{e}");
+        }
+    });
+}
+
+#[test]
+fn differences_from_rest_length_nest_a_bounded_number_of_tapes() {
+    // k/2 s² − 0 − 0 ...: each − 0 is a difference from rest length; beyond a few levels they
+    // are plain subtractions, which a tape's slopes read the same way.
+    let longest = (MAX_CHARS - 16) / 2;
+    for n in [1, 2, 3, 10, longest] {
+        let src = format!("k/2*(eta0-eta)^2{}", "-0".repeat(n.min(MAX_DEPTH - 4)));
+        let law = CustomSpring::new(&src, &[("k", 4.0)], false).unwrap();
+        let node = parse(&src, &["k"]).unwrap();
+        let tape = Tape::compile(&node, &[4.0], Some(1.5)).unwrap();
+        assert_eq!(tape.rest_nesting(), n.min(2), "{n}");
+        let law = law.bind(1.5).unwrap();
+        for k in 1..15 {
+            let s = 10f64.powi(-k);
+            assert_relative_eq!(
+                law.potential(1.5 - s, s, 1.5),
+                2.0 * s * s,
+                max_relative = 1e-15
+            );
+        }
+    }
+}
+
+#[test]
+fn the_largest_formulas_compile_and_bind() {
+    // As large as the limits allow, in shapes that make the compiler work: many differences
+    // from rest length (nested) and many shared subexpressions. Groups of 100 terms keep them
+    // within the depth; each group's sum is 100 instructions, and 4 are within MAX_LEN.
+    let largest = |term: &str, tail: &str, groups: usize| {
+        let group = format!("+(({}){tail})", vec![term; 100].join("+"));
+        let mut src = String::from("(eta0-eta)^2");
+        while src.len() + group.len() <= MAX_CHARS && src.matches("+((").count() < groups {
+            src += &group;
+        }
+        src
+    };
+    let s: f64 = 0.5;
+    for (src, term) in [
+        (largest("(eta0-eta)^2", "-0-0-0", 4), s * s),
+        // Each difference from rest length its own subtape: 100 of them.
+        (
+            largest("(1/eta-1/eta0)^2", "", 1),
+            (1.0 - 1.0 / 1.5_f64).powi(2),
+        ),
+        // Folded constants, as many as the length allows.
+        (largest("1", "*(eta0-eta)^2", usize::MAX), s * s),
+    ] {
+        let n = 100.0 * src.matches("+((").count() as f64;
+        let law = CustomSpring::new(&src, &[], false)
+            .unwrap()
+            .bind(1.5)
+            .unwrap();
+        let v = law.potential(1.0, s, 1.5);
+        assert_relative_eq!(v, s * s + n * term, max_relative = 1e-12);
+    }
+    // Distinct operations run into the limit on the tape's length first.
+    let distinct: Vec<String> = (1..200).map(|i| format!("{i}*eta^{i}")).collect();
+    let e = CustomSpring::new(&distinct.join("+"), &[], false).unwrap_err();
+    assert!(e.to_string().contains("512 operations at most"), "{e}");
+}
+
+#[test]
+fn every_parameter_must_appear_however_many_are_given() {
+    let names: Vec<String> = (0..20_000).map(|i| format!("p{i}")).collect();
+    let mut params: Vec<(&str, f64)> = names.iter().map(|n| (n.as_str(), 1.0)).collect();
+    let e = CustomSpring::new("p0*(eta0-eta)^2", &params, false).unwrap_err();
+    assert!(
+        e.to_string().contains("parameter p1 does not appear"),
+        "{e}"
+    );
+    params.push(("p7", 2.0));
+    let e = CustomSpring::new("p0*(eta0-eta)^2", &params, false).unwrap_err();
+    assert!(e.to_string().contains("p7 is given twice"), "{e}");
+}
