@@ -1,4 +1,4 @@
-//! The formula language of a custom potential V(η): a small recursive-descent parser.
+//! The formula language of a custom potential V(η): a small operator-precedence parser.
 //!
 //! No maintained expression crate with a permissive licence fits: evalexpr is AGPL-3.0,
 //! exmex reads `-x^2` as `(-x)^2`, `2^3^2` as `(2^3)^2`, cannot read `1e-3` and keeps its parse
