@@ -66,10 +66,11 @@ impl Drop for Scope {
     }
 }
 
-/// Runs `f` in a fresh context and returns its result with the context's error in its place.
+/// Runs `f` in a fresh context and returns its result with the context's error in its place
+/// (and a panic as a `RuntimeError`).
 pub fn scoped<T>(f: impl FnOnce() -> PyResult<T>) -> PyResult<T> {
     let scope = Scope::enter(None);
-    let result = f();
+    let result = crate::run::unpanicked(f);
     match scope.finish() {
         Some(err) => Err(err),
         None => result,

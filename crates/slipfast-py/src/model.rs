@@ -4,7 +4,7 @@ use crate::branches::{BranchTuple, DiagramTuple, branch_tuple, diagram_tuple};
 use crate::callable::{PyPotential, scoped};
 use crate::errors::{IntegrationError, to_py};
 use crate::gaits::{OrbitTuple, PitchBranchTuple, orbit_tuple, pitch_branch_tuple};
-use crate::run::{Work, run_here, run_watched};
+use crate::run::{Work, run_here, run_watched, unpanicked};
 use numpy::{Element, PyArray1, PyReadonlyArray1};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
@@ -78,8 +78,9 @@ impl PySpring {
         checked: bool,
     ) -> PyResult<Self> {
         let params: Vec<(&str, f64)> = names.iter().map(String::as_str).zip(values).collect();
+        let law = unpanicked(|| CustomSpring::new(expression, &params, checked).map_err(to_py))?;
         Ok(Self {
-            law: SpringLaw::Custom(CustomSpring::new(expression, &params, checked).map_err(to_py)?),
+            law: SpringLaw::Custom(law),
         })
     }
 

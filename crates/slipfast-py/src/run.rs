@@ -68,6 +68,13 @@ fn panic_message(payload: &(dyn Any + Send)) -> String {
     format!("internal error in slipfast's core (please report it): {what}")
 }
 
+/// `f()`, with a panic turned into a `RuntimeError`: the last resort at the boundary for calls
+/// that do not go through [`run_here`] or [`run_watched`].
+pub fn unpanicked<T>(f: impl FnOnce() -> PyResult<T>) -> PyResult<T> {
+    catch_unwind(AssertUnwindSafe(f))
+        .unwrap_or_else(|payload| Err(PyRuntimeError::new_err(panic_message(payload.as_ref()))))
+}
+
 /// The outcome of a job: its result, or the panic that ended it, with the first error of its
 /// spring functions.
 type Outcome<T> = (std::thread::Result<Result<T, Error>>, Option<PyErr>);
