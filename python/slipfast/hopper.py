@@ -12,10 +12,31 @@ import numpy.typing as npt
 from slipfast import _core as _ext
 from slipfast._progress import progress_callback
 from slipfast._validate import (
+    MAX_BASIN_STRIDES,
+    MAX_CONTINUATION_POINTS,
+    MAX_GAP_SAMPLES,
+    MAX_GRID,
+    MAX_ITERATIONS,
+    MAX_ORBIT_POINTS,
+    MAX_PERIOD,
+    MAX_PHASE_POINTS,
+    MAX_RATES,
+    MAX_RUN_SAMPLES,
+    MAX_SCAN,
+    MAX_SEEDS,
+    MAX_STEPS,
+    MAX_STRIDES,
+    bound_text,
     broadcast_points,
-    non_negative_int,
-    positive_int,
+    flag,
+    float_array,
+    option,
+    product_at_most,
+    progress_flag,
     real_parameter,
+    show,
+    size_int,
+    speed,
     thread_count,
     value_range,
 )
@@ -270,6 +291,7 @@ class Hopper:
         10.0
 
         """
+        air_lls = flag("air_lls", air_lls)
         if (k_tilde is None) == (c_tilde is None):
             raise InvalidParameterError("give exactly one of k_tilde (linear) or c_tilde (air)")
         spring: Spring
@@ -288,6 +310,8 @@ class Hopper:
         """The nondimensional groups (k̃ or c̃, g̃, β, Ĩ, d̃, γ) at characteristic speed ``v0``.
 
         See :mod:`slipfast.nondimensional`; ``.hopper()`` on the result builds the unit hopper.
+        ``v0`` is a speed, finite and > 0 with m v0² in [1e-300, 1e300] (as for the maps), and
+        the groups must come out finite and > 0.
         """
         return groups_of(self, v0)
 
@@ -344,7 +368,7 @@ class Hopper:
             Also return the exact ∂Δψ/∂δ (forward-mode dual numbers through the turning-point
             solve and the quadrature).
         n_threads : int, optional
-            Threads to use (default: all cores).
+            Threads to use, 1 to 1024 (default: all cores).
         progress : bool, optional
             Show a progress bar (default: only for very large inputs, when tqdm is installed).
 
@@ -356,13 +380,19 @@ class Hopper:
         Raises
         ------
         InvalidParameterError
-            If a speed is not finite and positive or an angle is outside [β − π/2, β].
+            If a speed is not finite and positive or an angle is outside [β − π/2, β], or the
+            inputs broadcast to more than 2^31 points.
 
         """
+        derivative = flag("derivative", derivative)
         if _is_scalar(v) and _is_scalar(delta):
             thread_count(n_threads)
-            x, dx = self._core.sweep_angle_scalar(float(v), float(delta), bool(derivative))
+            progress_flag(progress)
+            x, dx = self._core.sweep_angle_scalar(
+                real_parameter("v", v), real_parameter("delta", delta), derivative
+            )
             return (x, dx) if derivative else x
+        progress_flag(progress)
         shape, scalar, (vf, df) = broadcast_points(v=v, delta=delta)
         values, derivs = self._core.sweep_angle(
             vf, df, derivative, thread_count(n_threads), progress_callback(progress, vf.size)
@@ -387,7 +417,11 @@ class Hopper:
         """
         if _is_scalar(v) and _is_scalar(delta):
             thread_count(n_threads)
-            return self._core.turning_point_scalar(float(v), float(delta))
+            progress_flag(progress)
+            return self._core.turning_point_scalar(
+                real_parameter("v", v), real_parameter("delta", delta)
+            )
+        progress_flag(progress)
         shape, scalar, (vf, df) = broadcast_points(v=v, delta=delta)
         values = self._core.turning_point(
             vf, df, thread_count(n_threads), progress_callback(progress, vf.size)
@@ -457,7 +491,8 @@ class Hopper:
             ``Status.NAN_INPUT``).
         delta : float or array_like
             Touchdown angle δ below the horizontal, finite (NaN gives ``Status.NAN_INPUT``;
-            outside (β − π/2, β), ``Status.TOUCHDOWN_OUT_OF_RANGE``). Broadcasts against ``v``.
+            outside (β − π/2, β), ``Status.TOUCHDOWN_OUT_OF_RANGE``). Broadcasts against ``v``;
+            at most 2^31 points per call (an empty batch gives empty results).
         theta, omega : float or array_like, optional
             Pitch angle θ (counter-clockwise) and pitch rate θ̇ at touchdown, for a pitching
             hopper (d > 0) only; default 0. Broadcast against ``v``.
@@ -476,13 +511,13 @@ class Hopper:
             touchdown state to about 1e-10 rad (δ) in the worst case and ~3e-12 typically
             (against SciPy DOP853 at 1e-13); the error scales with the tolerance.
         max_steps : int, default 100000
-            Integrator step bound for ``stance="gravity"``: a single point that hits it raises
-            ``IntegrationError``; inside a batch it gets ``Status.NO_LIFTOFF``.
+            Integrator step bound for ``stance="gravity"``, 1 to 10^12: a single point that hits
+            it raises ``IntegrationError``; inside a batch it gets ``Status.NO_LIFTOFF``.
         method : {"dop853", "dopri5"}, default "dop853"
             Integrator for ``stance="gravity"``: Dormand–Prince 8(5,3) (fewest evaluations at
             tight tolerances) or Dormand–Prince 5(4).
         n_threads : int, optional
-            Threads to use (default: all cores).
+            Threads to use, 1 to 1024 (default: all cores).
         progress : bool, optional
             Show a progress bar (default: only for very large inputs, when tqdm is installed).
 
@@ -497,8 +532,8 @@ class Hopper:
         ------
         InvalidParameterError
             For a speed that is not finite and positive, an infinite angle, an unknown
-            ``stance``, bad tolerances, the gravity-free stance for d > 0, or ``theta`` or
-            ``omega`` for d = 0.
+            ``stance``, bad tolerances, the gravity-free stance for d > 0, ``theta`` or
+            ``omega`` for d = 0, or inputs that broadcast to more than 2^31 points.
         IntegrationError
             For a single point whose stance hits the integrator's bounds.
 
@@ -580,19 +615,20 @@ class Hopper:
         Parameters
         ----------
         v : float, optional
-            The speed v̄ (the point-mass maps conserve it), finite and > 0; for a pitching body,
-            the touchdown speed the gaits pass through.
+            The speed v̄ (the point-mass maps conserve it), finite and > 0 with m v² in
+            [1e-300, 1e300] (the maps' rule); for a pitching body, the touchdown speed the gaits
+            pass through.
         energy : float, optional
             Instead of ``v``: the total mechanical energy ½ m v² + ½ I θ̇² + m g y_G at touchdown
-            (see :meth:`energy`), finite and > 0.
+            (see :meth:`energy`), finite and > 0; for d = 0 its speed obeys the rule for ``v``.
         stance : {"gravity-free", "gravity"}, optional
             The map, as for :meth:`return_map` (default "gravity-free" for d = 0; a pitching
             body has only "gravity").
         grid : int, optional
-            d = 0: search grid points (default 512 gravity-free, 128 with gravity), at least 16.
-            d > 0: pitch rates tried per point-mass gait (default 64), at least 1.
+            d = 0: search grid points (default 512 gravity-free, 128 with gravity), 16 to 10^7.
+            d > 0: pitch rates tried per point-mass gait (default 64), 1 to 10^5.
         guess : array_like, optional
-            d > 0 only: further starts (δ, θ, θ̇), one per row.
+            d > 0 only: further starts (δ, θ, θ̇), one per row (at most 2^31 values).
         scan : int or (int, int), optional
             d > 0 only: nodes of the symmetric gaits' base grid in δ and in s (one number for
             both; default 32), each in [4, 4096], before its cells are halved where the
@@ -600,8 +636,8 @@ class Hopper:
         rtol, atol, max_steps, method
             Integrator settings for ``stance="gravity"``, as for :meth:`return_map`.
         n_threads : int, optional
-            d > 0: threads the starts are solved on (default: all cores); the result does not
-            depend on it.
+            d > 0: threads the starts are solved on, 1 to 1024 (default: all cores); the result
+            does not depend on it.
         progress : bool, optional
             d > 0: progress bars over the scan's rows and the starts (default: only for long
             searches).
@@ -633,6 +669,8 @@ class Hopper:
 
         """
         stance = self._stance(stance)
+        thread_count(n_threads)
+        progress_flag(progress)
         if self.pitching:
             raw = self._pitch_orbits(
                 self._level_speed(v, energy),
@@ -698,21 +736,24 @@ class Hopper:
         if (v is None) == (energy is None):
             raise InvalidParameterError("give exactly one of v and energy")
         if v is not None:
-            speed = real_parameter("v", v)
-            if not (math.isfinite(speed) and speed > 0.0):
-                raise InvalidParameterError(f"v must be finite and > 0; got {speed!r}")
-            return speed
+            return speed("v", v, self.m)
         e = real_parameter("energy", energy)
         if not (math.isfinite(e) and e > 0.0):
-            raise InvalidParameterError(f"energy must be finite and > 0; got {e!r}")
+            raise InvalidParameterError(f"energy must be finite and > 0; got {show(e)}")
         if self.pitching:
             return None
         reached = self._core.touchdown_speed(e, 0.0, 0.0)
         if reached is None:
             floor = self._core.touchdown_energy(0.0, 0.0, 0.0)
             raise InvalidParameterError(
-                f"energy must exceed the touchdown's potential energy m g η0 sin β = {floor!r};"
-                f" got {e!r}"
+                f"energy must exceed the touchdown's potential energy m g η0 sin β = "
+                f"{show(floor)}; got {show(e)}"
+            )
+        mv2 = self.m * reached * reached
+        if not (1e-300 <= mv2 <= 1e300):
+            raise InvalidParameterError(
+                f"energy must give a touchdown speed with m v^2 in [1e-300, 1e300]; got "
+                f"{show(e)} (m v^2 = {show(mv2)})"
             )
         return float(reached)
 
@@ -744,10 +785,12 @@ class Hopper:
             raise InvalidParameterError(
                 "a pitching hopper (d > 0) has only the integrated stance: use stance='gravity'"
             )
-        rates = 64 if grid is None else positive_int("grid", grid)
+        rates = 64 if grid is None else size_int("grid", grid, 1, MAX_RATES)
+        threads = thread_count(n_threads)
+        progress_flag(progress)
         guesses: list[list[float]] = []
         if guess is not None:
-            g = np.asarray(guess, dtype=np.float64)
+            g = float_array("guess", guess)
             if g.ndim == 1:
                 g = g.reshape(1, -1)
             if g.ndim != 2 or g.shape[1] != 3:
@@ -779,7 +822,7 @@ class Hopper:
                 guesses,
                 scan,
                 *_integrator(rtol, atol, max_steps, method),
-                thread_count(n_threads),
+                threads,
                 bar,
             )
         )
@@ -811,9 +854,10 @@ class Hopper:
         Parameters
         ----------
         v, delta0 : float or array_like
-            Speeds and starting touchdown angles.
+            Speeds and starting touchdown angles (at most 2^31 starts; none give empty arrays).
         n_max, k_max, tol : int, int, float, default 1000, 16, 1e-9
-            Stride bound, longest period looked for (≤ 64), settling tolerance on δ.
+            Stride bound (1 to 2^32 − 1), longest period looked for (1 to 64), settling
+            tolerance on δ.
         stance, rtol, atol, max_steps, method, n_threads, progress
             As for :meth:`return_map`.
 
@@ -824,12 +868,15 @@ class Hopper:
 
         """
         stance = self._stance(stance)
+        n_max = size_int("n_max", n_max, 1, MAX_BASIN_STRIDES)
+        k_max = size_int("k_max", k_max, 1, MAX_PERIOD)
+        progress_flag(progress)
         shape, _scalar, (vf, df) = broadcast_points(v=v, delta0=delta0)
         period, status, strides, delta = self._core.basins(
             vf,
             df,
-            positive_int("n_max", n_max),
-            positive_int("k_max", k_max),
+            n_max,
+            k_max,
             real_parameter("tol", tol),
             stance,
             *_integrator(rtol, atol, max_steps, method),
@@ -873,9 +920,10 @@ class Hopper:
         v : float or array_like
             Speeds v̄ (finite, > 0).
         delta0 : float or array_like, optional
-            Starting touchdown angles (default β/2); broadcast against ``v``.
+            Starting touchdown angles (default β/2); broadcast against ``v`` (at most 2^31
+            orbits; none give empty arrays).
         n_max, tol : int, float, default 10000, 1e-6
-            N̄ and ε of (3.2).
+            N̄ (2 to 10^12) and ε of (3.2).
         full : bool, default False
             Run all ``n_max`` iterations.
         stance, rtol, atol, max_steps, method, n_threads, progress
@@ -896,14 +944,15 @@ class Hopper:
 
         """
         stance = self._stance(stance)
-        if isinstance(full, bool) is False:
-            raise TypeError("full must be a bool")
+        full = flag("full", full)
+        n_max = size_int("n_max", n_max, 2, MAX_ITERATIONS)
+        progress_flag(progress)
         d0 = 0.5 * self.beta if delta0 is None else delta0
         shape, scalar, (vf, df) = broadcast_points(v=v, delta0=d0)
         exp, its, st = self._core.lyapunov(
             vf,
             df,
-            positive_int("n_max", n_max),
+            n_max,
             real_parameter("tol", tol),
             full,
             stance,
@@ -945,11 +994,12 @@ class Hopper:
         Parameters
         ----------
         v : array_like
-            Speeds v̄ (finite, > 0), one-dimensional.
+            Speeds v̄ (finite, > 0), one-dimensional (none give an empty diagram).
         delta0 : float or array_like, optional
             Starting touchdown angles (default β/2), broadcast against ``v``.
         transient, keep : int, default 1000, 200
-            Strides discarded, then kept.
+            Strides discarded (0 to 10^12), then kept (1 to 10^8, with
+            ``len(v) * keep`` at most 10^8: split longer sweeps into several calls).
         stance, rtol, atol, max_steps, method, n_threads, progress
             As for :meth:`return_map`.
 
@@ -968,12 +1018,14 @@ class Hopper:
 
         """
         stance = self._stance(stance)
+        n_transient = size_int("transient", transient, 0, MAX_ITERATIONS)
+        n_keep = size_int("keep", keep, 1, MAX_ORBIT_POINTS)
+        progress_flag(progress)
         d0 = 0.5 * self.beta if delta0 is None else delta0
         shape, _scalar, (vf, df) = broadcast_points(v=v, delta0=d0)
         if len(shape) > 1:
             raise InvalidParameterError(f"v must be one-dimensional; got shape {shape}")
-        n_transient = non_negative_int("transient", transient)
-        n_keep = positive_int("keep", keep)
+        product_at_most("len(v) * keep", (vf.size, n_keep), MAX_ORBIT_POINTS, ": split the speeds")
         points, status = self._core.orbit_diagram(
             vf,
             df,
@@ -986,7 +1038,7 @@ class Hopper:
         )
         attrs = hopper_attrs(self, stance, _integrator(rtol, atol, max_steps, method))
         attrs.update(transient=n_transient)
-        if np.all(df == df[0]):
+        if df.size and np.all(df == df[0]):
             attrs["delta0"] = float(df[0])
         return OrbitDiagram(vf.copy(), points.reshape(vf.size, n_keep), status, attrs)
 
@@ -1027,7 +1079,8 @@ class Hopper:
         period : int
             The least period n, in [1, 64].
         energy, stance, grid, guess, rtol, atol, max_steps, method, n_threads, progress
-            As for :meth:`fixed_points`.
+            As for :meth:`fixed_points`; for d = 0 the search grid has ``grid * period`` points,
+            at most 10^7.
 
         Returns
         -------
@@ -1042,7 +1095,9 @@ class Hopper:
 
         """
         stance = self._stance(stance)
-        period = positive_int("period", period)
+        period = size_int("period", period, 1, MAX_PERIOD)
+        thread_count(n_threads)
+        progress_flag(progress)
         if self.pitching:
             raw = self._pitch_orbits(
                 self._level_speed(v, energy),
@@ -1063,11 +1118,13 @@ class Hopper:
             return orbits_from_core(raw)
         if guess is not None:
             raise InvalidParameterError("guess is for a pitching hopper (d > 0) only")
+        search_grid = _search_grid(stance, grid)
+        product_at_most("grid * period", (search_grid, period), MAX_GRID)
         found = self._core.periodic_orbits(
             self._point_mass_speed(v, energy),
             period,
             stance,
-            _search_grid(stance, grid),
+            search_grid,
             *_integrator(rtol, atol, max_steps, method),
         )
         return [Orbit(np.asarray(p, dtype=np.float64), float(m)) for p, m in found]
@@ -1115,6 +1172,19 @@ class Hopper:
         on ``scan`` geometric steps for the first with a gait (by :meth:`fixed_points`), then
         bisected to a relative 1e-10.
 
+        Parameters
+        ----------
+        v_min, v_max : float, optional
+            The speeds scanned, finite and > 0 with m v² in [1e-300, 1e300].
+        stance : {"gravity-free", "gravity"}, optional
+            The map, as for :meth:`return_map`.
+        scan : int, default 64
+            Geometric steps of the scan, 1 to 10^6.
+        grid : int, optional
+            The fixed-point search grid, as for :meth:`fixed_points`.
+        rtol, atol, max_steps, method
+            Integrator settings for ``stance="gravity"``, as for :meth:`return_map`.
+
         Returns
         -------
         float or None
@@ -1158,6 +1228,8 @@ class Hopper:
         range) are not it. The default v_max is 20 times :meth:`natural_speed`. Points where the
         liftoff energy is insufficient (``Status.NO_LIFTOFF_ENERGY``, SPEC §4.7) are not part of the
         gap.
+
+        Arguments as for :meth:`saddle_node_speed`.
 
         Returns
         -------
@@ -1226,19 +1298,20 @@ class Hopper:
         at : float
             The parameter's value there, inside ``range``.
         range : tuple of float
-            The parameter's range (p_min, p_max).
+            The parameter's range (p_min, p_max); a range of speeds obeys the rule for ``v``.
         parameter : str, default "v"
             ``"v"`` (the speed), ``"beta"``, ``"eta0"``, ``"m"``, ``"g"``, or the spring law's
             constant (``"k"``, ``"c"``); for a pitching hopper also ``"energy"``.
         v : float, optional
-            The speed, required unless ``parameter`` is ``"v"`` or ``"energy"``.
+            The speed, required unless ``parameter`` is ``"v"`` or ``"energy"``: finite and > 0
+            with m v² in [1e-300, 1e300] (over the whole range of ``"m"``).
         stance : {"gravity-free", "gravity"}, optional
             The map (default "gravity-free").
         step : float, default 0.01
             The largest step along the branch in the plane of δ and the scaled parameter
             (p − p_min)/(p_max − p_min).
         max_points : int, default 20000
-            The most points on the branch.
+            The most points on the branch, 2 to 10^7.
         rtol, atol, max_steps, method
             Integrator settings for ``stance="gravity"``, as for :meth:`return_map`.
 
@@ -1262,26 +1335,28 @@ class Hopper:
 
         """
         stance = self._stance(stance)
-        name, speed = self._continuation_parameter(parameter, v)
+        lo_hi = value_range("range", range)
+        name, v_at = self._continuation_parameter(parameter, v, lo_hi)
+        n_points = size_int("max_points", max_points, 2, MAX_CONTINUATION_POINTS)
         if self.pitching:
             if stance != "gravity":
                 raise InvalidParameterError(
                     "a pitching hopper (d > 0) has only the integrated stance: use stance='gravity'"
                 )
-            start = np.asarray(delta, dtype=np.float64)
+            start = float_array("delta", delta)
             if start.shape != (3,) or not np.all(np.isfinite(start)):
                 raise InvalidParameterError(
                     "delta must be a pitching gait's finite (delta, theta, omega) "
-                    f"for a pitching hopper; got {delta!r}"
+                    f"for a pitching hopper; got {show(delta)}"
                 )
             pitch_raw = self._core.pitch_branch(
                 name,
-                speed,
-                value_range("range", range),
+                v_at,
+                lo_hi,
                 real_parameter("at", at),
                 [float(x) for x in start],
                 real_parameter("step", step),
-                positive_int("max_points", max_points),
+                n_points,
                 *_integrator(rtol, atol, max_steps, method),
             )
             return pitching_branch_from_core(name, pitch_raw)
@@ -1291,12 +1366,12 @@ class Hopper:
             )
         raw = self._core.branch(
             name,
-            speed,
-            value_range("range", range),
+            v_at,
+            lo_hi,
             real_parameter("at", at),
             real_parameter("delta", delta),
             real_parameter("step", step),
-            positive_int("max_points", max_points),
+            n_points,
             stance,
             _search_grid(stance, None),
             *_integrator(rtol, atol, max_steps, method),
@@ -1338,9 +1413,9 @@ class Hopper:
         parameter, v, stance, step, max_points
             As for :meth:`branch`.
         seeds : int, default 8
-            Parameter values where gaits are searched.
+            Parameter values where gaits are searched, 1 to 10^4.
         gap_samples : int, default 101
-            Parameter values where the gap is computed (0 for none, else at least 2).
+            Parameter values where the gap is computed: 0 for none, else 2 to 10^5.
         grid : int, optional
             The fixed-point search grid, as for :meth:`fixed_points`.
         rtol, atol, max_steps, method, n_threads, progress
@@ -1368,17 +1443,17 @@ class Hopper:
                 "bifurcation diagrams of the pitching map (d > 0) are not available; "
                 "follow its gaits with branch()"
             )
-        name, speed = self._continuation_parameter(parameter, v)
         lo_hi = value_range("range", range)
-        n_seeds = positive_int("seeds", seeds)
-        n_gap = non_negative_int("gap_samples", gap_samples)
+        name, v_at = self._continuation_parameter(parameter, v, lo_hi)
+        n_seeds = size_int("seeds", seeds, 1, MAX_SEEDS)
+        n_gap = _gap_samples(gap_samples)
         total = 2 * n_seeds + n_gap
         raw = self._core.bifurcation_diagram(
             name,
-            speed,
+            v_at,
             lo_hi,
             real_parameter("step", step),
-            positive_int("max_points", max_points),
+            size_int("max_points", max_points, 2, MAX_CONTINUATION_POINTS),
             n_seeds,
             n_gap,
             stance,
@@ -1392,20 +1467,34 @@ class Hopper:
         attrs = hopper_attrs(self, stance, _integrator(rtol, atol, max_steps, method))
         attrs.update(seeds=n_seeds, gap_samples=n_gap)
         if name != "v":
-            attrs["v"] = float(speed)
+            attrs["v"] = float(v_at)
         return dataclasses.replace(diagram_from_core(name, lo_hi, raw), attrs=attrs)
 
-    def _continuation_parameter(self, parameter: Any, v: Any) -> tuple[str, float]:
-        """The parameter's name and the speed of a continuation, checked."""
+    def _continuation_parameter(
+        self, parameter: Any, v: Any, lo_hi: tuple[float, float]
+    ) -> tuple[str, float]:
+        """The parameter's name and the speed of a continuation over ``lo_hi``, checked.
+
+        Speeds obey the maps' rule: the range's ends for ``parameter="v"``, else ``v`` (at both
+        ends of a range of masses).
+        """
         if not isinstance(parameter, str):
             raise TypeError(f"parameter must be a str; got {type(parameter).__name__}")
         if parameter in ("v", "energy") and (parameter == "v" or self.pitching):
             if v is not None:
                 raise InvalidParameterError(f"v must not be given when parameter={parameter!r}")
+            if parameter == "v":
+                speed("range[0]", lo_hi[0], self.m)
+                speed("range[1]", lo_hi[1], self.m)
             return parameter, 1.0
         if v is None:
             raise InvalidParameterError(f"v (the speed) is required when parameter={parameter!r}")
-        return parameter, real_parameter("v", v)
+        if parameter == "m":
+            for m in lo_hi:
+                if m > 0.0:  # a range of masses that is not positive is the core's to refuse
+                    speed("v", v, m)
+            return parameter, real_parameter("v", v)
+        return parameter, speed("v", v, self.m)
 
     def _speed_search(
         self,
@@ -1415,13 +1504,13 @@ class Hopper:
     ) -> float | None:
         v_min, v_max, stance, scan, grid = what
         stance = self._stance(stance)
-        vn = self.natural_speed()
-        lo = 0.02 * vn if v_min is None else real_parameter("v_min", v_min)
-        hi = 20.0 * vn if v_max is None else real_parameter("v_max", v_max)
+        n_scan = size_int("scan", scan, 1, MAX_SCAN)
+        lo = speed("v_min", 0.02 * self.natural_speed() if v_min is None else v_min, self.m)
+        hi = speed("v_max", 20.0 * self.natural_speed() if v_max is None else v_max, self.m)
         result: float | None = search(
             lo,
             hi,
-            positive_int("scan", scan),
+            n_scan,
             stance,
             _search_grid(stance, grid),
             *_integrator(*tolerances),
@@ -1456,14 +1545,15 @@ class Hopper:
         theta, omega : float, optional
             Touchdown pitch angle and rate, for a pitching hopper (d > 0); default 0.
         strides : int, default 1
-            Strides to simulate (touchdown to touchdown), 1 to 1e6.
+            Strides to simulate (touchdown to touchdown), 1 to 10^6.
         stance : {"gravity-free", "gravity"}, optional
             Stance model, as for :meth:`return_map` (default "gravity-free" for d = 0,
             "gravity" for d > 0). "gravity-free" integrates the integrable stance (g = 0 in
             stance) and lifts off with the mixed approximation's (2.14)–(2.16), so its
             touchdowns are the gravity-free map's iterates.
         points : int, default 100
-            Samples per phase (at least 2), evenly spaced in time, ends included.
+            Samples per phase (2 to 10^7), evenly spaced in time, ends included;
+            ``strides * points`` is at most 10^7 (the run holds twice that many samples).
         rtol, atol, max_steps, method
             Integrator settings, as for :meth:`return_map`.
 
@@ -1494,14 +1584,17 @@ class Hopper:
                 "theta and omega are the pitch state of a pitching hopper (d > 0); "
                 "this hopper has d = 0"
             )
+        strides = size_int("strides", strides, 1, MAX_STRIDES)
+        points = size_int("points", points, 2, MAX_PHASE_POINTS)
+        product_at_most("strides * points", (strides, points), MAX_RUN_SAMPLES)
         raw = self._core.simulate(
             stance,
             real_parameter("v", v),
             real_parameter("delta", delta),
             0.0 if theta is None else real_parameter("theta", theta),
             0.0 if omega is None else real_parameter("omega", omega),
-            positive_int("strides", strides),
-            positive_int("points", points),
+            strides,
+            points,
             *_integrator(rtol, atol, max_steps, method),
         )
         return trajectory_from_core(raw, self.d)
@@ -1530,6 +1623,8 @@ class Hopper:
         """Run one of the core's maps; scalars for scalar inputs, arrays otherwise."""
         stance = self._stance(stance)
         threads = thread_count(n_threads)
+        derivative = flag("derivative", derivative)
+        progress_flag(progress)
         v, delta, theta, omega = state
         if (theta is not None or omega is not None) and not self.pitching:
             raise InvalidParameterError(
@@ -1546,7 +1641,7 @@ class Hopper:
         names = ("status", "v", "delta", "v_lo", "delta_lo", "sweep")
         if _is_scalar(v) and _is_scalar(delta):
             values8 = self._core.gravity_free_scalar(
-                stage, float(v), float(delta), bool(derivative)
+                stage, real_parameter("v", v), real_parameter("delta", delta), derivative
             )
             out: dict[str, Any] = dict(zip((*names, "ddelta", "dsweep"), values8, strict=True))
             out["status"] = Status(int(values8[0]))
@@ -1556,7 +1651,7 @@ class Hopper:
             return out
         shape, scalar, (vf, df) = broadcast_points(v=v, delta=delta)
         callback = progress_callback(progress, vf.size)
-        raw = self._core.gravity_free(stage, vf, df, bool(derivative), threads, callback)
+        raw = self._core.gravity_free(stage, vf, df, derivative, threads, callback)
         out = {name: _shape(arr, shape, scalar) for name, arr in raw.items() if name != "status"}
         out["status"] = _status(raw["status"], shape, scalar)
         return out
@@ -1580,15 +1675,15 @@ class Hopper:
             omega = 0.0 if omega is None else omega
         given = [x for x in (theta, omega) if x is not None]
         if _is_scalar(v) and _is_scalar(delta) and all(_is_scalar(x) for x in given):
-            th = float(theta) if _is_scalar(theta) else None
-            om = float(omega) if _is_scalar(omega) else None
+            th = real_parameter("theta", theta) if _is_scalar(theta) else None
+            om = real_parameter("omega", omega) if _is_scalar(omega) else None
             status, nxt, lift, times, evals, jac, dlift = self._core.exact_scalar(
                 stage,
-                float(v),
-                float(delta),
+                real_parameter("v", v),
+                real_parameter("delta", delta),
                 th,
                 om,
-                bool(derivative),
+                derivative,
                 rtol_f,
                 atol_f,
                 steps,
@@ -1617,7 +1712,7 @@ class Hopper:
             flat[1],
             th_f,
             om_f,
-            bool(derivative),
+            derivative,
             rtol_f,
             atol_f,
             steps,
@@ -1649,10 +1744,7 @@ def _rebuild_hopper(spring: Spring, kwargs: dict[str, Any]) -> Hopper:
 
 
 def _check_stance(stance: str) -> None:
-    if stance not in _STANCES:
-        raise InvalidParameterError(
-            f"stance must be one of 'gravity-free', 'gravity'; got {stance!r}"
-        )
+    option("stance", stance, _STANCES)
 
 
 def _integrator(rtol: Any, atol: Any, max_steps: Any, method: Any) -> tuple[float, float, int, str]:
@@ -1660,20 +1752,29 @@ def _integrator(rtol: Any, atol: Any, max_steps: Any, method: Any) -> tuple[floa
     return (
         real_parameter("rtol", rtol),
         real_parameter("atol", atol),
-        positive_int("max_steps", max_steps),
+        size_int("max_steps", max_steps, 1, MAX_STEPS),
         _check_method(method),
     )
 
 
 def _search_grid(stance: str, grid: Any) -> int:
-    """Grid points of a fixed-point search: the given number, or the default.
+    """Grid points of a fixed-point search: the given number (16 to 10^7), or the default.
 
     The default is 512 for the gravity-free map and 128 for the exact one (each point costs a
     stance integration there).
     """
     if grid is None:
         return 512 if stance == "gravity-free" else 128
-    return positive_int("grid", grid)
+    return size_int("grid", grid, 16, MAX_GRID)
+
+
+def _gap_samples(gap_samples: Any) -> int:
+    """A bifurcation diagram's gap samples: 0 (none) or 2 to 10^5."""
+    words = f"0 or an integer in [2, {bound_text(MAX_GAP_SAMPLES)}]"
+    n = size_int("gap_samples", gap_samples, 0, MAX_GAP_SAMPLES, words)
+    if n == 1:
+        raise InvalidParameterError(f"gap_samples must be {words}; got 1")
+    return n
 
 
 # The symmetric scan's default base grid (the core halves its cells where it must).
@@ -1684,31 +1785,30 @@ def _scan_nodes(scan: Any) -> tuple[int, int] | None:
     """The symmetric scan's nodes (in δ, in s), checked; None when ``scan`` is 0."""
     if scan is None:
         return (SCAN_NODES, SCAN_NODES)
+    wrong = InvalidParameterError(f"scan must be an int or a pair of ints; got {show(scan)}")
     if isinstance(scan, bool):
-        raise InvalidParameterError(f"scan must be an int or a pair of ints; got {scan!r}")
-    try:
-        pair = (scan, scan) if isinstance(scan, (int, np.integer)) else tuple(scan)
-    except TypeError:
-        raise InvalidParameterError(
-            f"scan must be an int or a pair of ints; got {scan!r}"
-        ) from None
-    if pair == (0, 0):
-        return None
+        raise wrong
+    if isinstance(scan, (int, np.integer)):
+        pair: tuple[Any, ...] = (scan, scan)
+    elif isinstance(scan, (tuple, list)) or (isinstance(scan, np.ndarray) and scan.ndim == 1):
+        pair = tuple(scan)
+    else:
+        raise wrong
     if len(pair) != 2 or not all(
         isinstance(n, (int, np.integer)) and not isinstance(n, bool) for n in pair
     ):
-        raise InvalidParameterError(f"scan must be an int or a pair of ints; got {scan!r}")
+        raise wrong
+    if pair == (0, 0):
+        return None
     if not all(4 <= n <= 4096 for n in pair):
         raise InvalidParameterError(
-            f"scan must be 0 or have nodes in [4, 4096] in δ and in s; got {scan!r}"
+            f"scan must be 0 or have nodes in [4, 4096] in δ and in s; got {show(scan)}"
         )
     return int(pair[0]), int(pair[1])
 
 
 def _check_method(method: Any) -> str:
-    if method not in ("dop853", "dopri5"):
-        raise InvalidParameterError(f"method must be one of 'dop853', 'dopri5'; got {method!r}")
-    return str(method)
+    return option("method", method, ("dop853", "dopri5"))
 
 
 def _shape(values: npt.NDArray[np.float64], shape: tuple[int, ...], scalar: bool) -> FloatOrArray:

@@ -12,9 +12,12 @@ A hopper with m = 1, η0 = 1, spring constant k̃ (or c̃), gravity g̃, inertia
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 from typing import TYPE_CHECKING
 
+from slipfast._validate import show, speed
+from slipfast.exceptions import InvalidParameterError
 from slipfast.springs import AirSpring, AirSpringLLS, LinearSpring, Spring
 
 if TYPE_CHECKING:
@@ -107,26 +110,42 @@ def _kind(spring: Spring) -> str:
 
 
 def groups_of(hopper: Hopper, v0: float) -> Groups:
-    """The groups of ``hopper`` at the characteristic speed ``v0`` (finite, > 0)."""
-    from slipfast.exceptions import InvalidParameterError
+    """The groups of ``hopper`` at the characteristic speed ``v0``.
 
-    v0 = float(v0)
-    if not (v0 > 0.0 and v0 < float("inf")):
-        raise InvalidParameterError(f"v0 must be finite and > 0; got {v0!r}")
+    ``v0`` is a speed as the maps take it: finite and > 0 with m v0² in [1e-300, 1e300]
+    (``InvalidParameterError`` otherwise, ``TypeError`` for a value that is not a real
+    number); the groups must come out finite and > 0.
+    """
+    v0 = speed("v0", v0, hopper.m)
     kind = _kind(hopper.spring)
     m, eta0, g = hopper.m, hopper.eta0, hopper.g
     kinetic = m * v0 * v0
     law = hopper.spring
-    if isinstance(law, LinearSpring):
-        stiffness = law.k * eta0**2 / kinetic
-    elif isinstance(law, AirSpring | AirSpringLLS):
-        stiffness = law.c / (kinetic * eta0**2)
-    else:  # refused by _kind above
-        raise TypeError(type(law).__name__)
-    g_tilde = g * eta0 / v0**2
-    inertia = None if hopper.inertia is None else hopper.inertia / (m * eta0**2)
+    try:  # a denominator that underflows to 0 is a group beyond float range
+        if isinstance(law, LinearSpring):
+            stiffness = law.k * (eta0 * eta0) / kinetic
+        elif isinstance(law, AirSpring | AirSpringLLS):
+            stiffness = law.c / (kinetic * (eta0 * eta0))
+        else:  # refused by _kind above
+            raise TypeError(type(law).__name__)
+        g_tilde = g * eta0 / (v0 * v0)
+        inertia = None if hopper.inertia is None else hopper.inertia / (m * eta0 * eta0)
+    except ZeroDivisionError:
+        raise InvalidParameterError(
+            f"v0 must give finite groups for this hopper; got {show(v0)}"
+        ) from None
     gamma = stiffness / g_tilde if g_tilde > 0.0 else float("inf")
     d_tilde = hopper.d / eta0
+    for name, value in (("k~" if kind == "linear" else "c~", stiffness), ("g~", g_tilde),
+                        ("I~", inertia), ("d~", d_tilde)):  # fmt: skip
+        if value is not None and not math.isfinite(value):
+            raise InvalidParameterError(
+                f"v0 must give finite groups; got {show(v0)}, where {name} = {show(value)}"
+            )
+    if stiffness == 0.0:
+        raise InvalidParameterError(
+            f"v0 must give groups > 0; got {show(v0)}, where the stiffness group underflows to 0"
+        )
     return Groups(
         kind, stiffness, g_tilde, hopper.beta, inertia, d_tilde, gamma, v0, hopper.protocol
     )

@@ -17,10 +17,13 @@ import numpy.typing as npt
 
 from slipfast._progress import progress_callback
 from slipfast._validate import (
+    MAX_CONTINUATION_POINTS,
+    MAX_SEEDS,
     float_array,
-    non_negative_int,
-    positive_int,
+    option,
+    progress_flag,
     real_parameter,
+    size_int,
     thread_count,
     value_range,
 )
@@ -174,7 +177,7 @@ def sheet(
     stiffness : tuple of float
         The range of k̃ or c̃, both > 0.
     g_tilde : array_like
-        The slices' g̃ ≥ 0, one-dimensional.
+        The slices' g̃ ≥ 0, one-dimensional and not empty.
     stance : {"gravity", "gravity-free"}, default "gravity"
         The stance model; the paper includes gravity in stance here (section 4).
     seeds, gap_samples, step, max_points, grid
@@ -195,11 +198,11 @@ def sheet(
     [13.5, 17.57]
 
     """
-    from slipfast.hopper import Hopper, _integrator, _search_grid
+    from slipfast.hopper import Hopper, _gap_samples, _integrator, _search_grid
 
     kinds = {LinearSpring: ("linear", "k_tilde", "k"), AirSpring: ("air", "c_tilde", "c")}
     kinds[AirSpringLLS] = ("air_lls", "c_tilde", "c")
-    if spring not in kinds:
+    if not isinstance(spring, type) or spring not in kinds:
         raise InvalidParameterError(
             "spring must be slipfast.LinearSpring, AirSpring or AirSpringLLS (the class)"
         )
@@ -208,8 +211,9 @@ def sheet(
     if g.ndim != 1 or g.size == 0:
         raise InvalidParameterError("g_tilde must be a non-empty one-dimensional array")
     lo, hi = value_range("stiffness", stiffness)
-    if stance not in ("gravity", "gravity-free"):
-        raise InvalidParameterError(f"stance must be 'gravity' or 'gravity-free'; got {stance!r}")
+    option("stance", stance, ("gravity", "gravity-free"))
+    progress_flag(progress)
+    n_seeds = size_int("seeds", seeds, 1, MAX_SEEDS)
     unit = Hopper(spring(lo), m=1.0, eta0=1.0, beta=real_parameter("beta", beta), g=float(g[0]))
 
     raw = unit._core.sheet(
@@ -218,9 +222,9 @@ def sheet(
         (lo, hi),
         [float(x) for x in g],
         real_parameter("step", step),
-        positive_int("max_points", max_points),
-        positive_int("seeds", seeds),
-        non_negative_int("gap_samples", gap_samples),
+        size_int("max_points", max_points, 2, MAX_CONTINUATION_POINTS),
+        n_seeds,
+        _gap_samples(gap_samples),
         stance,
         _search_grid(stance, grid),
         *_integrator(rtol, atol, max_steps, method),
@@ -228,9 +232,10 @@ def sheet(
         progress_callback(progress, g.size, weight=100_000 if stance == "gravity" else 5_000),
     )
     slices = [diagram_from_core(constant, (lo, hi), d) for d in raw]
-    attrs: dict[str, Any] = {f"{group}_lo": lo, f"{group}_hi": hi, "seeds": seeds}
+    attrs: dict[str, Any] = {f"{group}_lo": lo, f"{group}_hi": hi, "seeds": n_seeds}
     if stance == "gravity":
-        attrs.update(rtol=rtol, atol=atol, max_steps=max_steps, method=method)
+        rtol_f, atol_f, steps, method_s = _integrator(rtol, atol, max_steps, method)
+        attrs.update(rtol=rtol_f, atol=atol_f, max_steps=steps, method=method_s)
     return Sheet(law, group, float(beta), stance, g.copy(), slices, attrs)
 
 
