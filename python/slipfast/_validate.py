@@ -1,7 +1,7 @@
 """Conversion of user inputs into what the core takes, with clear errors.
 
 One helper per kind of argument: real parameters, speeds, sizes and counts, flags, ranges,
-arrays and batches. Messages read "NAME must be RANGE; got VALUE", with
+arrays and batches, pickled states. Messages read "NAME must be RANGE; got VALUE", with
 floats to 6 significant digits (:func:`show`).
 
 The documented upper bounds of the integer arguments are the ``MAX_*`` constants below; each
@@ -12,7 +12,8 @@ from __future__ import annotations
 
 import math
 import numbers
-from collections.abc import Iterable
+import pickle
+from collections.abc import Iterable, Mapping
 from decimal import Decimal
 from typing import Any
 
@@ -278,3 +279,20 @@ def broadcast_points(
     b = np.broadcast_arrays(*converted)
     flat = [np.ascontiguousarray(a.reshape(-1), dtype=np.float64) for a in b]
     return shape, scalar, flat
+
+
+def pickled_state(cls: type, state: Any, fields: tuple[str, ...]) -> dict[str, Any]:
+    """The fields of a pickled ``state`` of ``cls`` (a dict, or slots' ``(None, dict)``).
+
+    slipfast's objects pickle through their constructors (``__reduce__``), with no state; a
+    state comes only from a crafted pickle. Its fields are returned for the constructor to
+    check, and anything else raises ``pickle.UnpicklingError``.
+    """
+    if isinstance(state, tuple) and len(state) == 2 and state[0] is None:
+        state = state[1]
+    if not isinstance(state, Mapping) or set(state) != set(fields):
+        raise pickle.UnpicklingError(
+            f"a pickled {cls.__name__} must hold exactly the fields {', '.join(fields)}; "
+            f"got {show(state)}"
+        )
+    return dict(state)

@@ -31,6 +31,7 @@ from slipfast._validate import (
     flag,
     float_array,
     option,
+    pickled_state,
     product_at_most,
     progress_flag,
     real_parameter,
@@ -173,6 +174,8 @@ class Hopper:
                 "spring must be a slipfast spring law (LinearSpring, AirSpring, AirSpringLLS, "
                 f"CustomSpring, CallableSpring); got {type(spring).__name__}"
             )
+        if getattr(spring, "_core", None) is None:
+            raise TypeError(f"spring {type(spring).__name__} was not built by its constructor")
         if not isinstance(protocol, str):
             raise TypeError(f"protocol must be a string; got {type(protocol).__name__}")
         values = {
@@ -251,6 +254,14 @@ class Hopper:
 
     def __reduce__(self) -> tuple[Any, ...]:
         return (_rebuild_hopper, (self.spring, self._kwargs()))
+
+    def __setstate__(self, state: Any) -> None:
+        # Only a crafted pickle has a state (``__reduce__`` rebuilds through the constructor):
+        # it is checked as the constructor's arguments.
+        fields = pickled_state(Hopper, state, tuple(s for s in self.__slots__ if s != "_core"))
+        built = Hopper(fields.pop("spring"), **fields)
+        for name in self.__slots__:
+            object.__setattr__(self, name, getattr(built, name))
 
     def replace(self, **changes: Any) -> Hopper:
         """Return a copy with some parameters (or the spring) changed."""

@@ -17,7 +17,7 @@ from typing import Any, ClassVar
 import numpy as np
 
 from slipfast import _core as _ext
-from slipfast._validate import FloatArray, float_array, real_parameter
+from slipfast._validate import FloatArray, float_array, pickled_state, real_parameter, show
 
 
 class _Evaluable:
@@ -73,6 +73,13 @@ class _Law(_Evaluable):
 
     def __reduce__(self) -> tuple[type, tuple[float]]:
         return (type(self), (getattr(self, self._param),))
+
+    def __setstate__(self, state: Any) -> None:
+        # Pickles rebuild through the constructor (``__reduce__``): only a crafted pickle has a
+        # state, and it is checked as the constructor's argument.
+        fields = pickled_state(type(self), state, (self._param,))
+        object.__setattr__(self, self._param, fields[self._param])
+        self.__post_init__()
 
 
 @dataclass(frozen=True)
@@ -263,6 +270,16 @@ class CustomSpring(_Evaluable):
     def __reduce__(self) -> tuple[Any, ...]:
         return (_rebuild_custom, (self.expression, dict(self.parameters), self.checked))
 
+    def __setstate__(self, state: Any) -> None:
+        # Only a crafted pickle has a state: it is checked as the constructor's arguments.
+        fields = pickled_state(CustomSpring, state, ("checked", "expression", "parameters"))
+        parameters = fields["parameters"]
+        if not isinstance(parameters, Mapping) or not all(isinstance(k, str) for k in parameters):
+            raise TypeError(f"parameters must map names to numbers; got {show(parameters)}")
+        built = CustomSpring(fields["expression"], checked=fields["checked"], **parameters)
+        for name in self.__slots__:
+            object.__setattr__(self, name, getattr(built, name))
+
 
 def _rebuild_custom(expression: str, parameters: dict[str, float], checked: bool) -> CustomSpring:
     return CustomSpring(expression, checked=checked, **parameters)
@@ -334,6 +351,13 @@ class CallableSpring(_Evaluable):
 
     def __reduce__(self) -> tuple[Any, ...]:
         return (_rebuild_callable, (self.V, self.dV, self.d2V, self.checked))
+
+    def __setstate__(self, state: Any) -> None:
+        # Only a crafted pickle has a state: it is checked as the constructor's arguments.
+        fields = pickled_state(CallableSpring, state, ("V", "checked", "d2V", "dV"))
+        built = CallableSpring(fields["V"], fields["dV"], fields["d2V"], checked=fields["checked"])
+        for name in self.__slots__:
+            object.__setattr__(self, name, getattr(built, name))
 
 
 def _rebuild_callable(
