@@ -12,8 +12,12 @@ The hopper is the paper's Figures 3 and 6 one (k = 100, m = 1, η0 = 1.5, β = 1
 ``eta0``, ``beta``, ``g``, ``d``, ``inertia``, ``protocol``) say otherwise; options override the
 file. ``slipfast reproduce [--out DIR] [--only 3,8a,12] [--quick]`` makes every figure of the
 paper and a report (see :mod:`slipfast.reproduce`). Exit codes: 0 done, 2 bad options or
-parameters (the message names them), 1 a failure to read or write a file, 3 a reproduced
-number that disagrees with the paper beyond its tolerance and no documented slip explains.
+parameters (a one-line message names them), 1 a failure to read or write a file, 3 a
+reproduced number that disagrees with the paper beyond its tolerance and no documented slip
+explains. A hopper file holds at most 1 MiB; each key must have its type (numbers, strings,
+``checked`` a boolean, ``parameters`` a table of numbers) and belong to the spring law in use;
+``--v-range`` and ``--delta-range`` take at most 10^6 points and ``map`` makes at most 10^6
+rows.
 """
 
 from __future__ import annotations
@@ -27,10 +31,11 @@ import sys
 import tomllib
 from collections.abc import Sequence
 from pathlib import Path
-from typing import Any
+from typing import Any, NoReturn
 
 import numpy as np
 
+from slipfast._validate import show
 from slipfast.hopper import Hopper
 from slipfast.pitching import PitchingFixedPoints
 from slipfast.springs import AirSpring, AirSpringLLS, CustomSpring, LinearSpring, Spring
@@ -50,6 +55,19 @@ DEFAULTS: dict[str, Any] = {
 }
 SPRINGS = {"linear": "k", "air": "c", "air-lls": "c", "custom": "expression"}
 HOPPER_KEYS = frozenset(DEFAULTS) | {"c", "expression", "parameters", "checked"}
+NUMBER_KEYS = ("k", "c", "m", "eta0", "beta", "g", "d", "inertia")
+# The keys that belong to one kind of spring law, and the laws they belong to.
+LAW_KEYS = {
+    "k": ("linear",),
+    "c": ("air", "air-lls"),
+    "expression": ("custom",),
+    "parameters": ("custom",),
+    "checked": ("custom",),
+}
+MAX_FILE_BYTES = 1 << 20
+"""The largest hopper file read (1 MiB): a hopper is a dozen keys."""
+MAX_POINTS = 10**6
+"""The most points of ``--v-range``/``--delta-range`` and the most rows of ``map``."""
 
 EXIT_OK, EXIT_IO, EXIT_USAGE, EXIT_DISAGREE = 0, 1, 2, 3
 
@@ -60,6 +78,13 @@ class UsageError(Exception):
 
 class FileFailure(Exception):
     """A file that cannot be read or written: exit code 1."""
+
+
+class _Parser(argparse.ArgumentParser):
+    """argparse with one-line errors: ``slipfast map: argument --v: invalid float value``."""
+
+    def error(self, message: str) -> NoReturn:
+        self.exit(EXIT_USAGE, f"{self.prog}: {message}\n")
 
 
 def _hopper_options(p: argparse.ArgumentParser) -> None:
@@ -93,14 +118,25 @@ def _hopper_options(p: argparse.ArgumentParser) -> None:
 
 
 def _read_file(path: str) -> dict[str, Any]:
+    """The hopper file's keys, each of the right type (the ranges are the library's)."""
+    if not path:
+        raise UsageError("--hopper needs a file name; got ''")
     file = Path(path)
     try:
-        text = file.read_bytes()
+        with file.open("rb") as f:
+            text = f.read(MAX_FILE_BYTES + 1)
     except OSError as err:
-        raise FileFailure(f"cannot read the hopper file {path}: {err.strerror}") from None
+        raise FileFailure(f"cannot read the hopper file {path}: {err.strerror or err}") from None
+    if len(text) > MAX_FILE_BYTES:
+        raise UsageError(f"the hopper file {path} is larger than 1 MiB: not a hopper file")
     try:
-        data = tomllib.loads(text.decode()) if file.suffix == ".toml" else json.loads(text)
-    except (ValueError, UnicodeDecodeError) as err:
+        if file.suffix.lower() == ".toml":
+            data = tomllib.loads(text.decode())
+        else:
+            data = json.loads(text)
+    except RecursionError:
+        raise UsageError(f"the hopper file {path} is nested too deeply") from None
+    except ValueError as err:  # JSON's and TOML's errors, and UnicodeDecodeError
         raise UsageError(f"the hopper file {path} is not valid TOML or JSON: {err}") from None
     if not isinstance(data, dict):
         raise UsageError(f"the hopper file {path} must hold a table of hopper keys")
@@ -110,21 +146,72 @@ def _read_file(path: str) -> dict[str, Any]:
             f"unknown key(s) in {path}: {', '.join(sorted(unknown))}; "
             f"known: {', '.join(sorted(HOPPER_KEYS))}"
         )
+    where = f"in the hopper file {path}"
+    for key, value in data.items():
+        if key in NUMBER_KEYS:
+            if not (key == "inertia" and value is None):
+                data[key] = _number(f"{key} {where}", value)
+        elif key == "checked":
+            if not isinstance(value, bool):
+                raise UsageError(f"checked {where} must be true or false; got {_value(value)}")
+        elif key == "parameters":
+            if not isinstance(value, dict):
+                raise UsageError(f"parameters {where} must be a table of name = number")
+            data[key] = {n: _number(f"parameters.{n} {where}", x) for n, x in value.items()}
+        elif not isinstance(value, str):  # spring, expression, protocol
+            raise UsageError(f"{key} {where} must be a string; got {_value(value)}")
     return data
+
+
+def _value(value: Any) -> str:
+    """A file's value for a message, spelt as in JSON where Python's spelling differs."""
+    if value is None or isinstance(value, bool):
+        return json.dumps(value)
+    return show(value)
+
+
+def _number(what: str, value: Any) -> float:
+    """A number of the hopper file as a float (ints too), or a usage error naming it."""
+    if isinstance(value, bool) or not isinstance(value, int | float):
+        raise UsageError(f"{what} must be a number; got {_value(value)}")
+    try:
+        return float(value)
+    except OverflowError:
+        raise UsageError(
+            f"{what} must be a number within float range; got {_value(value)}"
+        ) from None
+
+
+def _law_keys(law: str, given: dict[str, str]) -> None:
+    """Refuse keys of another kind of spring law (``given``: key -> where it was given)."""
+    for key, where in given.items():
+        laws = LAW_KEYS.get(key)
+        if laws is not None and law not in laws:
+            owners = " or ".join(laws)
+            raise UsageError(f"{where} is for the {owners} spring; this hopper's spring is {law}")
 
 
 def hopper_from(args: argparse.Namespace) -> Hopper:
     """The hopper of the options and ``--hopper`` file, over Figure 3's defaults."""
     values = dict(DEFAULTS)
-    if args.hopper:
-        values.update(_read_file(args.hopper))
+    from_file: dict[str, Any] = {}
+    if args.hopper is not None:
+        from_file = _read_file(args.hopper)
+        values.update(from_file)
+    options: dict[str, str] = {}
     for key in HOPPER_KEYS:
         given = getattr(args, key, None)
         if given is not None:
             values[key] = given
+            options[key] = f"--{key}"
+    if getattr(args, "spring_parameter", None):
+        options["parameters"] = "--spring-parameter"
     law = values["spring"]
     if law not in SPRINGS:
         raise UsageError(f"spring must be one of {', '.join(sorted(SPRINGS))}; got {law!r}")
+    _law_keys(law, options)
+    if "spring" not in options:  # a --spring option overrides the file's law and its keys
+        _law_keys(law, {k: f"{k} in the hopper file {args.hopper}" for k in from_file})
     constant = SPRINGS[law]
     if constant == "c" and values.get("c") is None:
         raise UsageError(f"the {law} spring needs its constant: --c (or c in the hopper file)")
@@ -137,7 +224,7 @@ def hopper_from(args: argparse.Namespace) -> Hopper:
         if law == "custom":
             spring = CustomSpring(
                 values["expression"],
-                checked=bool(values.get("checked", False)),
+                checked=values.get("checked", False),
                 **_parameters(values.get("parameters"), getattr(args, "spring_parameter", None)),
             )
         elif law == "linear":
@@ -182,9 +269,9 @@ def _parameters(table: Any, options: list[str] | None) -> dict[str, float]:
 
 def _range(name: str, lo: float, hi: float, n: float) -> np.ndarray:
     if not (math.isfinite(lo) and math.isfinite(hi) and lo < hi):
-        raise UsageError(f"{name} needs lo < hi, both finite; got {lo}, {hi}")
-    if n != int(n) or n < 2:
-        raise UsageError(f"{name} needs a point count ≥ 2; got {n}")
+        raise UsageError(f"{name} needs lo < hi, both finite; got {lo:.6g}, {hi:.6g}")
+    if not (math.isfinite(n) and n == int(n) and 2 <= n <= MAX_POINTS):
+        raise UsageError(f"{name} needs a whole point count N in [2, 10^6]; got {n:.6g}")
     return np.linspace(lo, hi, int(n))
 
 
@@ -207,6 +294,11 @@ def cmd_map(h: Hopper, args: argparse.Namespace) -> Table:
     else:
         lo, hi = h.touchdown_range
         delta = np.linspace(lo, hi, 12)[1:-1]
+    if v.size * delta.size > MAX_POINTS:
+        raise UsageError(
+            f"map makes a row per speed and angle: at most 10^6 rows; got {v.size} speeds "
+            f"times {delta.size} angles"
+        )
     vv, dd = (a.ravel() for a in np.meshgrid(v, delta, indexing="ij"))
     res = h.return_map(vv, dd, stance=args.stance, derivative=h.d == 0.0)
     sweep = getattr(res, "sweep", None)
@@ -263,7 +355,7 @@ def cmd_lyapunov(h: Hopper, args: argparse.Namespace) -> Table:
 def cmd_bifurcation(h: Hopper, args: argparse.Namespace) -> Table:
     """Bifurcation rows: each located event (saddle node, doubling, gap onset or closing)."""
     lo, hi = args.range
-    d = h.bifurcation_diagram((lo, hi), parameter=args.parameter, stance=args.stance,
+    d = h.bifurcation_diagram((lo, hi), parameter=args.parameter, v=args.v, stance=args.stance,
                               progress=False)  # fmt: skip
     rows: list[list[Any]] = [[b.kind, b.p, b.delta, b.multiplier] for b in d.bifurcations]
     rows += [["gap-onset", float(p), None, None] for p in d.gap_onsets]
@@ -302,7 +394,7 @@ def render(cols: list[str], rows: list[list[Any]], fmt: str) -> str:
 
 def parser() -> argparse.ArgumentParser:
     """The command line."""
-    top = argparse.ArgumentParser(
+    top = _Parser(
         prog="slipfast",
         description="SLIP running model (Ghigliazza et al. 2003): maps, gaits, exponents.",
     )
@@ -334,6 +426,7 @@ def parser() -> argparse.ArgumentParser:
     p = sub.add_parser("bifurcation", help="saddle nodes, doublings and the gap over a range")
     p.add_argument("--range", type=float, nargs=2, required=True, metavar=("LO", "HI"))
     p.add_argument("--parameter", default="v", help="v (default), beta, k, c, g, m, eta0")
+    p.add_argument("--v", type=float, help="the speed, for a --parameter other than v")
     _hopper_options(p)
     p.set_defaults(run=cmd_bifurcation)
 
@@ -350,7 +443,13 @@ def cmd_reproduce(args: argparse.Namespace) -> int:
     """Make the figures and the report; print the comparison table."""
     from slipfast.reproduce import reproduce, selected
 
-    only = None if args.only is None else [x for x in args.only.split(",") if x.strip()]
+    only = None if args.only is None else [x.strip() for x in args.only.split(",")]
+    if only is not None and not all(only):
+        raise UsageError(
+            f"--only takes figure names separated by commas, e.g. 3,8a,12; got {args.only!r}"
+        )
+    if not args.out:
+        raise UsageError("--out needs a directory; got ''")
     try:
         selected(only)
     except ValueError as err:
@@ -380,27 +479,38 @@ def main(argv: Sequence[str] | None = None) -> int:
     try:
         if args.command == "reproduce":
             return cmd_reproduce(args)
+        if args.output is not None:
+            if not args.output:
+                raise UsageError("--output needs a file name; got ''")
+            if Path(args.output).is_dir():
+                raise FileFailure(f"cannot write {args.output}: Is a directory")
         hopper = hopper_from(args)
         cols, rows = args.run(hopper, args)
         text = render(cols, rows, args.format)
-        if args.output:
+        if args.output is not None:
             try:
                 Path(args.output).write_text(text)
             except OSError as err:
-                raise FileFailure(f"cannot write {args.output}: {err.strerror}") from None
+                raise FileFailure(f"cannot write {args.output}: {err.strerror or err}") from None
         else:
             sys.stdout.write(text)
     except UsageError as err:
-        print(f"slipfast {args.command}: {err}", file=sys.stderr)
+        _error(args.command, err)
         return EXIT_USAGE
     except FileFailure as err:
-        print(f"slipfast {args.command}: {err}", file=sys.stderr)
+        _error(args.command, err)
         return EXIT_IO
     except ValueError as err:
         # The library's InvalidParameterError names the parameter and its range.
-        print(f"slipfast {args.command}: {err}", file=sys.stderr)
+        _error(args.command, err)
         return EXIT_USAGE
     return EXIT_OK
+
+
+def _error(command: str, err: Exception) -> None:
+    """One line on stderr: the message's first line (a formula's caret display is dropped)."""
+    first = str(err).strip().splitlines()[0] if str(err).strip() else type(err).__name__
+    print(f"slipfast {command}: {first.rstrip(':')}", file=sys.stderr)
 
 
 def main_exit() -> None:

@@ -22,6 +22,7 @@ from typing import Any
 import numpy as np
 
 from slipfast._progress import AUTO_THRESHOLD, progress_callback
+from slipfast._validate import progress_flag, show
 from slipfast.exceptions import InvalidParameterError
 from slipfast.hopper import Hopper
 from slipfast.pitching import PitchingFixedPoints
@@ -449,16 +450,29 @@ FIGURES: dict[str, tuple[str, Maker, tuple[float, float]]] = {
 
 
 def selected(only: Iterable[str] | None) -> list[str]:
-    """The figure keys of ``only`` ("8" stands for 8a and 8b), in the paper's order."""
+    """The figure keys of ``only`` ("8" stands for 8a and 8b), in the paper's order.
+
+    ``only`` is None (every figure) or an iterable of figure names such as ``["3", "8a"]``;
+    a string, a name that is not a string, and an empty selection are refused.
+    """
     if only is None:
         return list(FIGURES)
+    if isinstance(only, str | bytes):
+        raise TypeError(f"only must be a list of figure names such as ['3', '8a']; got {only!r}")
     keys: list[str] = []
-    for raw in only:
+    names = list(only)
+    if not names:
+        raise InvalidParameterError(
+            f"only must name at least one figure; known: {', '.join(FIGURES)}"
+        )
+    for raw in names:
+        if not isinstance(raw, str):
+            raise TypeError(f"only must hold figure names (str); got {type(raw).__name__}")
         name = raw.strip().lower().removeprefix("fig").removeprefix("ure").strip()
         match = [k for k in FIGURES if k == name or (k.rstrip("ab") == name and k != name)]
         if not match:
             raise InvalidParameterError(
-                f"unknown figure {raw!r}; known: {', '.join(FIGURES)} (8 means 8a and 8b)"
+                f"unknown figure {show(raw)}; known: {', '.join(FIGURES)} (8 means 8a and 8b)"
             )
         keys.extend(k for k in match if k not in keys)
     return [k for k in FIGURES if k in keys]
@@ -471,8 +485,10 @@ def reproduce(
     """Make the figures ``only`` (default all) in ``out`` and write the report there.
 
     Returns the figures made, with their comparisons. Raises ``InvalidParameterError`` for an
-    unknown figure and ``OSError`` for a directory that cannot be written.
+    unknown figure or an empty selection, ``TypeError`` for a ``progress`` that is not a bool or
+    None, and ``OSError`` for a directory that cannot be written.
     """
+    progress = progress_flag(progress)
     import matplotlib
 
     matplotlib.use("Agg")
