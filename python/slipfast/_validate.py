@@ -115,6 +115,15 @@ def real_parameter(name: str, value: Any) -> float:
         ) from None
 
 
+def finite_real(name: str, value: Any, at_least: float | None = None) -> float:
+    """A finite real number (at least ``at_least`` if given), for the checks the core leaves."""
+    x = real_parameter(name, value)
+    if not math.isfinite(x) or (at_least is not None and x < at_least):
+        words = "finite" if at_least is None else f"finite and >= {show(at_least)}"
+        raise InvalidParameterError(f"{name} must be {words}; got {show(x)}")
+    return x
+
+
 def speed(name: str, value: Any, m: float) -> float:
     """A speed, checked by the core's rule: finite and > 0, with m v² in [1e-300, 1e300].
 

@@ -28,6 +28,7 @@ from slipfast._validate import (
     MAX_STRIDES,
     bound_text,
     broadcast_points,
+    finite_real,
     flag,
     float_array,
     option,
@@ -309,12 +310,18 @@ class Hopper:
         if k_tilde is not None:
             if air_lls:
                 raise InvalidParameterError("air_lls applies to c_tilde (an air spring)")
-            spring = LinearSpring(k_tilde)
+            spring = LinearSpring(real_parameter("k_tilde", k_tilde))
         else:
-            assert c_tilde is not None
-            spring = AirSpringLLS(c_tilde) if air_lls else AirSpring(c_tilde)
+            c = real_parameter("c_tilde", c_tilde)
+            spring = AirSpringLLS(c) if air_lls else AirSpring(c)
+        inertia = None if inertia_tilde is None else real_parameter("inertia_tilde", inertia_tilde)
         return unit_hopper(
-            spring, g=g_tilde, beta=beta, d=d_tilde, inertia=inertia_tilde, protocol=protocol
+            spring,
+            g=real_parameter("g_tilde", g_tilde),
+            beta=beta,
+            d=real_parameter("d_tilde", d_tilde),
+            inertia=inertia,
+            protocol=protocol,
         )
 
     def groups(self, v0: float) -> Groups:
@@ -720,7 +727,8 @@ class Hopper:
         E = ½ m v² + ½ I θ̇² + m g y_G, with the potential measured from the ground (the
         spring is at rest length at touchdown) and y_G the touchdown height of the centre of
         mass: η0 sin β − d cos θ (inertial protocol) or η0 sin(β − θ) − d cos θ (body
-        protocol). Conserved by every map.
+        protocol). Conserved by every map. ``v`` must be finite and ≥ 0, ``theta`` and
+        ``omega`` finite, and the energy finite (``InvalidParameterError`` otherwise).
 
         Examples
         --------
@@ -730,14 +738,20 @@ class Hopper:
         18.406329
 
         """
-        v = real_parameter("v", v)
-        theta = real_parameter("theta", theta)
-        omega = real_parameter("omega", omega)
+        v = finite_real("v", v, at_least=0.0)
+        theta = finite_real("theta", theta)
+        omega = finite_real("omega", omega)
         if not self.pitching and (theta != 0.0 or omega != 0.0):
             raise InvalidParameterError(
                 "theta and omega are the pitch state of a pitching hopper (d > 0)"
             )
-        return float(self._core.touchdown_energy(v, theta, omega))
+        e = float(self._core.touchdown_energy(v, theta, omega))
+        if not math.isfinite(e):
+            raise InvalidParameterError(
+                f"v, theta, omega must give a finite energy; got v = {show(v)}, theta = "
+                f"{show(theta)}, omega = {show(omega)} (energy {show(e)})"
+            )
+        return e
 
     def _level_speed(self, v: Any, energy: Any) -> float | None:
         """The speed of a search, checked: ``v``, or for d = 0 the speed at ``energy``.
