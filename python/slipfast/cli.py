@@ -143,7 +143,7 @@ def _read_file(path: str) -> dict[str, Any]:
     unknown = set(data) - HOPPER_KEYS
     if unknown:
         raise UsageError(
-            f"unknown key(s) in {path}: {', '.join(sorted(unknown))}; "
+            f"unknown key(s) in {path}: {', '.join(repr(k) for k in sorted(unknown))}; "
             f"known: {', '.join(sorted(HOPPER_KEYS))}"
         )
     where = f"in the hopper file {path}"
@@ -157,10 +157,15 @@ def _read_file(path: str) -> dict[str, Any]:
         elif key == "parameters":
             if not isinstance(value, dict):
                 raise UsageError(f"parameters {where} must be a table of name = number")
-            data[key] = {n: _number(f"parameters.{n} {where}", x) for n, x in value.items()}
+            data[key] = {n: _number(f"{_parameter(n)} {where}", x) for n, x in value.items()}
         elif not isinstance(value, str):  # spring, expression, protocol
             raise UsageError(f"{key} {where} must be a string; got {_value(value)}")
     return data
+
+
+def _parameter(name: str) -> str:
+    """A custom spring's parameter as named in messages: ``parameters.k`` (or quoted)."""
+    return f"parameters.{name}" if name.isidentifier() else f"parameters[{name!r}]"
 
 
 def _value(value: Any) -> str:
