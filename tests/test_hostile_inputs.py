@@ -387,11 +387,6 @@ def test_flags_take_a_bool(flag):
 # ------------------------------------------------------------------------ NaN in a batch
 
 
-@pytest.mark.xfail(
-    reason="a core change: sweep_batch and turning_point_batch raise on NaN (check_range in "
-    "slip-core's evaluate.rs) instead of giving that point NaN; remove this marker with it",
-    raises=InvalidParameterError,
-)
 @pytest.mark.parametrize("which", ["v", "delta"])
 def test_one_nan_in_a_sweep_batch_gives_that_point_nan(which):
     """Item 10: a NaN in a batch of sweep angles raised for the whole batch, where the maps
@@ -403,6 +398,8 @@ def test_one_nan_in_a_sweep_batch_gives_that_point_nan(which):
         out = f(v, delta)
         assert math.isnan(out[1])
         np.testing.assert_array_equal(np.delete(out, 1), f(np.delete(v, 1), np.delete(delta, 1)))
+        # A scalar NaN is NaN too, as a map's is NAN_INPUT.
+        assert math.isnan(f(float(v[1]), float(delta[1])))
 
 
 # ------------------------------------------------------------------------ pickles

@@ -55,7 +55,6 @@ def hopper(**kw):
         (lambda: hopper().return_map(math.inf, 0.3), "v", "finite"),
         (lambda: hopper().return_map(5.0, math.inf), "delta", "finite"),
         (lambda: hopper().sweep_angle(5.0, 1.3), "delta", "[beta - pi/2, beta]"),
-        (lambda: hopper().sweep_angle(5.0, math.nan), "delta", "[beta - pi/2, beta]"),
         (lambda: hopper().sweep_angle(0.0, 0.3), "v", "> 0"),
         (lambda: hopper().turning_point(5.0, -1.0), "delta", "[beta - pi/2, beta]"),
         (lambda: hopper().return_map(5.0, 0.3, n_threads=0), "n_threads", "positive"),

@@ -378,10 +378,10 @@ class Hopper:
         Parameters
         ----------
         v : float or array_like
-            Touchdown speed, finite and > 0.
+            Touchdown speed, finite and > 0; a NaN speed gives NaN for that point.
         delta : float or array_like
             Touchdown angle below the horizontal, in the closed range [β − π/2, β]; at both
-            ends Δψ is its limit 0. Broadcasts against ``v``.
+            ends Δψ is its limit 0; NaN gives NaN. Broadcasts against ``v``.
         derivative : bool, default False
             Also return the exact ∂Δψ/∂δ (forward-mode dual numbers through the turning-point
             solve and the quadrature).

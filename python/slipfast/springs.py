@@ -176,10 +176,13 @@ class CustomSpring(_Evaluable):
     ------
     InvalidParameterError
         (a ``ValueError``) for a syntax error (the message points at the character), an
-        unknown name, a parameter that is not finite, given twice, reserved or unused. Building
-        a hopper raises it too where V, V′ or V″ is not finite at one of 312 leg lengths in
-        (0, η0], where V(η0) ≠ 0 (a spring at rest stores no energy, so touchdown and liftoff
-        conserve kinetic energy), and, with ``checked``, where the force pulls.
+        unknown name, a parameter that is not finite, given twice, reserved or unused, and for
+        a formula longer than 10 000 characters or nesting more than 256 operations, calls and
+        ``if`` expressions in one another (a sum of n terms nests n − 1), far beyond any real
+        law (the message names the limit and the position). Building a hopper raises it too
+        where V, V′ or V″ is not finite at one of 312 leg lengths in (0, η0], where V(η0) ≠ 0
+        (a spring at rest stores no energy, so touchdown and liftoff conserve kinetic energy),
+        and, with ``checked``, where the force pulls.
 
     Examples
     --------

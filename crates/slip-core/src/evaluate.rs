@@ -14,6 +14,10 @@ use crate::status::Status;
 use crate::sweep::{in_closed_range, sweep_angle, turning_point};
 use num_dual::Dual64;
 
+/// The most iterations of any loop whose count the user sets (integration steps, strides of
+/// an orbit): they cost time, not memory, and 10¹² is beyond any sensible run.
+pub const MAX_ITERATIONS: usize = 1_000_000_000_000;
+
 /// Points per chunk between progress records (about a millisecond of work).
 pub const CHUNK: usize = 4096;
 
@@ -227,6 +231,13 @@ pub fn check_stance_options(opts: &StanceOptions) -> Result<(), Error> {
             range: ">= 1e-15 (below that rounding errors dominate)",
         });
     }
+    if !(1..=MAX_ITERATIONS).contains(&opts.limits.max_steps) {
+        return Err(Error::InvalidParameter {
+            name: "max_steps",
+            value: opts.limits.max_steps as f64,
+            range: "an integer in [1, 1e12]",
+        });
+    }
     Ok(())
 }
 
@@ -277,7 +288,9 @@ pub fn sweep_batch<S: Spring>(
     }
     let derivative = derivatives.is_some();
     let eval = |i: usize| {
-        if derivative {
+        if v[i].is_nan() || delta[i].is_nan() {
+            (f64::NAN, f64::NAN)
+        } else if derivative {
             let (vi, di) = seeded(v[i], delta[i]);
             let r = sweep_angle(hopper, vi, di);
             (r.re, r.eps)
@@ -298,6 +311,7 @@ pub fn sweep_batch<S: Spring>(
 }
 
 /// Valid inputs must give finite results; where they do not, say so instead of returning NaN.
+/// A NaN input gives NaN (as the maps give it a status).
 fn overflow_check(
     what: &'static str,
     v: &[f64],
@@ -306,7 +320,7 @@ fn overflow_check(
 ) -> Result<(), Error> {
     match values
         .zip(v.iter().zip(delta))
-        .find(|(x, _)| !x.is_finite())
+        .find(|(x, (v, d))| !x.is_finite() && !v.is_nan() && !d.is_nan())
     {
         Some((_, (&v, &delta))) => Err(Error::Overflow { what, v, delta }),
         None => Ok(()),
@@ -325,6 +339,9 @@ pub fn turning_point_batch<S: Spring>(
     let beta = hopper.params().beta;
     let eval = |i: usize| {
         let d = delta[i];
+        if v[i].is_nan() || d.is_nan() {
+            return f64::NAN;
+        }
         if d == beta || d == beta - std::f64::consts::FRAC_PI_2 {
             // The limits: no compression at glancing contact; at δ = β the radial bounce.
             return if d == beta {
@@ -348,7 +365,7 @@ pub fn turning_point_batch<S: Spring>(
 fn check_range<S: Spring>(hopper: &Hopper<S>, v: &[f64], delta: &[f64]) -> Result<(), Error> {
     check_lengths(v, delta)?;
     let m = hopper.params().m;
-    if let Some(&bad) = v.iter().find(|&&x| !valid_speed(m, x)) {
+    if let Some(&bad) = v.iter().find(|&&x| !x.is_nan() && !valid_speed(m, x)) {
         return Err(Error::InvalidParameter {
             name: "v",
             value: bad,
@@ -356,7 +373,10 @@ fn check_range<S: Spring>(hopper: &Hopper<S>, v: &[f64], delta: &[f64]) -> Resul
         });
     }
     let beta = hopper.params().beta;
-    if let Some(&bad) = delta.iter().find(|&&d| !in_closed_range(beta, d)) {
+    if let Some(&bad) = delta
+        .iter()
+        .find(|&&d| !d.is_nan() && !in_closed_range(beta, d))
+    {
         return Err(Error::InvalidParameter {
             name: "delta",
             value: bad,

@@ -573,11 +573,11 @@ pub fn gap_onset_speed<S: Spring>(
     grid: usize,
     exec: &Executor,
 ) -> Result<Option<f64>, Error> {
-    if !(2..=MAX_GRID).contains(&grid) {
+    if !(16..=MAX_GRID).contains(&grid) {
         return Err(Error::InvalidParameter {
             name: "grid",
             value: grid as f64,
-            range: "an integer in [2, 10000000]",
+            range: "an integer in [16, 10000000]",
         });
     }
     lowest_speed(v_lo, v_hi, scan, exec, &|v| {

@@ -116,11 +116,11 @@ pub fn exponents<S: Spring>(
             "v, delta0 and the output must have the same length",
         ));
     }
-    if rule.n_max < 2 {
+    if !(2..=crate::evaluate::MAX_ITERATIONS).contains(&rule.n_max) {
         return Err(Error::InvalidParameter {
             name: "n_max",
             value: rule.n_max as f64,
-            range: "an integer >= 2",
+            range: "an integer in [2, 1e12]",
         });
     }
     if !(rule.tol.is_finite() && rule.tol > 0.0) {

@@ -65,6 +65,13 @@ pub const MAX_POINTS: usize = 100_000_000;
 /// before they allocate the output.
 pub fn check_size(n: usize, sampling: &Sampling) -> Result<(), Error> {
     let keep = sampling.keep;
+    if sampling.transient > crate::evaluate::MAX_ITERATIONS {
+        return Err(Error::InvalidParameter {
+            name: "transient",
+            value: sampling.transient as f64,
+            range: "an integer in [0, 1e12]",
+        });
+    }
     if keep == 0 || keep > MAX_POINTS {
         return Err(Error::InvalidParameter {
             name: "keep",

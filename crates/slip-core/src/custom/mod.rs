@@ -9,7 +9,7 @@
 pub mod parse;
 pub mod tape;
 
-use crate::error::Error;
+use crate::error::{Error, short};
 use crate::scalar::Scalar;
 use crate::spring::{Kinetic, Spring};
 use num_dual::{Dual2_64, Dual3_64, Dual64};
@@ -124,7 +124,8 @@ impl CustomSpring {
             }
             if !value.is_finite() {
                 return Err(Error::InvalidLaw(format!(
-                    "parameter {name} must be finite; got {value}"
+                    "parameter {name} must be finite; got {}",
+                    short(value)
                 )));
             }
             names.push(name.to_owned());
@@ -431,8 +432,13 @@ pub fn validate<S: Spring>(law: &S, eta0: f64, checked: bool, what: &str) -> Res
         let (v, dv, d2v) = at(eta);
         if !(v.is_finite() && dv.is_finite() && d2v.is_finite()) {
             return Err(Error::InvalidLaw(format!(
-                "{what} is not finite at eta = {eta:e} (eta0 = {eta0}): V = {v}, V' = {dv}, \
-                 V'' = {d2v}; a leg-spring law must be finite with finite derivatives on (0, eta0]"
+                "{what} is not finite at eta = {} (eta0 = {}): V = {}, V' = {}, V'' = {}; a \
+                 leg-spring law must be finite with finite derivatives on (0, eta0]",
+                short(eta),
+                short(eta0),
+                short(v),
+                short(dv),
+                short(d2v)
             )));
         }
         if eta >= 0.5 * eta0 {
@@ -440,16 +446,21 @@ pub fn validate<S: Spring>(law: &S, eta0: f64, checked: bool, what: &str) -> Res
         }
         if checked && eta < eta0 && dv >= 0.0 {
             return Err(Error::InvalidLaw(format!(
-                "{what} does not push the leg outwards at eta = {eta:e} (eta0 = {eta0}): \
-                 V' = {dv} >= 0 (checked=True asks for V' < 0 on (0, eta0))"
+                "{what} does not push the leg outwards at eta = {} (eta0 = {}): V' = {} >= 0 \
+                 (checked=True asks for V' < 0 on (0, eta0))",
+                short(eta),
+                short(eta0),
+                short(dv)
             )));
         }
     }
     let v0 = at(eta0).0;
     if v0.abs() > 64.0 * f64::EPSILON * scale {
         return Err(Error::InvalidLaw(format!(
-            "{what} stores energy at rest length: V(eta0) = {v0} at eta0 = {eta0}, where it must \
-             be 0 (subtract V(eta0), so that touchdown and liftoff conserve kinetic energy)"
+            "{what} stores energy at rest length: V(eta0) = {} at eta0 = {}, where it must be 0 \
+             (subtract V(eta0), so that touchdown and liftoff conserve kinetic energy)",
+            short(v0),
+            short(eta0)
         )));
     }
     Ok(())
