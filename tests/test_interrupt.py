@@ -11,9 +11,12 @@ that did not stop in time before (an orbit of 3e7 strides, a grid of 1e7 points,
 from __future__ import annotations
 
 import json
+import os
+import signal
 import subprocess
 import sys
 import textwrap
+import time
 
 import pytest
 
@@ -152,3 +155,20 @@ def test_ctrl_c_during_progress_bars_too():
     r = run_case("AIR.lyapunov(np.linspace(1.6, 1.7, 8), n_max=10**9, full=True, progress=True)")
     assert r["outcome"] == "interrupted", r
     assert r["latency"] <= LATENCY, r
+
+
+def test_ctrl_c_stops_the_command_with_one_line_and_code_130():
+    command = ["lyapunov", "--v-range", "4", "6", "4", "--n-max", "1000000000", "--tol", "1e-300"]
+    proc = subprocess.Popen(
+        [sys.executable, "-c", "from slipfast.cli import main_exit; main_exit()", *command],
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+        text=True,
+    )
+    time.sleep(2.0)
+    os.kill(proc.pid, signal.SIGINT)
+    sent = time.perf_counter()
+    _, err = proc.communicate(timeout=60)
+    assert time.perf_counter() - sent <= 2 * LATENCY
+    assert proc.returncode == 130, err
+    assert err.strip() == "slipfast: interrupted"

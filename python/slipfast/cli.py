@@ -14,7 +14,7 @@ file. ``slipfast reproduce [--out DIR] [--only 3,8a,12] [--quick]`` makes every 
 paper and a report (see :mod:`slipfast.reproduce`). Exit codes: 0 done, 2 bad options or
 parameters (a one-line message names them), 1 a failure to read or write a file, 3 a
 reproduced number that disagrees with the paper beyond its tolerance and no documented slip
-explains. A hopper file holds at most 1 MiB; each key must have its type (numbers, strings,
+explains, 130 interrupted (Ctrl-C). A hopper file holds at most 1 MiB; each key must have its type (numbers, strings,
 ``checked`` a boolean, ``parameters`` a table of numbers) and belong to the spring law in use;
 ``--v-range`` and ``--delta-range`` take at most 10^6 points and ``map`` makes at most 10^6
 rows.
@@ -70,6 +70,7 @@ MAX_POINTS = 10**6
 """The most points of ``--v-range``/``--delta-range`` and the most rows of ``map``."""
 
 EXIT_OK, EXIT_IO, EXIT_USAGE, EXIT_DISAGREE = 0, 1, 2, 3
+EXIT_INTERRUPT = 130
 
 
 class UsageError(Exception):
@@ -519,8 +520,16 @@ def _error(command: str, err: Exception) -> None:
 
 
 def main_exit() -> None:
-    """The installed ``slipfast`` command: :func:`main`'s code as the process's exit status."""
-    sys.exit(main())
+    """The installed ``slipfast`` command: :func:`main`'s code as the process's exit status.
+
+    Ctrl-C stops it with one line and the shell's code for an interrupt, 130 (128 + SIGINT).
+    """
+    try:
+        code = main()
+    except KeyboardInterrupt:
+        print("slipfast: interrupted", file=sys.stderr)
+        code = EXIT_INTERRUPT
+    sys.exit(code)
 
 
 if __name__ == "__main__":
