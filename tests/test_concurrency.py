@@ -177,3 +177,37 @@ def test_keyboard_interrupt_and_system_exit_in_a_spring_function_are_not_value_e
     assert _raise_inside_callable("SystemExit(3)") == "raised SystemExit"
     # An ordinary error is a ValueError naming the function, chained to the original.
     assert _raise_inside_callable("ZeroDivisionError()") == "ValueError ZeroDivisionError"
+
+
+NESTED = textwrap.dedent(
+    """
+    import numpy as np
+    from slipfast import CustomSpring, Hopper, LinearSpring
+
+    inner = Hopper(LinearSpring(100.0), eta0=1.5, beta=1.0)
+    probe = np.full(70, 8.0)
+    calls = []
+
+    def dV(e):
+        # A spring function that itself runs a batch on the pool (and a watched one).
+        calls.append(inner.return_map(probe, 0.3, stance="gravity").delta[0])
+        return -100.0 * (1.5 - e)
+
+    law = CustomSpring.from_callables(lambda e: 50.0 * (1.5 - e) ** 2, dV, lambda e: 100.0)
+    outer = Hopper(law, eta0=1.5, beta=1.0)
+    # Four points run on the calling thread, 65 on another one (watched): both nest.
+    for n in (4, 65):
+        r = outer.return_map(np.full(n, 8.0), 0.3, stance="gravity")
+    ref = inner.return_map(8.0, 0.3, stance="gravity")
+    assert abs(r.delta[0] - ref.delta) < 1e-9, (r.delta[0], ref.delta)
+    assert len(set(calls)) == 1
+    print("ok", len(calls))
+    """
+)
+
+
+def test_a_spring_function_may_call_slipfast_without_a_deadlock():
+    proc = subprocess.run(
+        [sys.executable, "-c", NESTED], capture_output=True, text=True, timeout=300
+    )
+    assert proc.returncode == 0 and proc.stdout.startswith("ok"), proc.stderr[-3000:]

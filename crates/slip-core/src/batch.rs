@@ -189,6 +189,37 @@ impl Executor {
         }
     }
 
+    /// Runs `job` on a thread of this executor's pool (rayon's global pool for an inline one)
+    /// while `watch` runs on the calling thread, and returns the job's result once both are
+    /// done: `watch` should wait for the job (polling whatever the caller must, and asking the
+    /// control to stop), then return. The job's thread is one the pool keeps, so this costs a
+    /// hand-over, not a thread's creation. The job is given back (`Err`) when the calling thread
+    /// is itself one of rayon's workers: waiting there could hold up the pool the job needs (a
+    /// pool of one thread would never start it), so the caller must run it some other way.
+    pub fn beside<R: Send, J: FnOnce() -> R + Send>(
+        &self,
+        job: J,
+        watch: impl FnOnce(),
+    ) -> Result<R, J> {
+        if rayon::current_thread_index().is_some() {
+            return Err(job);
+        }
+        let mut out = None;
+        let slot = &mut out;
+        match &self.threads {
+            Threads::Pool(p) => p.in_place_scope(|s| {
+                s.spawn(move |_| *slot = Some(job()));
+                watch();
+            }),
+            Threads::Global | Threads::Inline => rayon::in_place_scope(|s| {
+                s.spawn(move |_| *slot = Some(job()));
+                watch();
+            }),
+        }
+        // The scope ends only once the job has run.
+        Ok(out.expect("the scope waits for its job"))
+    }
+
     /// `f` of every item, in parallel, in order; `Err(Error::Interrupted)` (with the remaining
     /// items skipped) once a stop is asked for.
     pub fn map<T: Sync, R: Send, F: Fn(&T) -> R + Sync>(

@@ -3,10 +3,12 @@
 //! loops, progress is reported, and a panic becomes a `RuntimeError` instead of a
 //! `PanicException`.
 //!
-//! Long work runs on a thread of its own while the calling thread waits with the GIL released
-//! and wakes every [`POLL`] to run `check_signals` (which only the main thread can do: it is
-//! where Python runs its signal handlers) and the progress callback; on a Ctrl-C it stops the
-//! core's [`Control`] and waits for the work to notice. Short work runs on the calling thread.
+//! Long work runs on another thread (one of the pool's, handed the job, or a thread of its own
+//! when the caller is a pool worker itself) while the calling thread waits with the GIL
+//! released and wakes every [`POLL`] to run `check_signals` (which only the main thread can do:
+//! it is where Python runs its signal handlers) and the progress callback; on a Ctrl-C it stops
+//! the core's [`Control`] and waits for the work to notice. Short work runs on the calling
+//! thread.
 
 use crate::callable::Scope;
 use crate::errors::to_py;
@@ -21,8 +23,7 @@ use std::time::Duration;
 /// How often a waiting caller checks for Ctrl-C and reports progress.
 const POLL: Duration = Duration::from_millis(25);
 
-/// The stack of the thread that runs long work: generous, as the main thread's, for deep
-/// (but bounded) recursions in user formulas.
+/// The stack of a thread started for long work (when the caller is a pool worker itself).
 const STACK: usize = 16 << 20;
 
 /// The signal that a job finished, which the waiting caller can wait for with a timeout.
@@ -115,7 +116,7 @@ pub fn run_here<T: Send>(
     settle(None, outcome)
 }
 
-/// Runs long work on a thread of its own, watched: see the module's documentation.
+/// Runs long work on another thread, watched: see the module's documentation.
 /// `progress(done)` is called with the units of work the core records as done, when they
 /// change, and once at the end.
 pub fn run_watched<T: Send>(
@@ -127,58 +128,91 @@ pub fn run_watched<T: Send>(
     let control = Arc::new(Control::new());
     let exec = work.exec.with_control(control.clone());
     let finished = Finished::default();
-    std::thread::scope(|s| {
-        let ctl = control.clone();
-        let finished = &finished;
-        let body = move || {
-            let outcome = if work.python_law {
-                // One thread state for the whole job: without it each evaluation would create
-                // and destroy one.
-                Python::attach(|py| py.detach(|| guarded(ctl, || job(&exec))))
-            } else {
-                guarded(ctl, || job(&exec))
-            };
-            finished.set();
-            outcome
+    let mut watcher = Watcher {
+        py,
+        control: &control,
+        progress,
+        interrupt: None,
+        reported: None,
+    };
+    let (ctl, exec_ref, finished_ref) = (control.clone(), &exec, &finished);
+    let body = move || {
+        let outcome = if work.python_law {
+            // One thread state for the whole job: without it each evaluation would create and
+            // destroy one.
+            Python::attach(|py| py.detach(|| guarded(ctl, || job(exec_ref))))
+        } else {
+            guarded(ctl, || job(exec_ref))
         };
-        let handle = std::thread::Builder::new()
-            .name("slipfast-call".into())
-            .stack_size(STACK)
-            .spawn_scoped(s, body)
-            .map_err(|e| PyRuntimeError::new_err(format!("could not start a thread: {e}")))?;
-        let mut interrupt: Option<PyErr> = None;
-        let mut reported = None;
-        let mut report = |interrupt: &mut Option<PyErr>| {
-            let Some(cb) = progress else { return };
-            let done = control.done();
-            if reported != Some(done) {
-                reported = Some(done);
-                if let Err(e) = cb.call1((done,)) {
-                    control.stop();
-                    *interrupt = Some(e);
-                }
-            }
-        };
-        loop {
-            if py.detach(|| finished.wait(POLL)) {
-                break;
-            }
-            if interrupt.is_some() {
+        finished_ref.set();
+        outcome
+    };
+    // A thread of the pool, unless the caller is one of its workers, or the law calls Python:
+    // a spring function may call slipfast, and its call would then wait on a pool that its
+    // own worker holds up. Those get a thread of their own.
+    let handed = match work.python_law {
+        true => Err(body),
+        false => exec.beside(body, || watcher.wait(&finished)),
+    };
+    let outcome = match handed {
+        Ok(outcome) => outcome,
+        Err(body) => std::thread::scope(|s| {
+            let handle = std::thread::Builder::new()
+                .name("slipfast-call".into())
+                .stack_size(STACK)
+                .spawn_scoped(s, body)
+                .map_err(|e| PyRuntimeError::new_err(format!("could not start a thread: {e}")))?;
+            watcher.wait(&finished);
+            Ok::<_, PyErr>(
+                py.detach(|| handle.join())
+                    .unwrap_or_else(|payload| (Err(payload), None)),
+            )
+        })?,
+    };
+    if watcher.interrupt.is_none() && matches!(outcome.0, Ok(Ok(_))) {
+        watcher.report();
+    }
+    settle(watcher.interrupt, outcome)
+}
+
+/// The calling thread's side of watched work: Ctrl-C and progress while it waits.
+struct Watcher<'a, 'py> {
+    py: Python<'py>,
+    control: &'a Control,
+    progress: Option<&'a Bound<'py, PyAny>>,
+    /// The error that stopped the work: a signal handler's (`KeyboardInterrupt`) or the
+    /// progress callback's.
+    interrupt: Option<PyErr>,
+    reported: Option<usize>,
+}
+
+impl Watcher<'_, '_> {
+    /// Waits for `finished`, with the GIL released, waking every [`POLL`] to check for signals
+    /// and report progress; the first error stops the work (which is still waited for).
+    fn wait(&mut self, finished: &Finished) {
+        while !self.py.detach(|| finished.wait(POLL)) {
+            if self.interrupt.is_some() {
                 continue;
             }
-            if let Err(e) = py.check_signals() {
-                control.stop();
-                interrupt = Some(e);
+            if let Err(e) = self.py.check_signals() {
+                self.control.stop();
+                self.interrupt = Some(e);
                 continue;
             }
-            report(&mut interrupt);
+            self.report();
         }
-        let outcome = py
-            .detach(|| handle.join())
-            .unwrap_or_else(|payload| (Err(payload), None));
-        if interrupt.is_none() && matches!(outcome.0, Ok(Ok(_))) {
-            report(&mut interrupt);
+    }
+
+    /// Calls the progress callback with the work done, if it changed.
+    fn report(&mut self) {
+        let Some(cb) = self.progress else { return };
+        let done = self.control.done();
+        if self.reported != Some(done) {
+            self.reported = Some(done);
+            if let Err(e) = cb.call1((done,)) {
+                self.control.stop();
+                self.interrupt = Some(e);
+            }
         }
-        settle(interrupt, outcome)
-    })
+    }
 }
