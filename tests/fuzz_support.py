@@ -164,11 +164,31 @@ def check_map(result: Any, step: dict[str, Any], ctx: dict[str, Any]) -> None:
     result.ok  # noqa: B018
 
 
+def _nan_inputs(step: dict[str, Any], ctx: dict[str, Any]) -> Any:
+    """Where a sweep angle's or turning point's inputs (v, delta) are NaN, broadcast; or None.
+
+    Those points are NaN by documentation (the maps give them ``Status.NAN_INPUT``).
+    """
+    args = step.get("args", [])
+    if step.get("entry") not in ("Hopper.sweep_angle", "Hopper.turning_point") or len(args) < 2:
+        return None
+    ns = ctx.get("ns", {})
+    v, d = (np.asarray(eval(compile(a, "<fuzz-argument>", "eval"), ns), float) for a in args[:2])
+    return np.isnan(v) | np.isnan(d)
+
+
 def check_finite(result: Any, step: dict[str, Any], ctx: dict[str, Any]) -> None:
-    """A value without a status (a sweep angle, an energy): it must be finite."""
+    """A value without a status (a sweep angle, an energy): finite, but NaN for NaN inputs."""
+    nan_in = _nan_inputs(step, ctx)
     for i, x in enumerate(result if isinstance(result, tuple) else (result,)):
         if not isinstance(x, float | np.ndarray):
             raise Violation(f"result[{i}] is a {type(x).__name__}")
+        if nan_in is not None and np.any(nan_in):
+            a = np.broadcast_to(np.asarray(x), np.broadcast_shapes(np.shape(x), nan_in.shape))
+            mask = np.broadcast_to(nan_in, a.shape)
+            if not np.all(np.isnan(a[mask])):
+                raise Violation(f"result[{i}] is not NaN for a NaN input: {_short(x)}")
+            x = a[~mask]
         _finite(f"result[{i}]", x)
 
 
@@ -374,10 +394,19 @@ def check_agree(result: Any, step: dict[str, Any], ctx: dict[str, Any]) -> None:
                 _same(f"point {i} batch vs alone: {name}", value, alone)
         else:
             _same(f"point {i} batch vs alone", got, p)
-    for r in (one, *points):
+    nan_inputs = step.get("nan_inputs", [])
+    for i, r in enumerate((one, *points)):
         if hasattr(r, "status"):
             check_map(r, step, ctx)
-        else:
+        elif i == 0:
+            keep = np.ones(np.shape(r if not isinstance(r, tuple) else r[0]), dtype=bool)
+            keep[nan_inputs] = False
+            parts = r if isinstance(r, tuple) else (r,)
+            check_finite(tuple(np.asarray(x)[keep] for x in parts), step, ctx)
+            for x in parts:
+                if not np.all(np.isnan(np.asarray(x)[~keep])):
+                    raise Violation(f"a NaN input did not give NaN: {_short(x)}")
+        elif i - 1 not in nan_inputs:
             check_finite(r, step, ctx)
 
 
@@ -523,6 +552,7 @@ def run_recipe(steps: list[dict[str, Any]]) -> dict[str, Any]:
                 "where": _where(err),
             }
         result = ns.get(step["bind"]) if step.get("bind") else None
+        ctx["ns"] = ns
         try:
             CHECKS[step.get("check", "none")](result, step, ctx)
         except Violation as v:

@@ -790,7 +790,10 @@ def agreement(draw: Any, name: str) -> list[dict[str, Any]]:
         for i in range(n)
     ]
     src = f"({batch}, n_threads=1), {batch}, n_threads=2), [{', '.join(points)}])"
-    return [hopper_step(recv), follow(f"Hopper.{name}", src, "agree")]
+    step = follow(f"Hopper.{name}", src, "agree")
+    # A NaN input gives NaN from sweep_angle and turning_point (the maps give it a status).
+    step["nan_inputs"] = [i for i in range(n) if "nan" in v[i] or "nan" in d[i]]
+    return [hopper_step(recv), step]
 
 
 @st.composite

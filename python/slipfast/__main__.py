@@ -12,6 +12,17 @@ import numpy as np
 from slipfast import Hopper, LinearSpring, Status
 
 
+def _rows(text: str) -> int:
+    """The table's row count: an integer from 1 to 1000."""
+    try:
+        n = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"must be an integer; got {text!r}") from None
+    if not 1 <= n <= 1000:
+        raise argparse.ArgumentTypeError(f"must be in [1, 1000]; got {n}")
+    return n
+
+
 def main(argv: list[str] | None = None) -> int:
     """Print the sweep angle and the return map P₂ of (2.20) for one hopper and speed."""
     parser = argparse.ArgumentParser(
@@ -23,15 +34,15 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--eta0", type=float, default=1.5, help="rest length (default 1.5)")
     parser.add_argument("--beta", type=float, default=1.25, help="touchdown angle (default 1.25)")
     parser.add_argument("--v", type=float, default=5.0, help="speed v̄ (default 5, Figure 6(c))")
-    parser.add_argument("--points", type=int, default=12, help="rows of the table")
+    parser.add_argument("--points", type=_rows, default=12, help="rows of the table (1 to 1000)")
     args = parser.parse_args(argv)
     try:
         hopper = Hopper(LinearSpring(args.k), m=args.m, eta0=args.eta0, beta=args.beta)
+        lo, hi = hopper.touchdown_range
+        deltas = np.linspace(lo, hi, args.points + 2)[1:-1]
+        res = hopper.return_map(args.v, deltas, derivative=True)
     except ValueError as err:
         parser.error(str(err))
-    lo, hi = hopper.touchdown_range
-    deltas = np.linspace(lo, hi, args.points + 2)[1:-1]
-    res = hopper.return_map(args.v, deltas, derivative=True)
     print(f"{hopper}, v̄ = {args.v}")
     print(f"fixed points solve Δψ = π − 2β = {math.pi - 2 * args.beta:.6f}")
     print(f"{'δ_n':>10} {'Δψ':>10} {'δ_n+1':>10} {'dδ_n+1/dδ_n':>12}  status")

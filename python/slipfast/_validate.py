@@ -13,6 +13,7 @@ from __future__ import annotations
 import math
 import numbers
 import pickle
+import reprlib
 from collections.abc import Iterable, Mapping
 from decimal import Decimal
 from typing import Any
@@ -57,6 +58,11 @@ MAX_RUN_SAMPLES = 10**7
 MAX_ORBIT_POINTS = 10**8
 """Most points of an orbit diagram, ``len(v) * keep``."""
 
+# Short, and safe on deep or self-referencing containers (a plain repr recurses).
+_REPR = reprlib.Repr()
+_REPR.maxlevel, _REPR.maxstring, _REPR.maxother = 3, 40, 40
+_REPR.maxlist = _REPR.maxtuple = _REPR.maxdict = 4
+
 SPEED_RULE = "finite and > 0, with m v^2 in [1e-300, 1e300]"
 """The core's rule for a speed: finite and positive, m v² far from the ends of float range."""
 
@@ -81,7 +87,10 @@ def show(value: Any) -> str:
             return f"{float(value):.6g}"
         except OverflowError:
             return "a number beyond float range"
-    text = repr(value)
+    try:
+        text = _REPR.repr(value)
+    except Exception:  # a repr that raises says nothing useful
+        text = f"a {type(value).__name__}"
     return text if len(text) <= 60 else text[:57] + "..."
 
 
@@ -196,6 +205,24 @@ def progress_flag(progress: Any) -> bool | None:
     )
 
 
+def text(name: str, value: Any) -> str:
+    """A string argument that the core can read.
+
+    ``TypeError`` for a non-string, and ``InvalidParameterError`` for one that is not valid
+    Unicode (a lone surrogate has no UTF-8 form).
+    """
+    if not isinstance(value, str):
+        raise TypeError(f"{name} must be a str; got {type(value).__name__} {show(value)}")
+    try:
+        value.encode("utf-8")
+    except UnicodeEncodeError as err:
+        raise InvalidParameterError(
+            f"{name} must be valid Unicode text; got {show(value)} ({err.reason} at position "
+            f"{err.start})"
+        ) from None
+    return value
+
+
 def option(name: str, value: Any, allowed: tuple[str, ...]) -> str:
     """A string option among ``allowed`` (``TypeError`` for a non-string)."""
     if not isinstance(value, str):
@@ -276,7 +303,7 @@ def broadcast_points(
     names = ", ".join(arrays)
     try:
         shape = np.broadcast_shapes(*(a.shape for a in converted))
-    except ValueError as err:
+    except (ValueError, RuntimeError) as err:  # RuntimeError: numpy's 32-dimension limit
         shapes = ", ".join(str(a.shape) for a in converted)
         raise InvalidParameterError(f"{names} do not broadcast together: shapes {shapes}") from err
     size = math.prod(shape)

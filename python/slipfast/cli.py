@@ -14,10 +14,10 @@ file. ``slipfast reproduce [--out DIR] [--only 3,8a,12] [--quick]`` makes every 
 paper and a report (see :mod:`slipfast.reproduce`). Exit codes: 0 done, 2 bad options or
 parameters (a one-line message names them), 1 a failure to read or write a file, 3 a
 reproduced number that disagrees with the paper beyond its tolerance and no documented slip
-explains, 130 interrupted (Ctrl-C). A hopper file holds at most 1 MiB; each key must have its type (numbers, strings,
-``checked`` a boolean, ``parameters`` a table of numbers) and belong to the spring law in use;
-``--v-range`` and ``--delta-range`` take at most 10^6 points and ``map`` makes at most 10^6
-rows.
+explains, 130 interrupted (Ctrl-C). A hopper file holds at most 1 MiB; each key must have
+its type (numbers, strings, ``checked`` a boolean, ``parameters`` a table of numbers) and
+belong to the spring law in use; ``--v-range`` and ``--delta-range`` take at most 10^6 points
+and ``map`` makes at most 10^6 rows.
 """
 
 from __future__ import annotations

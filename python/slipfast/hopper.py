@@ -39,6 +39,7 @@ from slipfast._validate import (
     show,
     size_int,
     speed,
+    text,
     thread_count,
     value_range,
 )
@@ -177,8 +178,7 @@ class Hopper:
             )
         if getattr(spring, "_core", None) is None:
             raise TypeError(f"spring {type(spring).__name__} was not built by its constructor")
-        if not isinstance(protocol, str):
-            raise TypeError(f"protocol must be a string; got {type(protocol).__name__}")
+        protocol = text("protocol", protocol)
         values = {
             "m": real_parameter("m", m),
             "eta0": real_parameter("eta0", eta0),
@@ -1164,15 +1164,15 @@ class Hopper:
         """
         law = self.spring
         if isinstance(law, LinearSpring):
-            return self.eta0 * math.sqrt(law.k / self.m)
+            return _scale(self.eta0, law.k / self.m, law.k, self.m)
         if isinstance(law, AirSpring | AirSpringLLS):
-            return math.sqrt(law.c / self.m) / self.eta0
+            return _scale(1.0 / self.eta0, law.c / self.m, law.c, self.m, self.eta0)
         stiffness = float(law.d2potential(self.eta0, eta0=self.eta0))
         if stiffness > 0.0 and math.isfinite(stiffness):
-            return self.eta0 * math.sqrt(stiffness / self.m)
+            return _scale(self.eta0, stiffness / self.m, stiffness, self.m)
         energy = float(law.potential(0.5 * self.eta0, eta0=self.eta0))
         if energy > 0.0 and math.isfinite(energy):
-            return math.sqrt(2.0 * energy / self.m)
+            return _scale(1.0, 2.0 * energy / self.m, 2.0 * energy, self.m)
         raise InvalidParameterError(
             "this spring law has no speed scale (V''(eta0) <= 0 and V(eta0/2) <= 0): "
             "give v_min and v_max"
@@ -1503,8 +1503,7 @@ class Hopper:
         Speeds obey the maps' rule: the range's ends for ``parameter="v"``, else ``v`` (at both
         ends of a range of masses).
         """
-        if not isinstance(parameter, str):
-            raise TypeError(f"parameter must be a str; got {type(parameter).__name__}")
+        parameter = text("parameter", parameter)
         if parameter in ("v", "energy") and (parameter == "v" or self.pitching):
             if v is not None:
                 raise InvalidParameterError(f"v must not be given when parameter={parameter!r}")
@@ -1757,6 +1756,29 @@ class Hopper:
             dl = raw["dliftoff"].reshape((*shape, 3, dim))
             out.update(jacobian=j, ddelta=j[..., 1, 1], dsweep=dl[..., 2, 1])
         return out
+
+
+def _scale(length: float, ratio: float, numerator: float, mass: float, over: float = 1.0) -> float:
+    """A speed scale ``length * sqrt(ratio)`` with ``ratio = numerator / mass``.
+
+    Where the product or the ratio leaves float range, the speed is taken from logarithms
+    (``over`` the length that ``length`` is the reciprocal of, for the air springs), and one
+    that is itself beyond float range is refused: the parameters are too extreme for a scan
+    by default.
+    """
+    v = length * math.sqrt(ratio)
+    if math.isfinite(v) and v > 0.0:
+        return v
+    log_length = math.log(length) if over == 1.0 else -math.log(over)
+    log_v = log_length + 0.5 * (math.log(numerator) - math.log(mass))
+    if -700.0 < log_v < 700.0:
+        v = math.exp(log_v)
+        if math.isfinite(v) and v > 0.0:
+            return v
+    raise InvalidParameterError(
+        f"this hopper's speed scale, about 10^{log_v / math.log(10.0):.0f}, is beyond float "
+        "range: give v_min and v_max"
+    )
 
 
 def _is_scalar(x: object) -> TypeGuard[float]:

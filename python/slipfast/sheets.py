@@ -148,7 +148,7 @@ def sheet(
     stiffness: tuple[float, float],
     g_tilde: Sequence[float] | npt.ArrayLike,
     *,
-    stance: str = "gravity",
+    stance: str | None = "gravity",
     seeds: int = 8,
     gap_samples: int = 41,
     step: float = 0.01,
@@ -179,7 +179,8 @@ def sheet(
     g_tilde : array_like
         The slices' g̃ ≥ 0, one-dimensional and not empty.
     stance : {"gravity", "gravity-free"}, default "gravity"
-        The stance model; the paper includes gravity in stance here (section 4).
+        The stance model; the paper includes gravity in stance here (section 4), and None
+        means that default, as it means a hopper's default in its methods.
     seeds, gap_samples, step, max_points, grid
         As for :meth:`slipfast.Hopper.bifurcation_diagram`, per slice.
     rtol, atol, max_steps, method, n_threads, progress
@@ -211,7 +212,7 @@ def sheet(
     if g.ndim != 1 or g.size == 0:
         raise InvalidParameterError("g_tilde must be a non-empty one-dimensional array")
     lo, hi = value_range("stiffness", stiffness)
-    option("stance", stance, ("gravity", "gravity-free"))
+    stance = option("stance", "gravity" if stance is None else stance, ("gravity", "gravity-free"))
     progress_flag(progress)
     n_seeds = size_int("seeds", seeds, 1, MAX_SEEDS)
     unit = Hopper(spring(lo), m=1.0, eta0=1.0, beta=real_parameter("beta", beta), g=float(g[0]))

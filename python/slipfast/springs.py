@@ -17,7 +17,14 @@ from typing import Any, ClassVar
 import numpy as np
 
 from slipfast import _core as _ext
-from slipfast._validate import FloatArray, float_array, pickled_state, real_parameter, show
+from slipfast._validate import (
+    FloatArray,
+    float_array,
+    pickled_state,
+    real_parameter,
+    show,
+    text,
+)
 
 
 class _Evaluable:
@@ -202,8 +209,9 @@ class CustomSpring(_Evaluable):
     checked: bool
 
     def __init__(self, expression: str, /, *, checked: bool = False, **parameters: float) -> None:
-        if not isinstance(expression, str):
-            raise TypeError(f"expression must be a str; got {type(expression).__name__}")
+        expression = text("expression", expression)
+        for name in parameters:
+            text("a parameter's name", name)
         if not isinstance(checked, bool):
             raise TypeError(f"checked must be a bool; got {type(checked).__name__}")
         values = {name: real_parameter(name, value) for name, value in parameters.items()}
