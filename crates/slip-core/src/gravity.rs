@@ -8,7 +8,10 @@
 //! mass reaches the ground (y = 0: ψ leaves (−π/2, π/2)) or when the integrator's bounds are hit.
 
 use crate::hopper::Hopper;
-use crate::hybrid::{StanceSystem, integrate, integrate_sensitivities};
+use crate::hybrid::{
+    Chart, Charted, StanceSystem, charted_options, compression, integrate, integrate_sensitivities,
+    leg_velocity_trig, stretch,
+};
 use crate::ode::{Limits, Method, OdeError, State, Tolerances};
 use crate::scalar::{Scalar, c, gradient, seeded};
 use crate::spring::Spring;
@@ -87,64 +90,161 @@ pub fn step_capped<S: Spring>(
     capped
 }
 
-/// The point-mass stance (2.6) in foot-centred Cartesian coordinates, state (x, y, ẋ, ẏ):
-/// m ẍ = −V′(ρ) x/ρ, m ÿ = −V′(ρ) y/ρ − m g, ρ = √(x² + y²).
+/// The point-mass stance (2.6) in its touchdown [`Chart`]: state (p, q, w_p, w_q), the
+/// displacement of the centre of mass from its touchdown position along the leg circle's
+/// tangent and along the leg, and its velocity (lengths per unit of chart time). With the
+/// centre of mass at (p, η0 + q) from the foot, ρ² − η0² = q (2 η0 + q) + p² and the compression
+/// carry full relative precision however shallow the stance; the equations are
+/// m G̈ = −V′(ρ) G/ρ − m g ŷ, Cartesian as SPEC §5 asks (no trigonometry, no 1/ζ).
 #[derive(Debug, Clone, Copy)]
 pub struct PointMass<'a, S: Spring> {
     spring: &'a S,
-    m: f64,
     eta0: f64,
-    g: f64,
+    /// −m / T²: a force over it is the acceleration in chart units, reversed.
+    force_unit: f64,
+    /// Gravity in chart units.
+    gravity: [f64; 2],
+    /// V″(η0) T² / m.
+    stiffness: f64,
+    chart: Chart,
 }
 
 impl<'a, S: Spring> PointMass<'a, S> {
-    /// The stance system of a hopper (its d and inertia are ignored).
-    pub fn new(hopper: &'a Hopper<S>) -> Self {
+    /// The stance system of a hopper touching down at speed `v` (its d and inertia are ignored).
+    pub fn new(hopper: &'a Hopper<S>, v: f64) -> Self {
+        Self::with_gravity(hopper, v, hopper.params().g)
+    }
+
+    /// The integrable stance of section 2.1: the same hopper with no gravity in stance.
+    pub fn without_gravity(hopper: &'a Hopper<S>, v: f64) -> Self {
+        Self::with_gravity(hopper, v, 0.0)
+    }
+
+    fn with_gravity(hopper: &'a Hopper<S>, v: f64, g: f64) -> Self {
         let p = hopper.params();
+        let chart = Chart::new(p.eta0, g, v, p.beta);
+        let mass = p.m / (chart.time * chart.time);
         Self {
             spring: hopper.spring(),
-            m: p.m,
             eta0: p.eta0,
-            g: p.g,
+            force_unit: -mass,
+            gravity: chart.gravity(g),
+            stiffness: hopper.spring().d2potential(p.eta0, 0.0, p.eta0) / mass,
+            chart,
         }
     }
-}
 
-impl<'a, S: Spring> PointMass<'a, S> {
-    /// The integrable stance of section 2.1: the same hopper with no gravity in stance.
-    pub fn without_gravity(hopper: &'a Hopper<S>) -> Self {
-        Self {
-            g: 0.0,
-            ..Self::new(hopper)
-        }
+    /// The chart state at touchdown: at rest length, velocity v at δ below the horizontal
+    /// (seeded inputs carry ∂y0/∂(v, δ)).
+    pub fn start<T: Scalar>(&self, v: T, delta: T) -> [T; 4] {
+        let (sin, cos) = leg_velocity_trig(self.chart.angle, delta);
+        let w = v * self.chart.time;
+        [T::zero(), T::zero(), w * sin, -(w * cos)]
+    }
+
+    /// The foot-relative world state (x, y, ẋ, ẏ) of a chart state.
+    pub fn world_state<T: Scalar>(&self, y: &[T; 4]) -> [T; 4] {
+        let ch = &self.chart;
+        let [dx, dy] = ch.to_world(y[0], y[1]);
+        let [vx, vy] = ch.to_world(y[2], y[3]);
+        let per_time = 1.0 / ch.time;
+        [
+            dx - ch.cos * ch.length,
+            dy + ch.sin * ch.length,
+            vx * per_time,
+            vy * per_time,
+        ]
+    }
+
+    /// The height gained from touchdown.
+    fn rise<T: Scalar>(&self, y: &[T; 4]) -> T {
+        self.chart.to_world(y[0], y[1])[1]
     }
 }
 
 impl<S: Spring> StanceSystem<4> for PointMass<'_, S> {
     #[inline]
     fn rhs<T: Scalar>(&self, y: &[T; 4]) -> [T; 4] {
-        let [x, h, vx, vy] = *y;
-        let rho = (x * x + h * h).sqrt();
+        let [p, q, wp, wq] = *y;
+        let (rho, s) = compression(p, q, self.eta0);
         // −V′(ρ)/(m ρ): the radial spring force per unit mass and length
-        let f = -self
-            .spring
-            .dpotential(rho, c::<T>(self.eta0) - rho, self.eta0)
-            / (rho * self.m);
-        [vx, vy, f * x, f * h - self.g]
+        let f = self.spring.dpotential(rho, s, self.eta0) / (rho * self.force_unit);
+        [
+            wp,
+            wq,
+            f * p + self.gravity[0],
+            f * (q + self.eta0) + self.gravity[1],
+        ]
     }
 
     #[inline]
     fn leg<T: Scalar>(&self, y: &[T; 4]) -> T {
-        (y[0] * y[0] + y[1] * y[1]).sqrt() - self.eta0
+        stretch(y[0], y[1], self.eta0)
     }
 
     #[inline]
     fn height(&self, y: &[f64; 4]) -> f64 {
-        y[1]
+        self.chart.sin * self.eta0 + self.rise(y)
     }
 
     fn eta0(&self) -> f64 {
         self.eta0
+    }
+
+    fn start_zero(&self) -> f64 {
+        0.0
+    }
+
+    #[inline(always)]
+    fn measure(&self, y: &State<4>) -> State<4> {
+        // As the world state relative to the foot (x, y, ẋ, ẏ): lengths, and lengths per unit
+        // of chart time (η0 per unit is the speed U), so in the unit η0 throughout.
+        let (c, s) = (self.chart.cos, self.chart.sin);
+        let n = y[1] + self.eta0;
+        State::<4>::new(
+            y[0] * s - n * c,
+            y[0] * c + n * s,
+            y[2] * s - y[3] * c,
+            y[2] * c + y[3] * s,
+        )
+    }
+
+    #[inline(always)]
+    fn measure_error(&self, e: &State<4>) -> State<4> {
+        let (c, s) = (self.chart.cos, self.chart.sin);
+        State::<4>::new(
+            e[0] * s - e[1] * c,
+            e[0] * c + e[1] * s,
+            e[2] * s - e[3] * c,
+            e[2] * c + e[3] * s,
+        )
+    }
+
+    fn measure_unit(&self) -> f64 {
+        self.eta0
+    }
+}
+
+impl<S: Spring> Charted<4> for PointMass<'_, S> {
+    fn chart(&self) -> &Chart {
+        &self.chart
+    }
+
+    fn world(&self, y: &[f64; 4]) -> [f64; 6] {
+        let [x, h, vx, vy] = self.world_state(y);
+        [x, h, 0.0, vx, vy, 0.0]
+    }
+
+    fn hip_motion(&self, y: &[f64; 4]) -> ([f64; 2], f64) {
+        ([y[2], y[3]], self.rhs(y)[3])
+    }
+
+    fn half_period(&self) -> f64 {
+        if self.stiffness > 0.0 {
+            std::f64::consts::PI / self.stiffness.sqrt()
+        } else {
+            f64::INFINITY
+        }
     }
 }
 
@@ -200,39 +300,65 @@ pub fn touchdown<T: Scalar>(eta0: f64, beta: f64, v: T, delta: T) -> [T; 4] {
     ]
 }
 
-/// Liftoff speed, angle above the horizontal and sweep ψ_LO − ψ_TD from the liftoff state.
-fn liftoff_fields<T: Scalar>(s: &[T; 4], beta: f64) -> [T; 3] {
+/// Liftoff speed, angle above the horizontal and sweep ψ_LO − ψ_TD from the chart state at
+/// liftoff (the sweep is the angle of (p, η0 + q) from the touchdown leg: no cancellation with
+/// ψ_TD however short the stance).
+fn liftoff_fields<T: Scalar, S: Spring>(sys: &PointMass<'_, S>, s: &[T; 4]) -> [T; 3] {
+    let [vx, vy] = sys.chart.to_world(s[2], s[3]);
     [
-        (s[2] * s[2] + s[3] * s[3]).sqrt(),
-        s[3].atan2(s[2]),
-        s[0].atan2(s[1]) - (beta - FRAC_PI_2),
+        (s[2] * s[2] + s[3] * s[3]).sqrt() * (1.0 / sys.chart.time),
+        vy.atan2(vx),
+        s[0].atan2(s[1] + sys.eta0),
     ]
 }
 
-/// The ballistic flight (2.5) from the liftoff state to the descending crossing of η0 sin β:
-/// (v, δ) there and the flight time, or `None` for a stumble.
-fn flight<T: Scalar>(s: &[T; 4], eta0: f64, beta: f64, g: f64) -> Option<[T; 3]> {
-    let (y_lo, vx, vy) = (s[1], s[2], s[3]);
-    let y_td = eta0 * beta.sin();
+/// The ballistic flight (2.5) from a liftoff `rise` above the touchdown height η0 sin β with
+/// velocity (vx, vy) to the descending crossing of that height: (v, δ) there and the flight
+/// time, or `None` for a stumble.
+fn flight<T: Scalar>(rise: T, vx: T, vy: T, g: f64) -> Option<[T; 3]> {
     // Vertical speed at the touchdown height on the way down, and the flight time.
     let (vy_td, t_flight) = if g > 0.0 {
-        let disc = vy * vy + (y_lo - y_td) * (2.0 * g);
-        if disc.value() < 0.0 || (y_lo.value() < y_td && vy.value() <= 0.0) {
+        let disc = vy * vy + rise * (2.0 * g);
+        if disc.value() < 0.0 || (rise.value() < 0.0 && vy.value() <= 0.0) {
             return None;
         }
         let w = disc.sqrt();
         (-w, (vy + w) / g)
     } else {
-        if !(vy.value() < 0.0 && y_lo.value() >= y_td) {
+        if !(vy.value() < 0.0 && rise.value() >= 0.0) {
             return None;
         }
-        (vy, (y_lo - y_td) / -vy)
+        (vy, rise / -vy)
     };
     Some([
         (vx * vx + vy_td * vy_td).sqrt(),
         (-vy_td).atan2(vx),
         t_flight,
     ])
+}
+
+/// The flight from the chart state at liftoff.
+fn flight_of<T: Scalar, S: Spring>(sys: &PointMass<'_, S>, s: &[T; 4], g: f64) -> Option<[T; 3]> {
+    let per_time = 1.0 / sys.chart.time;
+    let [vx, vy] = sys.chart.to_world(s[2], s[3]);
+    flight(sys.rise(s), vx * per_time, vy * per_time, g)
+}
+
+impl<S: Spring> PointMass<'_, S> {
+    /// Whether the chart state at touchdown `y0` enters the stance: the leg is compressed and
+    /// the centre of mass swings forward. Decided on the chart's velocity, which keeps its
+    /// relative precision at both ends of the range: within rounding of an end the float test
+    /// of δ against (β − π/2, β) can pass where the velocity, with β − δ exact, points out of
+    /// the stance.
+    pub fn enters(&self, y0: &[f64; 4]) -> bool {
+        y0[2] > 0.0 && y0[3] < 0.0
+    }
+}
+
+/// Whether every part of `x` is finite: a defined step never carries a NaN or an infinity (a
+/// number outside floating-point range becomes [`Status::NumericalFailure`]).
+fn finite(x: &[f64]) -> bool {
+    x.iter().all(|v| v.is_finite())
 }
 
 /// The stance of (2.6) from touchdown (v, δ) to liftoff.
@@ -242,16 +368,30 @@ pub fn stance_map<S: Spring>(
     delta: f64,
     opts: &StanceOptions,
 ) -> ExactLiftoff {
+    stance(hopper, v, delta, opts).0
+}
+
+/// [`stance_map`], with the liftoff's rise above the touchdown height (from the chart: exact
+/// where the stance is short).
+fn stance<S: Spring>(
+    hopper: &Hopper<S>,
+    v: f64,
+    delta: f64,
+    opts: &StanceOptions,
+) -> (ExactLiftoff, f64) {
     let p = *hopper.params();
-    let undefined = |status, error, evaluations| ExactLiftoff {
-        status,
-        t: f64::NAN,
-        state: State::<4>::repeat(f64::NAN),
-        v_lo: f64::NAN,
-        delta_lo: f64::NAN,
-        sweep: f64::NAN,
-        error,
-        evaluations,
+    let undefined = |status, error, evaluations| {
+        let lo = ExactLiftoff {
+            status,
+            t: f64::NAN,
+            state: State::<4>::repeat(f64::NAN),
+            v_lo: f64::NAN,
+            delta_lo: f64::NAN,
+            sweep: f64::NAN,
+            error,
+            evaluations,
+        };
+        (lo, f64::NAN)
     };
     if v.is_nan() || delta.is_nan() {
         return undefined(Status::NanInput, None, 0);
@@ -259,30 +399,43 @@ pub fn stance_map<S: Spring>(
     if !(delta > p.beta - FRAC_PI_2 && delta < p.beta) {
         return undefined(Status::TouchdownOutOfRange, None, 0);
     }
-    let sys = PointMass::new(hopper);
-    let start = touchdown_state(p.eta0, p.beta, v, delta);
-    let t_end = stance_time_bound(p.eta0, p.g, v, opts.max_crossings);
-    let opts = &step_capped(opts, hopper, v, delta, p.beta);
-    let (t, s, evaluations) = match integrate(&sys, &start, t_end, opts, None) {
-        Ok(lo) => (lo.t, lo.y, lo.evaluations),
+    let sys = PointMass::new(hopper, v);
+    let start = sys.start(v, delta);
+    if !sys.enters(&start) {
+        return undefined(Status::TouchdownOutOfRange, None, 0);
+    }
+    if !finite(&start) || !finite(&sys.rhs(&start)) {
+        return undefined(Status::NumericalFailure, None, 0);
+    }
+    let t_bound = stance_time_bound(p.eta0, p.g, v, opts.max_crossings);
+    let (t_end, opts) = charted_options(&sys, &start, t_bound, opts);
+    let start = State::<4>::from(start);
+    let (t, s, evaluations) = match integrate(&sys, &start, t_end, &opts, None) {
+        Ok(lo) => (lo.t * sys.chart.time, lo.y, lo.evaluations),
         Err(f) => return undefined(f.status, f.error, f.evaluations),
     };
     let arr: [f64; 4] = s.into();
-    let [v_lo, delta_lo, sweep] = liftoff_fields(&arr, p.beta);
-    ExactLiftoff {
-        status: if s[2] <= 0.0 {
+    let world = State::<4>::from(sys.world_state(&arr));
+    let [v_lo, delta_lo, sweep] = liftoff_fields(&sys, &arr);
+    let lifted = ExactLiftoff {
+        status: if world[2] <= 0.0 {
             Status::Reversal
         } else {
             Status::Ok
         },
         t,
-        state: s,
+        state: world,
         v_lo,
         delta_lo,
         sweep,
         error: None,
         evaluations,
+    };
+    let rise = sys.rise(&arr);
+    if !finite(&[t, v_lo, delta_lo, sweep, rise]) || !finite(world.as_slice()) {
+        return undefined(Status::NumericalFailure, None, evaluations);
     }
+    (lifted, rise)
 }
 
 /// The exact return map: stance (2.6), then the ballistic flight (2.5) to the next touchdown on
@@ -294,7 +447,7 @@ pub fn return_map<S: Spring>(
     opts: &StanceOptions,
 ) -> ExactStep {
     let p = *hopper.params();
-    let liftoff = stance_map(hopper, v, delta, opts);
+    let (liftoff, rise) = stance(hopper, v, delta, opts);
     let undefined = |status, liftoff| ExactStep {
         status,
         v: f64::NAN,
@@ -306,14 +459,15 @@ pub fn return_map<S: Spring>(
         return undefined(liftoff.status, liftoff);
     }
     let s: [f64; 4] = liftoff.state.into();
-    match flight(&s, p.eta0, p.beta, p.g) {
-        Some([v, delta, t_flight]) => ExactStep {
+    match flight(rise, s[2], s[3], p.g) {
+        Some([v, delta, t_flight]) if finite(&[v, delta, t_flight]) => ExactStep {
             status: Status::Ok,
             v,
             delta,
             t_flight,
             liftoff,
         },
+        Some(_) => undefined(Status::NumericalFailure, liftoff),
         None => undefined(Status::Stumble, liftoff),
     }
 }
@@ -321,7 +475,7 @@ pub fn return_map<S: Spring>(
 /// The ballistic flight (2.5) from a liftoff state (x, y, ẋ, ẏ) relative to the foot: (v, δ) at
 /// the next touchdown and the flight time, or `None` for a stumble.
 pub fn flight_from(s: &[f64; 4], eta0: f64, beta: f64, g: f64) -> Option<[f64; 3]> {
-    flight(s, eta0, beta, g)
+    flight(s[1] - eta0 * beta.sin(), s[2], s[3], g)
 }
 
 /// Exact derivatives of the stance and return maps with respect to the touchdown state.
@@ -345,46 +499,62 @@ pub fn return_map_jacobian<S: Spring>(
     opts: &StanceOptions,
 ) -> ExactJacobian {
     let p = *hopper.params();
-    let plain = |status| ExactJacobian {
+    let plain = |status, error, evaluations| ExactJacobian {
         step: ExactStep {
             status,
-            ..return_map(hopper, f64::NAN, f64::NAN, opts)
+            v: f64::NAN,
+            delta: f64::NAN,
+            t_flight: f64::NAN,
+            liftoff: ExactLiftoff {
+                status,
+                t: f64::NAN,
+                state: State::<4>::repeat(f64::NAN),
+                v_lo: f64::NAN,
+                delta_lo: f64::NAN,
+                sweep: f64::NAN,
+                error,
+                evaluations,
+            },
         },
         map: Matrix2::repeat(f64::NAN),
         liftoff: Matrix3x2::repeat(f64::NAN),
     };
     if v.is_nan() || delta.is_nan() {
-        return plain(Status::NanInput);
+        return plain(Status::NanInput, None, 0);
     }
     if !(delta > p.beta - FRAC_PI_2 && delta < p.beta) {
-        return plain(Status::TouchdownOutOfRange);
+        return plain(Status::TouchdownOutOfRange, None, 0);
     }
+    let sys = PointMass::new(hopper, v);
     let vd = seeded(v, Vector2::new(1.0, 0.0));
     let dd = seeded(delta, Vector2::new(0.0, 1.0));
-    let start = touchdown(p.eta0, p.beta, vd, dd);
-    let t_end = stance_time_bound(p.eta0, p.g, v, opts.max_crossings);
-    let opts = &step_capped(opts, hopper, v, delta, p.beta);
-    let sys = PointMass::new(hopper);
+    let start = sys.start(vd, dd);
+    let values: [f64; 4] = std::array::from_fn(|i| start[i].re);
+    if !sys.enters(&values) {
+        return plain(Status::TouchdownOutOfRange, None, 0);
+    }
+    if !finite(&values) || !finite(&sys.rhs(&values)) {
+        return plain(Status::NumericalFailure, None, 0);
+    }
+    let t_bound = stance_time_bound(p.eta0, p.g, v, opts.max_crossings);
+    let (t_end, opts) = charted_options(&sys, &values, t_bound, opts);
     let (t, s, evaluations) =
-        match integrate_sensitivities::<_, 4, 2, 12>(&sys, &start, t_end, opts) {
+        match integrate_sensitivities::<_, 4, 2, 12>(&sys, &start, t_end, &opts) {
             Ok(lo) => lo,
-            Err(f) => {
-                let mut out = plain(f.status);
-                out.step.liftoff.error = f.error;
-                out.step.liftoff.evaluations = f.evaluations;
-                return out;
-            }
+            Err(f) => return plain(f.status, f.error, f.evaluations),
         };
-    let fields = liftoff_fields(&s, p.beta);
-    let values: [f64; 4] = std::array::from_fn(|i| s[i].re);
+    let t = t * sys.chart.time;
+    let fields = liftoff_fields(&sys, &s);
+    let world = sys.world_state(&s);
+    let world_values: [f64; 4] = std::array::from_fn(|i| world[i].re);
     let liftoff = ExactLiftoff {
-        status: if values[2] <= 0.0 {
+        status: if world_values[2] <= 0.0 {
             Status::Reversal
         } else {
             Status::Ok
         },
         t: t.re,
-        state: State::<4>::from(values),
+        state: State::<4>::from(world_values),
         v_lo: fields[0].re,
         delta_lo: fields[1].re,
         sweep: fields[2].re,
@@ -392,6 +562,12 @@ pub fn return_map_jacobian<S: Spring>(
         evaluations,
     };
     let d_liftoff = Matrix3x2::from_rows(&fields.map(|f| gradient(&f).transpose()));
+    if !finite(&[t.re, liftoff.v_lo, liftoff.delta_lo, liftoff.sweep])
+        || !finite(&world_values)
+        || !finite(d_liftoff.as_slice())
+    {
+        return plain(Status::NumericalFailure, None, evaluations);
+    }
     let mut out = ExactJacobian {
         step: ExactStep {
             status: liftoff.status,
@@ -406,13 +582,18 @@ pub fn return_map_jacobian<S: Spring>(
     if !liftoff.status.is_ok() {
         return out;
     }
-    match flight(&s, p.eta0, p.beta, p.g) {
+    match flight_of(&sys, &s, p.g) {
         Some([vn, dn, tf]) => {
+            let map = Matrix2::from_rows(&[gradient(&vn).transpose(), gradient(&dn).transpose()]);
+            if !finite(&[vn.re, dn.re, tf.re]) || !finite(map.as_slice()) {
+                out.step.status = Status::NumericalFailure;
+                return out;
+            }
             out.step.status = Status::Ok;
             out.step.v = vn.re;
             out.step.delta = dn.re;
             out.step.t_flight = tf.re;
-            out.map = Matrix2::from_rows(&[gradient(&vn).transpose(), gradient(&dn).transpose()]);
+            out.map = map;
         }
         None => out.step.status = Status::Stumble,
     }

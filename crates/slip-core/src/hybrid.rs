@@ -8,8 +8,11 @@
 //! under the same error control, and the saltation term at liftoff is the event time's derivative
 //! dt*/dp = −(∇h·∂y/∂p) / (∇h·f) times the vector field there.
 
+use crate::eft::two_sum;
 use crate::gravity::StanceOptions;
-use crate::ode::{DenseStep, Direction, Event, Observation, OdeError, State, solve_with};
+use crate::ode::{
+    DenseStep, Direction, Event, Measure, Observation, OdeError, State, solve_measured,
+};
 use crate::scalar::{Scalar, gradient, seeded};
 use crate::status::Status;
 use nalgebra::SVector;
@@ -19,12 +22,37 @@ use num_dual::{Dual64, DualSVec64};
 pub trait StanceSystem<const N: usize> {
     /// The vector field ẏ = f(y) (autonomous).
     fn rhs<T: Scalar>(&self, y: &[T; N]) -> [T; N];
-    /// η − η0: zero at touchdown, rising through zero at liftoff.
+    /// The leg function: zero at touchdown, rising through zero at liftoff. η − η0, or any
+    /// function with its sign and zeros (a chart uses (η² − η0²)/η0², which it has without a
+    /// square root or cancellation).
     fn leg<T: Scalar>(&self, y: &[T; N]) -> T;
     /// The height of the lowest of the centre of mass and the hip: the body falls at zero.
     fn height(&self, y: &[f64; N]) -> f64;
     /// The leg's rest length (the scale of the start-zero tolerance of the leg event).
     fn eta0(&self) -> f64;
+    /// |leg| up to this at touchdown counts as zero there: the rounding of η − η0 computed from
+    /// positions of size η0. A system whose state holds the displacement from touchdown has the
+    /// leg function exactly zero there and returns 0.
+    fn start_zero(&self) -> f64 {
+        8.0 * f64::EPSILON * self.eta0()
+    }
+    /// The state as the error control measures it (see [`Measure`]): itself, for a state of
+    /// positions relative to the foot and velocities.
+    #[inline(always)]
+    fn measure(&self, y: &State<N>) -> State<N> {
+        *y
+    }
+    /// An error (or a rate) of the state as the error control measures it: the linear part of
+    /// [`StanceSystem::measure`].
+    #[inline(always)]
+    fn measure_error(&self, e: &State<N>) -> State<N> {
+        *e
+    }
+    /// The unit of [`StanceSystem::measure`]'s components: the absolute tolerance applies to
+    /// them in it (a measure whose components share a unit returns them unscaled).
+    fn measure_unit(&self) -> f64 {
+        1.0
+    }
 }
 
 /// How a stance integration ended, when it did not lift off.
@@ -68,12 +96,87 @@ pub fn integrate<Sys: StanceSystem<N>, const N: usize>(
     let rhs = |_t: f64, s: &State<N>| State::<N>::from(sys.rhs(&head::<N, N>(s)));
     let leg = |_t: f64, s: &State<N>| sys.leg(&head::<N, N>(s));
     let ground = |_t: f64, s: &State<N>| sys.height(&head::<N, N>(s));
-    run(sys.eta0(), rhs, &leg, &ground, y0, t_end, opts, observer)
+    let opts = &in_measure_units(opts, sys.measure_unit());
+    run(
+        sys.start_zero(),
+        &Measured(sys),
+        rhs,
+        &leg,
+        &ground,
+        y0,
+        t_end,
+        opts,
+        observer,
+    )
+}
+
+/// The options with the absolute tolerance in the measure's unit.
+fn in_measure_units(opts: &StanceOptions, unit: f64) -> StanceOptions {
+    let mut o = *opts;
+    o.tol.atol *= unit;
+    o
+}
+
+/// A system's [`StanceSystem::measure`] as the integrator's [`Measure`].
+struct Measured<'a, Sys>(&'a Sys);
+
+impl<Sys: StanceSystem<N>, const N: usize> Measure<N> for Measured<'_, Sys> {
+    #[inline(always)]
+    fn size(&self, y: &State<N>) -> State<N> {
+        self.0.measure(y)
+    }
+
+    #[inline(always)]
+    fn error(&self, e: &State<N>) -> State<N> {
+        self.0.measure_error(e)
+    }
+}
+
+/// The measure of a state with its sensitivities (the layout of [`integrate_sensitivities`]):
+/// the system's for the state, its linear part for each input's ∂y/∂p (they are measured as the
+/// world's ∂y/∂p).
+struct MeasuredSensitivities<'a, Sys, const N: usize, const K: usize>(&'a Sys);
+
+impl<'a, Sys: StanceSystem<N>, const N: usize, const K: usize>
+    MeasuredSensitivities<'a, Sys, N, K>
+{
+    #[inline(always)]
+    fn rows<const M: usize>(&self, z: &State<M>, mut out: State<M>) -> State<M> {
+        for k in 0..K {
+            let row = State::<N>::from_fn(|i, _| z[N + i * K + k]);
+            let m = self.0.measure_error(&row);
+            for i in 0..N {
+                out[N + i * K + k] = m[i];
+            }
+        }
+        out
+    }
+}
+
+impl<Sys: StanceSystem<N>, const N: usize, const K: usize, const M: usize> Measure<M>
+    for MeasuredSensitivities<'_, Sys, N, K>
+{
+    #[inline(always)]
+    fn size(&self, z: &State<M>) -> State<M> {
+        let mut out = *z;
+        let s = self.0.measure(&State::<N>::from(head::<N, M>(z)));
+        out.as_mut_slice()[..N].copy_from_slice(s.as_slice());
+        self.rows(z, out)
+    }
+
+    #[inline(always)]
+    fn error(&self, e: &State<M>) -> State<M> {
+        let mut out = *e;
+        let s = self.0.measure_error(&State::<N>::from(head::<N, M>(e)));
+        out.as_mut_slice()[..N].copy_from_slice(s.as_slice());
+        self.rows(e, out)
+    }
 }
 
 #[allow(clippy::too_many_arguments)]
-fn run<const M: usize, R: FnMut(f64, &State<M>) -> State<M> + Copy>(
-    eta0: f64,
+fn run<const M: usize, R: FnMut(f64, &State<M>) -> State<M> + Copy, Ms: Measure<M>>(
+    start_zero: f64,
+    measure: &Ms,
     rhs: R,
     leg: &dyn Fn(f64, &State<M>) -> f64,
     ground: &dyn Fn(f64, &State<M>) -> f64,
@@ -87,8 +190,8 @@ fn run<const M: usize, R: FnMut(f64, &State<M>) -> State<M> + Copy>(
             g: leg,
             direction: Direction::Rising,
             terminal: true,
-            // η − η0 at touchdown is zero up to the rounding of η.
-            start_zero: 8.0 * f64::EPSILON * eta0,
+            // η − η0 at touchdown is zero, up to the rounding of η in a state of positions.
+            start_zero,
         },
         Event {
             g: ground,
@@ -105,7 +208,7 @@ fn run<const M: usize, R: FnMut(f64, &State<M>) -> State<M> + Copy>(
             steps.push(*d);
         }
     };
-    let sol = solve_with(
+    let sol = solve_measured(
         opts.method,
         observe,
         rhs,
@@ -113,6 +216,7 @@ fn run<const M: usize, R: FnMut(f64, &State<M>) -> State<M> + Copy>(
         *y0,
         t_end,
         opts.tol,
+        measure,
         opts.limits,
         None,
         &events,
@@ -131,7 +235,9 @@ fn run<const M: usize, R: FnMut(f64, &State<M>) -> State<M> + Copy>(
                     if sol.stats.accepted < MIN_STEPS && cap < limits.h_max && cap > limits.h_min {
                         let mut capped = *opts;
                         capped.limits.h_max = cap;
-                        let again = run(eta0, rhs, leg, ground, y0, t_end, &capped, observer);
+                        let again = run(
+                            start_zero, measure, rhs, leg, ground, y0, t_end, &capped, observer,
+                        );
                         return again.map(|l| Lifted {
                             evaluations: l.evaluations + evaluations,
                             ..l
@@ -204,11 +310,23 @@ pub fn integrate_sensitivities<
     let rhs = |_t: f64, z: &State<M>| pack(&sys.rhs(&unpack(z)));
     let leg = |_t: f64, z: &State<M>| sys.leg(&head::<N, M>(z));
     let ground = |_t: f64, z: &State<M>| sys.height(&head::<N, M>(z));
+    let measure = MeasuredSensitivities::<Sys, N, K>(sys);
+    let opts = &in_measure_units(opts, sys.measure_unit());
     let Lifted {
         t,
         y: z,
         evaluations,
-    } = run(sys.eta0(), rhs, &leg, &ground, &pack(y0), t_end, opts, None)?;
+    } = run(
+        sys.start_zero(),
+        &measure,
+        rhs,
+        &leg,
+        &ground,
+        &pack(y0),
+        t_end,
+        opts,
+        None,
+    )?;
     let y = unpack(&z);
     // Saltation: the liftoff time moves with the inputs, dt*/dp = −(∇h·∂y/∂p) / ḣ.
     let at: [f64; N] = head::<N, M>(&z);
@@ -219,4 +337,160 @@ pub fn integrate_sensitivities<
     let dt = -gradient(&sys.leg(&y)) / h_dot;
     let y_lo = std::array::from_fn(|i| seeded(at[i], gradient(&y[i]) + dt * f[i]));
     Ok((seeded(t, dt), y_lo, evaluations))
+}
+
+/// The frame and units in which a stance is integrated: its touchdown chart.
+///
+/// The integrated state holds the displacement of the body from its touchdown position, resolved
+/// along the touchdown leg's circle (t, the forward tangent) and the leg itself (n, from the foot
+/// to the hip); time is counted in units of T = η0 / U, U = max(v, √(g η0)), so that velocities
+/// are lengths per unit T. Two things follow:
+///
+/// * the compression η0 − η, whose return to zero is liftoff, comes from the displacement
+///   without the cancellation of η0 − |G|: a stance entered near glancing contact is shorter and
+///   shallower than the rounding of positions of size η0 (its compression is about η0 times the
+///   square of the angle from glancing), and is integrated and ended at its own scale;
+/// * the integration does not see the hopper's units: its steps are fractions of T, and the
+///   error control measures the state in units of η0 and U (see [`StanceSystem::measure`]), so
+///   that the same hopper in other units takes the same steps to the same relative result.
+///
+/// Lengths stay in the hopper's unit (the spring law is evaluated at them directly).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Chart {
+    /// The leg's rest length η0, the unit in which the error control measures lengths.
+    pub length: f64,
+    /// The unit of speed, U.
+    pub speed: f64,
+    /// The unit of time, η0 / U.
+    pub time: f64,
+    /// The touchdown leg's angle β_e from the ground.
+    pub angle: f64,
+    /// sin β_e.
+    pub sin: f64,
+    /// cos β_e.
+    pub cos: f64,
+}
+
+impl Chart {
+    /// The chart of a stance entered at speed `v` with the leg at `leg_angle` from the ground.
+    pub fn new(eta0: f64, g: f64, v: f64, leg_angle: f64) -> Self {
+        let speed = v.max((g * eta0).sqrt());
+        let (sin, cos) = leg_angle.sin_cos();
+        Self {
+            length: eta0,
+            speed,
+            time: eta0 / speed,
+            angle: leg_angle,
+            sin,
+            cos,
+        }
+    }
+
+    /// The world components (x, y) of a vector with chart components (t, n).
+    #[inline]
+    pub fn to_world<T: Scalar>(&self, t: T, n: T) -> [T; 2] {
+        [t * self.sin - n * self.cos, t * self.cos + n * self.sin]
+    }
+
+    /// The chart components (t, n) of a world vector (x, y).
+    #[inline]
+    pub fn to_chart<T: Scalar>(&self, x: T, y: T) -> [T; 2] {
+        [x * self.sin + y * self.cos, y * self.sin - x * self.cos]
+    }
+
+    /// Gravity g in chart units: its (t, n) components per unit time squared.
+    pub fn gravity(&self, g: f64) -> [f64; 2] {
+        let a = g * self.time * self.time;
+        [-a * self.cos, -a * self.sin]
+    }
+}
+
+/// sin(a − δ) and cos(a − δ) for a touchdown velocity at δ below the horizontal and a leg at a
+/// from the ground, with a − δ formed in double-double: both keep their relative precision as
+/// the velocity turns along the leg circle (glancing contact, cos → 0) or along the leg
+/// (sin → 0). The derivative rides on the T-valued difference; the low part is a first-order
+/// correction of the value.
+pub fn leg_velocity_trig<T: Scalar>(a: f64, delta: T) -> (T, T) {
+    let (_, lo) = two_sum(a, -delta.value());
+    let angle = -delta + a;
+    let (sin, cos) = angle.sin_cos();
+    // The value parts are sin and cos of the rounded difference.
+    let (s, c) = (sin.value(), cos.value());
+    (sin + c * lo, cos - s * lo)
+}
+
+/// ρ² − η0² = n (2 η0 + n) + t² for a leg whose far end is displaced by (t, n) from its
+/// touchdown point (0, η0): no cancellation, the displacement carries the compression.
+#[inline(always)]
+pub fn stretch<T: Scalar>(t: T, n: T, eta0: f64) -> T {
+    n * (n + 2.0 * eta0) + t * t
+}
+
+/// The length ρ and the compression η0 − ρ of a leg displaced by (t, n) from its touchdown
+/// point (see [`stretch`]). Near rest length the compression is −(ρ² − η0²)/(η0 + ρ), with the
+/// relative precision of the displacement (the law sees it as accurately there as deep in the
+/// stance); deeper, η0 − ρ is accurate to a few ulps and spares the right-hand side's critical
+/// path a division.
+#[inline(always)]
+pub fn compression<T: Scalar>(t: T, n: T, eta0: f64) -> (T, T) {
+    let y = n + eta0;
+    let rho = (y * y + t * t).sqrt();
+    let s = if rho.value() < (15.0 / 16.0) * eta0 {
+        -rho + eta0
+    } else {
+        (T::zero() - stretch(t, n, eta0)) / (rho + eta0)
+    };
+    (rho, s)
+}
+
+/// A stance system integrated in its touchdown [`Chart`].
+pub trait Charted<const N: usize>: StanceSystem<N> {
+    /// The chart.
+    fn chart(&self) -> &Chart;
+    /// The foot-relative world state (x, y, θ, ẋ, ẏ, θ̇) of a chart state.
+    fn world(&self, y: &[f64; N]) -> [f64; 6];
+    /// The hip's chart velocity (t, n) and the n component of its acceleration at `y` (lengths
+    /// per unit of chart time and its square).
+    fn hip_motion(&self, y: &[f64; N]) -> ([f64; 2], f64);
+    /// Half the period of the leg spring's small oscillation at rest length, in chart time
+    /// (infinite for a law with no stiffness there).
+    fn half_period(&self) -> f64;
+}
+
+/// The time a stance entered at `y0` would last if the leg's squared length followed its
+/// Taylor polynomial of degree two, |H|² − η0² ≈ 2 η0 ḣ_n t + (|ḣ|² + η0 ḧ_n) t² (chart time):
+/// the length of a stance near glancing contact, and infinite when the hip does not curve back
+/// out (gravity bends its path into the leg circle faster than the circle bends).
+pub fn contact_time<Sys: Charted<N>, const N: usize>(sys: &Sys, y0: &[f64; N]) -> f64 {
+    let ([ht, hn], an) = sys.hip_motion(y0);
+    let l = sys.chart().length;
+    let curvature = ht * ht + hn * hn + l * an;
+    let t = -2.0 * l * hn / curvature;
+    if curvature > 0.0 && t > 0.0 {
+        t
+    } else {
+        f64::INFINITY
+    }
+}
+
+/// The chart-time bound and the options of a stance from `y0` whose time bound is `t_bound`
+/// (seconds): the step size is capped at the stance's time scale over [`MIN_STEPS`] (the shorter
+/// of [`contact_time`] and the spring's half period), and the smallest step is `h_min` of that
+/// scale (at most of the chart's unit of time). DOP853's error estimate is asymptotic: over a
+/// stance of only two or three steps it underestimated the error fifty-fold.
+pub fn charted_options<Sys: Charted<N>, const N: usize>(
+    sys: &Sys,
+    y0: &[f64; N],
+    t_bound: f64,
+    opts: &StanceOptions,
+) -> (f64, StanceOptions) {
+    let unit = sys.chart().time;
+    let scale = contact_time(sys, y0).min(sys.half_period());
+    let mut o = *opts;
+    o.limits.h_max = opts.limits.h_max / unit;
+    if scale.is_finite() && scale > 0.0 {
+        o.limits.h_max = o.limits.h_max.min(scale / MIN_STEPS as f64);
+        o.limits.h_min = opts.limits.h_min * scale.min(1.0);
+    }
+    (t_bound / unit, o)
 }

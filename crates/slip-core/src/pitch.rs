@@ -16,9 +16,12 @@
 //! η0 sin β_e(t) (a zero of the difference at liftoff itself does not count), a stumble when the
 //! hip reaches the ground first.
 
-use crate::gravity::{StanceOptions, stance_time_bound, step_capped};
+use crate::gravity::{StanceOptions, stance_time_bound};
 use crate::hopper::{Hopper, Protocol};
-use crate::hybrid::{StanceSystem, integrate, integrate_sensitivities};
+use crate::hybrid::{
+    Chart, Charted, StanceSystem, charted_options, compression, integrate, integrate_sensitivities,
+    leg_velocity_trig, stretch,
+};
 use crate::ode::{OdeError, State};
 use crate::roots::newton_bracketed;
 use crate::scalar::{Scalar, c, gradient, seeded};
@@ -222,6 +225,264 @@ impl<S: Spring> StanceSystem<8> for RigidBody<'_, S> {
     }
 }
 
+/// The rigid-body stance (2.4) in its touchdown [`Chart`], the frame of the placed leg: state
+/// (p, q, φ, C, S, w_p, w_q, ω), the displacement of the centre of mass from its touchdown
+/// position (along the leg circle's tangent and along the leg), the pitch turned since
+/// touchdown φ = θ − θ0 with C = cos φ − 1 and S = sin φ, the velocity and the pitch rate (per
+/// unit of chart time). The hip's displacement from its touchdown point (0, η0) is then
+/// (p, q) + d (b(θ) − b(θ0)), b = (−sin θ, cos θ), formed from C and S without cancellation, so
+/// that the compression keeps its relative precision however shallow the stance (as for the
+/// point mass, [`crate::gravity::PointMass`]). C′ = −ω S and S′ = ω (1 + C) keep the
+/// trigonometry off the right-hand side.
+#[derive(Debug, Clone)]
+pub struct PitchingBody<'a, S: Spring> {
+    spring: &'a S,
+    eta0: f64,
+    /// −m / T²: a force over it is the acceleration in chart units, reversed.
+    force_unit: f64,
+    /// The hip's offset d.
+    d: f64,
+    /// d m / I: the pitch acceleration per unit of the chart's b × a.
+    d_over_i: f64,
+    /// 1 / η0, the scale of the error control's measure.
+    inv_length: f64,
+    /// Gravity in chart units.
+    gravity: [f64; 2],
+    /// cos λ, sin λ of λ = θ0 + β_e: b(θ0) in the chart is (cos λ, sin λ).
+    body: (f64, f64),
+    /// The centre of mass at touchdown relative to the foot, chart and world components.
+    com: [f64; 2],
+    com_world: [f64; 2],
+    /// θ at touchdown, and its cos and sin.
+    theta0: f64,
+    pitch_trig: (f64, f64),
+    /// V″(η0) (1/m + d²/I) T².
+    stiffness: f64,
+    chart: Chart,
+}
+
+impl<'a, S: Spring> PitchingBody<'a, S> {
+    /// The stance system of a hopper touching down in the state `td`.
+    pub fn new(hopper: &'a Hopper<S>, td: &Touchdown) -> Self {
+        let p = hopper.params();
+        let be = placement_angle(p.protocol, p.beta, td.theta);
+        let chart = Chart::new(p.eta0, p.g, td.v, be);
+        let inertia = p.inertia.unwrap_or(f64::INFINITY);
+        let (sin_l, cos_l) = (td.theta + be).sin_cos();
+        let d = p.d;
+        let world = touchdown_state(hopper, [td.v, td.delta, td.theta, td.omega]);
+        let inv_mass = 1.0 / p.m + p.d * p.d / inertia;
+        let stiffness =
+            hopper.spring().d2potential(p.eta0, 0.0, p.eta0) * inv_mass * chart.time * chart.time;
+        Self {
+            spring: hopper.spring(),
+            eta0: p.eta0,
+            force_unit: -p.m / (chart.time * chart.time),
+            d,
+            d_over_i: p.d * p.m / inertia,
+            inv_length: 1.0 / p.eta0,
+            gravity: chart.gravity(p.g),
+            body: (cos_l, sin_l),
+            com: [-d * cos_l, p.eta0 - d * sin_l],
+            com_world: [world[0], world[1]],
+            theta0: td.theta,
+            pitch_trig: (td.theta.cos(), td.theta.sin()),
+            stiffness,
+            chart,
+        }
+    }
+
+    /// Whether the chart state at touchdown `y0` enters the stance (see [`enters_stance`]),
+    /// decided on the chart's velocities, which keep their relative precision near glancing
+    /// contact.
+    pub fn enters(&self, y0: &[f64; 8]) -> bool {
+        let (_, hip_n) = self.hip_velocity(y0);
+        // The centre of mass's angular momentum about the foot, clockwise: G_n w_p − G_t w_q.
+        let swing = self.com[1] * y0[5] - self.com[0] * y0[6];
+        self.chart.sin > 0.0 && hip_n < 0.0 && swing > 0.0
+    }
+
+    /// The chart state at the touchdown `td` (seeded inputs carry the derivatives: the chart
+    /// itself is fixed at the values).
+    pub fn start<T: Scalar, S2: Spring>(&self, hopper: &Hopper<S2>, td: [T; 4]) -> [T; 8] {
+        let [v, delta, theta, omega] = td;
+        let w = touchdown_state(hopper, td);
+        let ch = &self.chart;
+        // Zero at the values; their derivatives move the touchdown point (body protocol).
+        let dx = w[0] - w[0].value();
+        let dy = w[1] - w[1].value();
+        let [pt, qn] = ch.to_chart(dx, dy);
+        let phi = theta - theta.value();
+        let (sin_phi, cos_phi) = phi.sin_cos();
+        let (sin, cos) = leg_velocity_trig(ch.angle, delta);
+        let u = v * ch.time;
+        [
+            pt,
+            qn,
+            phi,
+            cos_phi - 1.0,
+            sin_phi,
+            u * sin,
+            -(u * cos),
+            omega * ch.time,
+        ]
+    }
+
+    /// The pitch's body vector b(θ0 + φ) minus b(θ0), chart components, from C and S.
+    #[inline(always)]
+    fn body_shift<T: Scalar>(&self, cc: T, ss: T) -> (T, T) {
+        let (cl, sl) = self.body;
+        (cc * cl - ss * sl, cc * sl + ss * cl)
+    }
+
+    /// The hip's displacement from its touchdown point, chart components.
+    #[inline(always)]
+    fn hip<T: Scalar>(&self, y: &[T; 8]) -> (T, T) {
+        let (bt, bn) = self.body_shift(y[3], y[4]);
+        (y[0] + bt * self.d, y[1] + bn * self.d)
+    }
+
+    /// The foot-relative world state (x, y, θ, ẋ, ẏ, θ̇) of a chart state.
+    pub fn world_state<T: Scalar>(&self, y: &[T; 8]) -> [T; 6] {
+        let ch = &self.chart;
+        let [dx, dy] = ch.to_world(y[0], y[1]);
+        let [vx, vy] = ch.to_world(y[5], y[6]);
+        let per_time = 1.0 / ch.time;
+        [
+            dx + self.com_world[0],
+            dy + self.com_world[1],
+            y[2] + self.theta0,
+            vx * per_time,
+            vy * per_time,
+            y[7] * per_time,
+        ]
+    }
+
+    /// The hip's chart velocity at `y`.
+    fn hip_velocity<T: Scalar>(&self, y: &[T; 8]) -> (T, T) {
+        // d/dt (b(θ) − b(θ0)) = ω b′(θ), b′ = (−b_n, b_t) in the chart.
+        let (cl, sl) = self.body;
+        let (bt, bn) = self.body_shift(y[3], y[4]);
+        let (bt, bn) = (bt + cl, bn + sl);
+        let om = y[7] * self.d;
+        (y[5] - om * bn, y[6] + om * bt)
+    }
+}
+
+impl<S: Spring> StanceSystem<8> for PitchingBody<'_, S> {
+    #[inline]
+    fn rhs<T: Scalar>(&self, y: &[T; 8]) -> [T; 8] {
+        let [_, _, _, cc, ss, wp, wq, om] = *y;
+        let (ht, hn) = self.hip(y);
+        let (rho, s) = compression(ht, hn, self.eta0);
+        // −V′(η)/(m η): the leg force per unit mass and length, along O→H
+        let phi = self.spring.dpotential(rho, s, self.eta0) / (rho * self.force_unit);
+        let (ft, fnn) = (phi * ht, phi * (hn + self.eta0));
+        // I θ̈ = d (b × F)
+        let (cl, sl) = self.body;
+        let (bt, bn) = self.body_shift(cc, ss);
+        let alpha = ((bt + cl) * fnn - (bn + sl) * ft) * self.d_over_i;
+        [
+            wp,
+            wq,
+            om,
+            -(om * ss),
+            om * (cc + 1.0),
+            ft + self.gravity[0],
+            fnn + self.gravity[1],
+            alpha,
+        ]
+    }
+
+    #[inline]
+    fn leg<T: Scalar>(&self, y: &[T; 8]) -> T {
+        let (ht, hn) = self.hip(y);
+        stretch(ht, hn, self.eta0)
+    }
+
+    #[inline]
+    fn height(&self, y: &[f64; 8]) -> f64 {
+        let ch = &self.chart;
+        let com = self.com_world[1] + ch.to_world(y[0], y[1])[1];
+        let (ht, hn) = self.hip(y);
+        let hip = ch.sin * self.eta0 + ch.to_world(ht, hn)[1];
+        com.min(hip)
+    }
+
+    fn eta0(&self) -> f64 {
+        self.eta0
+    }
+
+    fn start_zero(&self) -> f64 {
+        0.0
+    }
+
+    #[inline(always)]
+    fn measure(&self, y: &State<8>) -> State<8> {
+        // As the world state (x, y, θ, cos θ, sin θ, ẋ, ẏ, θ̇) it stands for, in units of η0, U
+        // and U / η0.
+        let m = self.measure_error(y);
+        let (c0, s0) = self.pitch_trig;
+        let k = self.inv_length;
+        let [gx, gy] = self.com_world;
+        State::<8>::from([
+            m[0] + gx * k,
+            m[1] + gy * k,
+            m[2] + self.theta0,
+            m[3] + c0,
+            m[4] + s0,
+            m[5],
+            m[6],
+            m[7],
+        ])
+    }
+
+    #[inline(always)]
+    fn measure_error(&self, e: &State<8>) -> State<8> {
+        let (c, s, k) = (self.chart.cos, self.chart.sin, self.inv_length);
+        let (c0, s0) = self.pitch_trig;
+        State::<8>::from([
+            (e[0] * s - e[1] * c) * k,
+            (e[0] * c + e[1] * s) * k,
+            e[2],
+            c0 * e[3] - s0 * e[4],
+            s0 * e[3] + c0 * e[4],
+            (e[5] * s - e[6] * c) * k,
+            (e[5] * c + e[6] * s) * k,
+            e[7],
+        ])
+    }
+}
+
+impl<S: Spring> Charted<8> for PitchingBody<'_, S> {
+    fn chart(&self) -> &Chart {
+        &self.chart
+    }
+
+    fn world(&self, y: &[f64; 8]) -> [f64; 6] {
+        self.world_state(y)
+    }
+
+    fn hip_motion(&self, y: &[f64; 8]) -> ([f64; 2], f64) {
+        let (ht, hn) = self.hip_velocity(y);
+        let f = self.rhs(y);
+        // ḧ_n = a_n + d (ω̇ b_t − ω² b_n)
+        let (cl, sl) = self.body;
+        let (bt, bn) = self.body_shift(y[3], y[4]);
+        let (bt, bn) = (bt + cl, bn + sl);
+        let an = f[6] + self.d * (f[7] * bt - y[7] * y[7] * bn);
+        ([ht, hn], an)
+    }
+
+    fn half_period(&self) -> f64 {
+        if self.stiffness > 0.0 {
+            std::f64::consts::PI / self.stiffness.sqrt()
+        } else {
+            f64::INFINITY
+        }
+    }
+}
+
 /// The leg's angle from the ground at touchdown: β, or β − θ for the body protocol.
 #[inline]
 pub fn placement_angle<T: Scalar>(protocol: Protocol, beta: f64, theta: T) -> T {
@@ -259,6 +520,12 @@ pub fn enters_stance<S: Spring>(hopper: &Hopper<S>, theta: f64, s: &[f64; 6]) ->
     be.sin() > 0.0 && hx * hvx + hy * hvy < 0.0 && y * vx - x * vy > 0.0
 }
 
+/// Whether every part of `x` is finite (see [`crate::gravity`]'s maps: a defined step never
+/// carries a NaN or an infinity).
+fn finite(x: &[f64]) -> bool {
+    x.iter().all(|v| v.is_finite())
+}
+
 /// The stance of (2.4) from a touchdown state to liftoff.
 pub fn stance_map<S: Spring>(
     hopper: &Hopper<S>,
@@ -280,37 +547,39 @@ pub fn stance_map<S: Spring>(
     if input.iter().any(|x| x.is_nan()) {
         return undefined(Status::NanInput, None, 0);
     }
-    let s0 = touchdown_state(hopper, input);
-    if !enters_stance(hopper, td.theta, &s0) {
+    let sys = PitchingBody::new(hopper, td);
+    let start = sys.start(hopper, input);
+    if !sys.enters(&start) {
         return undefined(Status::TouchdownOutOfRange, None, 0);
     }
-    if s0[1] <= 0.0 {
+    if sys.com_world[1] <= 0.0 {
         // The hip is placed so low (d cos θ ≥ η0 sin β_e) that the body is on the ground.
         return undefined(Status::Fall, None, 0);
     }
-    let sys = RigidBody::new(hopper);
-    let t_end = stance_time_bound(p.eta0, p.g, td.v, opts.max_crossings);
-    let be = placement_angle(p.protocol, p.beta, td.theta);
-    let opts = &step_capped(opts, hopper, td.v, td.delta, be);
-    let start = State::<8>::from(to_stance(&s0));
-    let (t, s, evaluations) = match integrate(&sys, &start, t_end, opts, None) {
-        Ok(lo) => (
-            lo.t,
-            State::<6>::from(from_stance(&lo.y.into())),
-            lo.evaluations,
-        ),
+    if !finite(&start) || !finite(&sys.rhs(&start)) {
+        return undefined(Status::NumericalFailure, None, 0);
+    }
+    let t_bound = stance_time_bound(p.eta0, p.g, td.v, opts.max_crossings);
+    let (t_end, opts) = charted_options(&sys, &start, t_bound, opts);
+    let (t, s, evaluations) = match integrate(&sys, &State::<8>::from(start), t_end, &opts, None) {
+        Ok(lo) => (lo.t * sys.chart.time, lo.y, lo.evaluations),
         Err(f) => return undefined(f.status, f.error, f.evaluations),
     };
-    let status = if s[3] <= 0.0 {
+    let arr: [f64; 8] = s.into();
+    let world = sys.world_state(&arr);
+    let status = if world[3] <= 0.0 {
         Status::Reversal
     } else {
         Status::Ok
     };
-    let [v_lo, delta_lo, sweep] = liftoff_fields(&s0, &s.into());
+    let [v_lo, delta_lo, sweep] = liftoff_fields(&sys, &start, &arr);
+    if !finite(&[t, v_lo, delta_lo, sweep]) || !finite(&world) {
+        return undefined(Status::NumericalFailure, None, evaluations);
+    }
     PitchLiftoff {
         status,
         t,
-        state: s,
+        state: State::<6>::from(world),
         v_lo,
         delta_lo,
         sweep,
@@ -320,12 +589,21 @@ pub fn stance_map<S: Spring>(
 }
 
 /// Liftoff speed, angle above the horizontal, and the clockwise angle from the touchdown ray
-/// to the liftoff ray of the centre of mass (the sweep).
-fn liftoff_fields<T: Scalar>(s0: &[T; 6], s: &[T; 6]) -> [T; 3] {
+/// to the liftoff ray of the centre of mass (the sweep), from the chart states at touchdown
+/// (`s0`) and liftoff (`s`): with A the touchdown ray and D the displacement, the angle is
+/// atan2(A × D, |A|² + A·D), free of cancellation however short the stance.
+fn liftoff_fields<T: Scalar, S: Spring>(
+    sys: &PitchingBody<'_, S>,
+    s0: &[T; 8],
+    s: &[T; 8],
+) -> [T; 3] {
+    let [vx, vy] = sys.chart.to_world(s[5], s[6]);
+    let (at, an) = (s0[0] + sys.com[0], s0[1] + sys.com[1]);
+    let (dt, dn) = (s[0] - s0[0], s[1] - s0[1]);
     [
-        (s[3] * s[3] + s[4] * s[4]).sqrt(),
-        s[4].atan2(s[3]),
-        (s0[1] * s[0] - s0[0] * s[1]).atan2(s0[0] * s[0] + s0[1] * s[1]),
+        (s[5] * s[5] + s[6] * s[6]).sqrt() * (1.0 / sys.chart.time),
+        vy.atan2(vx),
+        (an * dt - at * dn).atan2(at * at + an * an + at * dt + an * dn),
     ]
 }
 
@@ -641,6 +919,9 @@ pub fn return_map<S: Spring>(
         Ok(landed) => landed,
         Err(status) => return undefined(status, liftoff),
     };
+    if !finite(&[next[0], next[1], next[2], next[3], t]) {
+        return undefined(Status::NumericalFailure, liftoff);
+    }
     PitchStep {
         status: Status::Ok,
         next: Touchdown {
@@ -700,30 +981,34 @@ pub fn return_map_jacobian<S: Spring>(
     }
     let seeds: [DualSVec64<4>; 4] =
         std::array::from_fn(|i| seeded(input[i], SVector::<f64, 4>::ith(i, 1.0)));
-    let s0 = touchdown_state(hopper, seeds);
-    let start: [f64; 6] = std::array::from_fn(|i| s0[i].re);
-    if !enters_stance(hopper, td.theta, &start) {
+    let sys = PitchingBody::new(hopper, td);
+    let start = sys.start(hopper, seeds);
+    let values: [f64; 8] = std::array::from_fn(|i| start[i].re);
+    if !sys.enters(&values) {
         out.step = nan_step(Status::TouchdownOutOfRange, None, 0);
         return out;
     }
-    if start[1] <= 0.0 {
+    if sys.com_world[1] <= 0.0 {
         out.step = nan_step(Status::Fall, None, 0);
         return out;
     }
-    let sys = RigidBody::new(hopper);
-    let t_end = stance_time_bound(p.eta0, p.g, td.v, opts.max_crossings);
-    let be = placement_angle(p.protocol, p.beta, td.theta);
-    let opts = &step_capped(opts, hopper, td.v, td.delta, be);
-    let start8 = to_stance(&s0);
-    let (t, s, evaluations) =
-        match integrate_sensitivities::<_, 8, 4, 40>(&sys, &start8, t_end, opts) {
-            Ok((t, s8, evaluations)) => (t, from_stance(&s8), evaluations),
+    if !finite(&values) || !finite(&sys.rhs(&values)) {
+        out.step = nan_step(Status::NumericalFailure, None, 0);
+        return out;
+    }
+    let t_bound = stance_time_bound(p.eta0, p.g, td.v, opts.max_crossings);
+    let (t_end, opts) = &charted_options(&sys, &values, t_bound, opts);
+    let (t, s8, evaluations) =
+        match integrate_sensitivities::<_, 8, 4, 40>(&sys, &start, *t_end, opts) {
+            Ok(lifted) => lifted,
             Err(f) => {
                 out.step = nan_step(f.status, f.error, f.evaluations);
                 return out;
             }
         };
-    let fields = liftoff_fields(&s0, &s);
+    let t = t * sys.chart.time;
+    let s = sys.world_state(&s8);
+    let fields = liftoff_fields(&sys, &start, &s8);
     let values: [f64; 6] = std::array::from_fn(|i| s[i].re);
     let status = if values[3] <= 0.0 {
         Status::Reversal
@@ -742,11 +1027,26 @@ pub fn return_map_jacobian<S: Spring>(
         evaluations,
     };
     out.liftoff = Matrix3x4::from_rows(&fields.map(|f| gradient(&f).transpose()));
+    let l = &out.step.liftoff;
+    if !finite(&[t.re, l.v_lo, l.delta_lo, l.sweep])
+        || !finite(&values)
+        || !finite(out.liftoff.as_slice())
+    {
+        out.step = nan_step(Status::NumericalFailure, None, evaluations);
+        out.liftoff = Matrix3x4::repeat(f64::NAN);
+        return out;
+    }
     if !status.is_ok() {
         return out;
     }
     match fly(&s, &p, td.v, opts) {
         Ok((next, tf)) => {
+            let map = Matrix4::from_rows(&next.map(|x| gradient(&x).transpose()));
+            let nv = [next[0].re, next[1].re, next[2].re, next[3].re, tf.re];
+            if !finite(&nv) || !finite(map.as_slice()) {
+                out.step.status = Status::NumericalFailure;
+                return out;
+            }
             out.step.next = Touchdown {
                 v: next[0].re,
                 delta: next[1].re,
@@ -754,7 +1054,7 @@ pub fn return_map_jacobian<S: Spring>(
                 omega: next[3].re,
             };
             out.step.t_flight = tf.re;
-            out.map = Matrix4::from_rows(&next.map(|x| gradient(&x).transpose()));
+            out.map = map;
         }
         Err(status) => out.step.status = status,
     }

@@ -9,12 +9,12 @@
 
 use crate::error::Error;
 use crate::evaluate::{check_speeds, check_stance_options};
-use crate::gravity::{PointMass, StanceOptions, stance_time_bound, step_capped};
+use crate::gravity::{PointMass, StanceOptions, stance_time_bound};
 use crate::gravity_free;
 use crate::hopper::Hopper;
-use crate::hybrid::{StanceSystem, integrate};
+use crate::hybrid::{Charted, charted_options, integrate};
 use crate::ode::{DenseStep, Observation, State};
-use crate::pitch::{self, RigidBody, Touchdown};
+use crate::pitch::{self, PitchingBody, Touchdown};
 use crate::spring::Spring;
 use crate::status::Status;
 use std::f64::consts::FRAC_PI_2;
@@ -73,8 +73,6 @@ pub struct Trajectory {
 struct Run<'a, S: Spring> {
     hopper: &'a Hopper<S>,
     opts: StanceOptions,
-    /// The options of the current stance (step size capped by its time scale).
-    stance_opts: StanceOptions,
     points: usize,
     out: Trajectory,
 }
@@ -114,25 +112,26 @@ impl<S: Spring> Run<'_, S> {
         self.out.events.push(s);
     }
 
-    /// Integrates one stance from `s0` (relative to the foot), sampling it; returns the liftoff
-    /// time and state relative to the foot, or the status that ended it.
-    fn stance<Sys: StanceSystem<N>, const N: usize>(
+    /// Integrates one stance from the chart state `s0` of `sys`, sampling it; returns the
+    /// liftoff time and state relative to the foot, or the status that ended it.
+    fn stance<Sys: Charted<N>, const N: usize>(
         &mut self,
         sys: &Sys,
-        s0: State<N>,
+        s0: [f64; N],
         v: f64,
         clock: (f64, u32, f64),
-        lift: impl Fn(&State<N>) -> [f64; 6],
     ) -> Result<(f64, [f64; 6]), Status> {
         let (t_start, stride, foot) = clock;
         let p = *self.hopper.params();
-        let t_end = stance_time_bound(p.eta0, p.g, v, self.opts.max_crossings);
+        let t_bound = stance_time_bound(p.eta0, p.g, v, self.opts.max_crossings);
+        let (t_end, opts) = charted_options(sys, &s0, t_bound, &self.opts);
+        let unit = sys.chart().time;
         let mut steps: Vec<DenseStep<N>> = Vec::new();
         let result = integrate(
             sys,
-            &s0,
+            &State::<N>::from(s0),
             t_end,
-            &self.stance_opts,
+            &opts,
             Some(&mut |obs| {
                 if let Observation::Step(s) = obs {
                     steps.push(*s);
@@ -144,13 +143,19 @@ impl<S: Spring> Run<'_, S> {
             w[0] += foot;
             w
         };
+        let lift = |s: &State<N>| sys.world(&std::array::from_fn(|i| s[i]));
         let mut emitted = Vec::with_capacity(self.points);
-        sample_steps(&steps, self.points, |t, s| emitted.push((t, s)), &lift);
+        sample_steps(
+            &steps,
+            self.points,
+            |t, s| emitted.push((t * unit, s)),
+            lift,
+        );
         for (t, s) in emitted {
             self.push(t_start + t, stride, Phase::Stance, world(s), foot);
         }
         match result {
-            Ok(lo) => Ok((lo.t, lift(&lo.y))),
+            Ok(lo) => Ok((lo.t * unit, lift(&lo.y))),
             Err(f) => Err(f.status),
         }
     }
@@ -293,7 +298,6 @@ pub fn simulate<S: Spring>(
     let mut run = Run {
         hopper,
         opts: *opts,
-        stance_opts: *opts,
         points: points.max(2),
         out: Trajectory {
             samples: Vec::new(),
@@ -338,15 +342,17 @@ fn strides_loop<S: Spring>(
             ]
         };
         let entered = if pitching {
-            pitch::enters_stance(hopper, td.theta, &s0)
+            let sys = PitchingBody::new(hopper, &td);
+            sys.enters(&sys.start(hopper, [td.v, td.delta, td.theta, td.omega]))
         } else {
-            td.delta > p.beta - FRAC_PI_2 && td.delta < p.beta
+            let sys = PointMass::new(hopper, td.v);
+            td.delta > p.beta - FRAC_PI_2
+                && td.delta < p.beta
+                && sys.enters(&sys.start(td.v, td.delta))
         };
         if !entered {
             return Status::TouchdownOutOfRange;
         }
-        let be = pitch::placement_angle(p.protocol, p.beta, td.theta);
-        run.stance_opts = step_capped(&run.opts, hopper, td.v, td.delta, be);
         let mut world0 = s0;
         world0[0] += foot;
         run.event(t, stride, Phase::Stance, world0, foot);
@@ -354,22 +360,17 @@ fn strides_loop<S: Spring>(
         let lifted = match (pitching, model) {
             (true, StanceModel::GravityFree) => return Status::NumericalFailure,
             (true, StanceModel::Gravity) => {
-                let sys = RigidBody::new(hopper);
-                let start = State::<8>::from(pitch::to_stance(&s0));
-                run.stance(&sys, start, td.v, clock, |s| {
-                    pitch::from_stance(&std::array::from_fn(|i| s[i]))
-                })
+                let sys = PitchingBody::new(hopper, &td);
+                let start = sys.start(hopper, [td.v, td.delta, td.theta, td.omega]);
+                run.stance(&sys, start, td.v, clock)
             }
             (false, m) => {
                 let sys = if m == StanceModel::Gravity {
-                    PointMass::new(hopper)
+                    PointMass::new(hopper, td.v)
                 } else {
-                    PointMass::without_gravity(hopper)
+                    PointMass::without_gravity(hopper, td.v)
                 };
-                let s4 = State::<4>::new(s0[0], s0[1], s0[3], s0[4]);
-                run.stance(&sys, s4, td.v, clock, |s| {
-                    [s[0], s[1], 0.0, s[2], s[3], 0.0]
-                })
+                run.stance(&sys, sys.start(td.v, td.delta), td.v, clock)
             }
         };
         let (t_st, mut lo) = match lifted {

@@ -6,7 +6,7 @@
 #![allow(clippy::needless_range_loop)] // the loops follow the tableau's indices
 
 use super::dop853_tableau::{A, B, C, D, E3, E5, STAGES};
-use super::dopri5::{DENSE_TERMS, DenseStep, Scheme, State, Tolerances};
+use super::dopri5::{DENSE_TERMS, DenseStep, Measure, Scheme, State, Tolerances};
 
 /// The scheme's stage storage: the 12 stages, the end point and the 3 dense-output stages.
 pub(crate) struct Dop853Scheme<const N: usize> {
@@ -31,15 +31,17 @@ impl<const N: usize> Scheme<N> for Dop853Scheme<N> {
     const COSTLY_DENSE: bool = true;
 
     #[inline(always)]
-    fn attempt<F: FnMut(f64, &State<N>) -> State<N>>(
+    fn attempt<F: FnMut(f64, &State<N>) -> State<N>, Ms: Measure<N>>(
         &mut self,
         f: &mut F,
         t: f64,
         y: &State<N>,
+        size: &State<N>,
         k1: &State<N>,
         h: f64,
         tol: Tolerances,
-    ) -> (State<N>, State<N>, f64) {
+        measure: &Ms,
+    ) -> (State<N>, State<N>, f64, State<N>) {
         self.k[0] = *k1;
         // Written out term by term: with literal indices the coefficients are constants, the
         // zero ones fold away, and no loop or branch is left (a loop over j cost four times
@@ -87,10 +89,11 @@ impl<const N: usize> Scheme<N> for Dop853Scheme<N> {
         self.k[STAGES] = k_end;
         // The error: the fifth-order estimate, damped where the third-order one is larger (as
         // in dop853.f): err = h ‖e5‖² / √(‖e5‖² + 0.01 ‖e3‖²), norms weighted and averaged.
-        let (e5, e3) = (combine!(E5), combine!(E3));
+        let (e5, e3) = (measure.error(&combine!(E5)), measure.error(&combine!(E3)));
+        let size1 = measure.size(&y1);
         let (mut n5, mut n3) = (0.0, 0.0);
         for c in 0..N {
-            let inv = 1.0 / (tol.atol + tol.rtol * y[c].abs().max(y1[c].abs()));
+            let inv = 1.0 / (tol.atol + tol.rtol * size[c].abs().max(size1[c].abs()));
             n5 += (e5[c] * inv).powi(2);
             n3 += (e3[c] * inv).powi(2);
         }
@@ -99,7 +102,7 @@ impl<const N: usize> Scheme<N> for Dop853Scheme<N> {
         } else {
             h.abs() * n5 / ((n5 + 0.01 * n3) * N as f64).sqrt()
         };
-        (y1, k_end, err)
+        (y1, k_end, err, size1)
     }
 
     #[allow(clippy::too_many_arguments)]

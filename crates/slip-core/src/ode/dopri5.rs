@@ -20,13 +20,44 @@ pub type State<const N: usize> = SVector<f64, N>;
 /// up unseen: a grazing contact within one sample interval).
 pub const EVENT_SAMPLES: usize = 8;
 
-/// Error control: the local error of each component is kept below `atol + rtol |y|`.
+/// Error control: the local error of each component is kept below `atol + rtol |y|`, both
+/// as the integration's [`Measure`] takes them (the integrated coordinates unless
+/// [`solve_measured`] gives another).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Tolerances {
     /// Relative tolerance.
     pub rtol: f64,
     /// Absolute tolerance.
     pub atol: f64,
+}
+
+/// How the error control measures a state held in other coordinates than those its
+/// tolerances are meant for: the local error of component i is kept below
+/// `atol + rtol |size(y)_i|` as measured by `error(e)_i`, where `error` is the linear part of
+/// `size`. A state held as the displacement from a reference point, in a turned frame, is so
+/// measured as the absolute state it stands for: its components are held to the relative
+/// accuracy of the positions they displace, not to that of their own, at first tiny, sizes.
+pub trait Measure<const N: usize> {
+    /// The state as its tolerances are meant for.
+    fn size(&self, y: &State<N>) -> State<N>;
+    /// An error (or a rate) of the state, likewise: the linear part of [`Measure::size`].
+    fn error(&self, e: &State<N>) -> State<N>;
+}
+
+/// The integrated coordinates themselves.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+pub struct Plain;
+
+impl<const N: usize> Measure<N> for Plain {
+    #[inline(always)]
+    fn size(&self, y: &State<N>) -> State<N> {
+        *y
+    }
+
+    #[inline(always)]
+    fn error(&self, e: &State<N>) -> State<N> {
+        *e
+    }
 }
 
 /// Hard bounds; hitting one is an [`OdeError`], never a hang.
@@ -193,16 +224,18 @@ pub struct Solution<const N: usize> {
     pub stats: Stats,
 }
 
+/// The RMS of the error `e` (measured) over the tolerances at the measured sizes of the step's
+/// ends.
 #[inline]
 pub(crate) fn weighted_rms<const N: usize>(
     e: &State<N>,
-    y0: &State<N>,
-    y1: &State<N>,
+    size0: &State<N>,
+    size1: &State<N>,
     tol: Tolerances,
 ) -> f64 {
     let mut acc = 0.0;
     for i in 0..N {
-        let sc = tol.atol + tol.rtol * y0[i].abs().max(y1[i].abs());
+        let sc = tol.atol + tol.rtol * size0[i].abs().max(size1[i].abs());
         let r = e[i] / sc;
         acc += r * r;
     }
@@ -234,22 +267,24 @@ fn pow_approx(x: f64, a: f64) -> f64 {
     p * f64::from_bits(((n + 1023) as u64) << 52)
 }
 
-/// Hairer's `hinit`: a first step from the size of y, f(y) and an estimate of y″, for a method
-/// of the given order.
+/// Hairer's `hinit`: a first step from the size of y, f(y) and an estimate of y″ (as the
+/// error control measures them), for a method of the given order.
 #[allow(clippy::too_many_arguments)]
-fn initial_step<const N: usize, F: FnMut(f64, &State<N>) -> State<N>>(
+fn initial_step<const N: usize, F: FnMut(f64, &State<N>) -> State<N>, Ms: Measure<N>>(
     f: &mut F,
     t0: f64,
     y0: &State<N>,
     f0: &State<N>,
     tol: Tolerances,
+    measure: &Ms,
     h_max: f64,
     order: f64,
     stats: &mut Stats,
 ) -> f64 {
-    let sk = y0.map(|y| tol.atol + tol.rtol * y.abs());
-    let dnf = f0.component_div(&sk).norm_squared() / N as f64;
-    let dny = y0.component_div(&sk).norm_squared() / N as f64;
+    let size = measure.size(y0);
+    let sk = size.map(|y| tol.atol + tol.rtol * y.abs());
+    let dnf = measure.error(f0).component_div(&sk).norm_squared() / N as f64;
+    let dny = size.component_div(&sk).norm_squared() / N as f64;
     let mut h = if dnf <= 1e-10 || dny <= 1e-10 {
         1e-6
     } else {
@@ -259,7 +294,7 @@ fn initial_step<const N: usize, F: FnMut(f64, &State<N>) -> State<N>>(
     let y1 = y0 + f0 * h;
     let f1 = f(t0 + h, &y1);
     stats.evaluations += 1;
-    let der2 = ((f1 - f0).component_div(&sk).norm_squared() / N as f64).sqrt() / h;
+    let der2 = (measure.error(&(f1 - f0)).component_div(&sk).norm_squared() / N as f64).sqrt() / h;
     let der12 = der2.abs().max(dnf.sqrt());
     let h1 = if der12 <= 1e-15 {
         (h * 1e-3).max(1e-6)
@@ -492,17 +527,20 @@ pub(crate) trait Scheme<const N: usize> {
     const FAC_MIN: f64;
     const FAC_MAX: f64;
 
-    /// The step from (t, y), k1 = f(t, y), of size h: the new state, f there, and the weighted
-    /// error norm (≤ 1 to accept).
-    fn attempt<F: FnMut(f64, &State<N>) -> State<N>>(
+    /// The step from (t, y), k1 = f(t, y), of size h, with `size` the measured y: the new
+    /// state, f there, the weighted error norm (≤ 1 to accept) and the new state measured.
+    #[allow(clippy::too_many_arguments)]
+    fn attempt<F: FnMut(f64, &State<N>) -> State<N>, Ms: Measure<N>>(
         &mut self,
         f: &mut F,
         t: f64,
         y: &State<N>,
+        size: &State<N>,
         k1: &State<N>,
         h: f64,
         tol: Tolerances,
-    ) -> (State<N>, State<N>, f64);
+        measure: &Ms,
+    ) -> (State<N>, State<N>, f64, State<N>);
 
     /// Evaluations made by [`Scheme::attempt`].
     const EVALUATIONS: usize;
@@ -579,6 +617,42 @@ pub fn solve_with<const N: usize, F>(
 where
     F: FnMut(f64, &State<N>) -> State<N>,
 {
+    solve_measured(
+        method,
+        observe_steps,
+        f,
+        t0,
+        y0,
+        t_end,
+        tol,
+        &Plain,
+        limits,
+        h0,
+        events,
+        observer,
+    )
+}
+
+/// [`solve_with`] with the error control (and the first step's estimate) measuring the state
+/// by `measure`.
+#[allow(clippy::too_many_arguments)]
+pub fn solve_measured<const N: usize, F, Ms: Measure<N>>(
+    method: Method,
+    observe_steps: bool,
+    f: F,
+    t0: f64,
+    y0: State<N>,
+    t_end: f64,
+    tol: Tolerances,
+    measure: &Ms,
+    limits: Limits,
+    h0: Option<f64>,
+    events: &[Event<'_, N>],
+    observer: &mut dyn FnMut(Observation<'_, N>),
+) -> Result<Solution<N>, OdeError>
+where
+    F: FnMut(f64, &State<N>) -> State<N>,
+{
     macro_rules! with {
         ($scheme:expr) => {
             run(
@@ -589,6 +663,7 @@ where
                 y0,
                 t_end,
                 tol,
+                measure,
                 limits,
                 h0,
                 events,
@@ -620,15 +695,17 @@ impl<const N: usize> Scheme<N> for Dopri5Scheme<N> {
     const COSTLY_DENSE: bool = false;
 
     #[inline(always)]
-    fn attempt<F: FnMut(f64, &State<N>) -> State<N>>(
+    fn attempt<F: FnMut(f64, &State<N>) -> State<N>, Ms: Measure<N>>(
         &mut self,
         f: &mut F,
         t: f64,
         y: &State<N>,
+        size: &State<N>,
         k1: &State<N>,
         h: f64,
         tol: Tolerances,
-    ) -> (State<N>, State<N>, f64) {
+        measure: &Ms,
+    ) -> (State<N>, State<N>, f64, State<N>) {
         let k1 = *k1;
         let k2 = f(t + C2 * h, &(y + k1 * (A21 * h)));
         let k3 = f(t + C3 * h, &(y + (k1 * A31 + k2 * A32) * h));
@@ -645,7 +722,13 @@ impl<const N: usize> Scheme<N> for Dopri5Scheme<N> {
         let k7 = f(t + h, &y1);
         let e = (k1 * E1 + k3 * E3 + k4 * E4 + k5 * E5 + k6 * E6 + k7 * E7) * h;
         self.stages = [k1, k3, k4, k5, k6, k7];
-        (y1, k7, weighted_rms(&e, y, &y1, tol))
+        let size1 = measure.size(&y1);
+        (
+            y1,
+            k7,
+            weighted_rms(&measure.error(&e), size, &size1, tol),
+            size1,
+        )
     }
 
     #[inline(always)]
@@ -684,7 +767,7 @@ impl<const N: usize> Scheme<N> for Dopri5Scheme<N> {
 
 /// The integration loop shared by the schemes: step-size control, bounds, events, observer.
 #[allow(clippy::too_many_arguments)]
-fn run<const N: usize, F, S: Scheme<N>>(
+fn run<const N: usize, F, S: Scheme<N>, Ms: Measure<N>>(
     mut scheme: S,
     observe_steps: bool,
     mut f: F,
@@ -692,6 +775,7 @@ fn run<const N: usize, F, S: Scheme<N>>(
     y0: State<N>,
     t_end: f64,
     tol: Tolerances,
+    measure: &Ms,
     limits: Limits,
     h0: Option<f64>,
     events: &[Event<'_, N>],
@@ -705,11 +789,22 @@ where
     let mut stats = Stats::default();
     let mut t = t0;
     let mut y = y0;
+    let mut size = measure.size(&y);
     let mut k1 = f(t, &y);
     stats.evaluations += 1;
     let mut h = match h0 {
         Some(h) => h,
-        None => initial_step(&mut f, t, &y, &k1, tol, limits.h_max, S::ORDER, &mut stats),
+        None => initial_step(
+            &mut f,
+            t,
+            &y,
+            &k1,
+            tol,
+            measure,
+            limits.h_max,
+            S::ORDER,
+            &mut stats,
+        ),
     }
     .min(limits.h_max);
     let mut fac_old: f64 = 1e-4;
@@ -751,7 +846,7 @@ where
                 evaluations: stats.evaluations,
             });
         }
-        let (y1, k_end, err) = scheme.attempt(&mut f, t, &y, &k1, h, tol);
+        let (y1, k_end, err, size1) = scheme.attempt(&mut f, t, &y, &size, &k1, h, tol, measure);
         stats.evaluations += S::EVALUATIONS;
         if !err.is_finite() {
             // A stage left the domain of f (or overflowed): retry much shorter.
@@ -839,6 +934,7 @@ where
         }
         t += h;
         y = y1;
+        size = size1;
         k1 = k_end; // FSAL
         if last {
             return Ok(Solution {

@@ -7,6 +7,6 @@ pub mod dopri5;
 pub mod tableau;
 
 pub use dopri5::{
-    DenseStep, Direction, Event, EventHit, Limits, Method, Observation, OdeError, Solution, State,
-    Stats, Tolerances, solve, solve_with,
+    DenseStep, Direction, Event, EventHit, Limits, Measure, Method, Observation, OdeError, Plain,
+    Solution, State, Stats, Tolerances, solve, solve_measured, solve_with,
 };
