@@ -90,23 +90,76 @@ pub fn step_capped<S: Spring>(
     capped
 }
 
-/// The point-mass stance (2.6) in its touchdown [`Chart`]: state (p, q, w_p, w_q), the
-/// displacement of the centre of mass from its touchdown position along the leg circle's
-/// tangent and along the leg, and its velocity (lengths per unit of chart time). With the
-/// centre of mass at (p, η0 + q) from the foot, ρ² − η0² = q (2 η0 + q) + p² and the compression
-/// carry full relative precision however shallow the stance; the equations are
-/// m G̈ = −V′(ρ) G/ρ − m g ŷ, Cartesian as SPEC §5 asks (no trigonometry, no 1/ζ).
+/// What the maps need of a point-mass stance system besides its equations: the stance's
+/// state at touchdown, and the world quantities at liftoff, all generic so that seeded inputs
+/// carry their derivatives.
+pub trait PointStance: Charted<4> {
+    /// The integrated state at touchdown (v, δ) (seeded inputs carry ∂y0/∂(v, δ)).
+    fn start<T: Scalar>(&self, v: T, delta: T) -> [T; 4];
+    /// The foot-relative world state (x, y, ẋ, ẏ) of an integrated state.
+    fn world_state<T: Scalar>(&self, y: &[T; 4]) -> [T; 4];
+    /// The height gained since touchdown.
+    fn rise<T: Scalar>(&self, y: &[T; 4]) -> T;
+    /// The sweep ψ − ψ_TD of the leg.
+    fn sweep<T: Scalar>(&self, y: &[T; 4]) -> T;
+}
+
+/// The point-mass stance (2.6) in foot-centred Cartesian coordinates, in chart time
+/// (see [`Chart`]): state (x, y, w_x, w_y), the centre of mass relative to the foot and its
+/// velocity in lengths per unit of chart time: m ẍ = −V′(ρ) x/ρ, m ÿ = −V′(ρ) y/ρ − m g,
+/// ρ = √(x² + y²), a right-hand side with no trigonometry and no 1/ζ singularity. Used unless
+/// the stance is entered near glancing contact ([`GrazingPointMass`]).
 #[derive(Debug, Clone, Copy)]
 pub struct PointMass<'a, S: Spring> {
     spring: &'a S,
     eta0: f64,
-    /// −m / T²: a force over it is the acceleration in chart units, reversed.
-    force_unit: f64,
-    /// Gravity in chart units.
-    gravity: [f64; 2],
+    /// −T² / m: a force times it is the acceleration in chart units, reversed.
+    per_force: f64,
+    /// g T².
+    gravity: f64,
     /// V″(η0) T² / m.
     stiffness: f64,
     chart: Chart,
+}
+
+/// The same stance in its touchdown [`Chart`], the frame of the placed leg: state
+/// (p, q, w_p, w_q), the displacement of the centre of mass from its touchdown position along the
+/// leg circle's tangent and along the leg, and its velocity. With the centre of mass at
+/// (p, η0 + q) from the foot, ρ² − η0² = q (2 η0 + q) + p², and with it the compression and the
+/// liftoff function, keep their relative precision however shallow the stance: near glancing
+/// contact the compression is about η0 times the square of the angle from glancing, below the
+/// rounding of positions of size η0 (the stance never lifted off in [`PointMass`]'s coordinates).
+#[derive(Debug, Clone, Copy)]
+pub struct GrazingPointMass<'a, S: Spring> {
+    spring: &'a S,
+    eta0: f64,
+    per_force: f64,
+    /// Gravity in chart units.
+    gravity: [f64; 2],
+    stiffness: f64,
+    chart: Chart,
+}
+
+/// A stance is entered near glancing contact, and integrated in the touchdown chart, when the
+/// hip's velocity at touchdown is within this cosine of the leg circle's tangent (about 7°; the
+/// compression then stays below η0 / 128 unless gravity or the spring deepen it).
+pub const GRAZING: f64 = 0.125;
+
+/// The pieces shared by both point-mass systems: chart, −T²/m and V″(η0) T²/m.
+fn point_mass_units<S: Spring>(hopper: &Hopper<S>, v: f64, g: f64) -> (Chart, f64, f64) {
+    let p = hopper.params();
+    let chart = Chart::new(p.eta0, g, v, p.beta);
+    let per_mass = chart.time * chart.time / p.m;
+    let stiffness = hopper.spring().d2potential(p.eta0, 0.0, p.eta0) * per_mass;
+    (chart, -per_mass, stiffness)
+}
+
+fn half_period(stiffness: f64) -> f64 {
+    if stiffness > 0.0 {
+        std::f64::consts::PI / stiffness.sqrt()
+    } else {
+        f64::INFINITY
+    }
 }
 
 impl<'a, S: Spring> PointMass<'a, S> {
@@ -121,54 +174,83 @@ impl<'a, S: Spring> PointMass<'a, S> {
     }
 
     fn with_gravity(hopper: &'a Hopper<S>, v: f64, g: f64) -> Self {
-        let p = hopper.params();
-        let chart = Chart::new(p.eta0, g, v, p.beta);
-        let mass = p.m / (chart.time * chart.time);
+        let (chart, per_force, stiffness) = point_mass_units(hopper, v, g);
         Self {
             spring: hopper.spring(),
-            eta0: p.eta0,
-            force_unit: -mass,
-            gravity: chart.gravity(g),
-            stiffness: hopper.spring().d2potential(p.eta0, 0.0, p.eta0) / mass,
+            eta0: hopper.params().eta0,
+            per_force,
+            gravity: g * chart.time * chart.time,
+            stiffness,
             chart,
         }
     }
+}
 
-    /// The chart state at touchdown: at rest length, velocity v at δ below the horizontal
-    /// (seeded inputs carry ∂y0/∂(v, δ)).
-    pub fn start<T: Scalar>(&self, v: T, delta: T) -> [T; 4] {
-        let (sin, cos) = leg_velocity_trig(self.chart.angle, delta);
-        let w = v * self.chart.time;
-        [T::zero(), T::zero(), w * sin, -(w * cos)]
+impl<'a, S: Spring> GrazingPointMass<'a, S> {
+    /// The stance system of a hopper touching down at speed `v` (its d and inertia are ignored).
+    pub fn new(hopper: &'a Hopper<S>, v: f64) -> Self {
+        Self::with_gravity(hopper, v, hopper.params().g)
     }
 
-    /// The foot-relative world state (x, y, ẋ, ẏ) of a chart state.
-    pub fn world_state<T: Scalar>(&self, y: &[T; 4]) -> [T; 4] {
-        let ch = &self.chart;
-        let [dx, dy] = ch.to_world(y[0], y[1]);
-        let [vx, vy] = ch.to_world(y[2], y[3]);
-        let per_time = 1.0 / ch.time;
-        [
-            dx - ch.cos * ch.length,
-            dy + ch.sin * ch.length,
-            vx * per_time,
-            vy * per_time,
-        ]
+    /// The integrable stance of section 2.1: the same hopper with no gravity in stance.
+    pub fn without_gravity(hopper: &'a Hopper<S>, v: f64) -> Self {
+        Self::with_gravity(hopper, v, 0.0)
     }
 
-    /// The height gained from touchdown.
-    fn rise<T: Scalar>(&self, y: &[T; 4]) -> T {
-        self.chart.to_world(y[0], y[1])[1]
+    fn with_gravity(hopper: &'a Hopper<S>, v: f64, g: f64) -> Self {
+        let (chart, per_force, stiffness) = point_mass_units(hopper, v, g);
+        Self {
+            spring: hopper.spring(),
+            eta0: hopper.params().eta0,
+            per_force,
+            gravity: chart.gravity(g),
+            stiffness,
+            chart,
+        }
     }
 }
 
 impl<S: Spring> StanceSystem<4> for PointMass<'_, S> {
     #[inline]
     fn rhs<T: Scalar>(&self, y: &[T; 4]) -> [T; 4] {
+        let [x, h, vx, vy] = *y;
+        let rho = (x * x + h * h).sqrt();
+        // −V′(ρ)/(m ρ): the radial spring force per unit mass and length (a product, not a
+        // quotient: the quotient's derivative squares its divisor, which for an extreme mass
+        // leaves floating-point range)
+        let f = self
+            .spring
+            .dpotential(rho, c::<T>(self.eta0) - rho, self.eta0)
+            * (rho.recip() * self.per_force);
+        [vx, vy, f * x, f * h - self.gravity]
+    }
+
+    #[inline]
+    fn leg<T: Scalar>(&self, y: &[T; 4]) -> T {
+        (y[0] * y[0] + y[1] * y[1]).sqrt() - self.eta0
+    }
+
+    #[inline]
+    fn height(&self, y: &[f64; 4]) -> f64 {
+        y[1]
+    }
+
+    fn eta0(&self) -> f64 {
+        self.eta0
+    }
+
+    fn measure_unit(&self) -> f64 {
+        // Lengths and lengths per unit of chart time: η0 per unit is U.
+        self.eta0
+    }
+}
+
+impl<S: Spring> StanceSystem<4> for GrazingPointMass<'_, S> {
+    #[inline]
+    fn rhs<T: Scalar>(&self, y: &[T; 4]) -> [T; 4] {
         let [p, q, wp, wq] = *y;
         let (rho, s) = compression(p, q, self.eta0);
-        // −V′(ρ)/(m ρ): the radial spring force per unit mass and length
-        let f = self.spring.dpotential(rho, s, self.eta0) / (rho * self.force_unit);
+        let f = self.spring.dpotential(rho, s, self.eta0) * (rho.recip() * self.per_force);
         [
             wp,
             wq,
@@ -192,13 +274,13 @@ impl<S: Spring> StanceSystem<4> for PointMass<'_, S> {
     }
 
     fn start_zero(&self) -> f64 {
+        // The displacement is exactly zero at touchdown.
         0.0
     }
 
     #[inline(always)]
     fn measure(&self, y: &State<4>) -> State<4> {
-        // As the world state relative to the foot (x, y, ẋ, ẏ): lengths, and lengths per unit
-        // of chart time (η0 per unit is the speed U), so in the unit η0 throughout.
+        // As the world state relative to the foot, (x, y, w_x, w_y) of [`PointMass`].
         let (c, s) = (self.chart.cos, self.chart.sin);
         let n = y[1] + self.eta0;
         State::<4>::new(
@@ -236,15 +318,115 @@ impl<S: Spring> Charted<4> for PointMass<'_, S> {
     }
 
     fn hip_motion(&self, y: &[f64; 4]) -> ([f64; 2], f64) {
+        let f = self.rhs(y);
+        let [wt, wn] = self.chart.to_chart(y[2], y[3]);
+        ([wt, wn], self.chart.to_chart(f[2], f[3])[1])
+    }
+
+    fn half_period(&self) -> f64 {
+        half_period(self.stiffness)
+    }
+}
+
+impl<S: Spring> Charted<4> for GrazingPointMass<'_, S> {
+    fn chart(&self) -> &Chart {
+        &self.chart
+    }
+
+    fn world(&self, y: &[f64; 4]) -> [f64; 6] {
+        let [x, h, vx, vy] = self.world_state(y);
+        [x, h, 0.0, vx, vy, 0.0]
+    }
+
+    fn hip_motion(&self, y: &[f64; 4]) -> ([f64; 2], f64) {
         ([y[2], y[3]], self.rhs(y)[3])
     }
 
     fn half_period(&self) -> f64 {
-        if self.stiffness > 0.0 {
-            std::f64::consts::PI / self.stiffness.sqrt()
-        } else {
-            f64::INFINITY
-        }
+        half_period(self.stiffness)
+    }
+}
+
+impl<S: Spring> PointStance for PointMass<'_, S> {
+    fn start<T: Scalar>(&self, v: T, delta: T) -> [T; 4] {
+        let ch = &self.chart;
+        let w = v * ch.time;
+        [
+            c(-ch.length * ch.cos),
+            c(ch.length * ch.sin),
+            delta.cos() * w,
+            -(delta.sin() * w),
+        ]
+    }
+
+    fn world_state<T: Scalar>(&self, y: &[T; 4]) -> [T; 4] {
+        let per_time = 1.0 / self.chart.time;
+        [y[0], y[1], y[2] * per_time, y[3] * per_time]
+    }
+
+    fn rise<T: Scalar>(&self, y: &[T; 4]) -> T {
+        y[1] - self.chart.length * self.chart.sin
+    }
+
+    fn sweep<T: Scalar>(&self, y: &[T; 4]) -> T {
+        y[0].atan2(y[1]) - (self.chart.angle - FRAC_PI_2)
+    }
+}
+
+impl<S: Spring> PointStance for GrazingPointMass<'_, S> {
+    fn start<T: Scalar>(&self, v: T, delta: T) -> [T; 4] {
+        let (sin, cos) = leg_velocity_trig(self.chart.angle, delta);
+        let w = v * self.chart.time;
+        [T::zero(), T::zero(), w * sin, -(w * cos)]
+    }
+
+    fn world_state<T: Scalar>(&self, y: &[T; 4]) -> [T; 4] {
+        let ch = &self.chart;
+        let [dx, dy] = ch.to_world(y[0], y[1]);
+        let [vx, vy] = ch.to_world(y[2], y[3]);
+        let per_time = 1.0 / ch.time;
+        [
+            dx - ch.cos * ch.length,
+            dy + ch.sin * ch.length,
+            vx * per_time,
+            vy * per_time,
+        ]
+    }
+
+    fn rise<T: Scalar>(&self, y: &[T; 4]) -> T {
+        self.chart.to_world(y[0], y[1])[1]
+    }
+
+    fn sweep<T: Scalar>(&self, y: &[T; 4]) -> T {
+        // The angle of (p, η0 + q) from the touchdown leg: no cancellation with ψ_TD however
+        // short the stance.
+        y[0].atan2(y[1] + self.eta0)
+    }
+}
+
+/// How a touchdown (v, δ) enters the stance, from the velocity's components along the leg
+/// circle's tangent and along the leg (β − δ in double-double: their signs and relative
+/// precision hold at both ends of the range, where the float test of δ against
+/// (β − π/2, β) may pass within rounding of an end while the velocity points out of the stance).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Entry {
+    /// The leg is not compressed, or the centre of mass does not swing forward.
+    Outside,
+    /// Near glancing contact: integrated by [`GrazingPointMass`].
+    Grazing,
+    /// Integrated by [`PointMass`].
+    Ordinary,
+}
+
+/// How the touchdown (v, δ) of a point-mass hopper with leg angle β enters the stance.
+pub fn entry(beta: f64, delta: f64) -> Entry {
+    let (along, into) = leg_velocity_trig(beta, delta);
+    if !(along > 0.0 && into > 0.0) {
+        Entry::Outside
+    } else if into < GRAZING {
+        Entry::Grazing
+    } else {
+        Entry::Ordinary
     }
 }
 
@@ -300,15 +482,14 @@ pub fn touchdown<T: Scalar>(eta0: f64, beta: f64, v: T, delta: T) -> [T; 4] {
     ]
 }
 
-/// Liftoff speed, angle above the horizontal and sweep ψ_LO − ψ_TD from the chart state at
-/// liftoff (the sweep is the angle of (p, η0 + q) from the touchdown leg: no cancellation with
-/// ψ_TD however short the stance).
-fn liftoff_fields<T: Scalar, S: Spring>(sys: &PointMass<'_, S>, s: &[T; 4]) -> [T; 3] {
-    let [vx, vy] = sys.chart.to_world(s[2], s[3]);
+/// Liftoff speed, angle above the horizontal and sweep ψ_LO − ψ_TD from the integrated state
+/// at liftoff.
+fn liftoff_fields<T: Scalar, Sys: PointStance>(sys: &Sys, s: &[T; 4]) -> [T; 3] {
+    let w = sys.world_state(s);
     [
-        (s[2] * s[2] + s[3] * s[3]).sqrt() * (1.0 / sys.chart.time),
-        vy.atan2(vx),
-        s[0].atan2(s[1] + sys.eta0),
+        (w[2] * w[2] + w[3] * w[3]).sqrt(),
+        w[3].atan2(w[2]),
+        sys.sweep(s),
     ]
 }
 
@@ -337,28 +518,30 @@ fn flight<T: Scalar>(rise: T, vx: T, vy: T, g: f64) -> Option<[T; 3]> {
     ])
 }
 
-/// The flight from the chart state at liftoff.
-fn flight_of<T: Scalar, S: Spring>(sys: &PointMass<'_, S>, s: &[T; 4], g: f64) -> Option<[T; 3]> {
-    let per_time = 1.0 / sys.chart.time;
-    let [vx, vy] = sys.chart.to_world(s[2], s[3]);
-    flight(sys.rise(s), vx * per_time, vy * per_time, g)
-}
-
-impl<S: Spring> PointMass<'_, S> {
-    /// Whether the chart state at touchdown `y0` enters the stance: the leg is compressed and
-    /// the centre of mass swings forward. Decided on the chart's velocity, which keeps its
-    /// relative precision at both ends of the range: within rounding of an end the float test
-    /// of δ against (β − π/2, β) can pass where the velocity, with β − δ exact, points out of
-    /// the stance.
-    pub fn enters(&self, y0: &[f64; 4]) -> bool {
-        y0[2] > 0.0 && y0[3] < 0.0
-    }
+/// The flight from the integrated state at liftoff (the rise from the state: exact in the
+/// touchdown chart, where the stance is short).
+fn flight_of<T: Scalar, Sys: PointStance>(sys: &Sys, s: &[T; 4], g: f64) -> Option<[T; 3]> {
+    let w = sys.world_state(s);
+    flight(sys.rise(s), w[2], w[3], g)
 }
 
 /// Whether every part of `x` is finite: a defined step never carries a NaN or an infinity (a
 /// number outside floating-point range becomes [`Status::NumericalFailure`]).
 fn finite(x: &[f64]) -> bool {
     x.iter().all(|v| v.is_finite())
+}
+
+fn no_liftoff(status: Status, error: Option<OdeError>, evaluations: usize) -> ExactLiftoff {
+    ExactLiftoff {
+        status,
+        t: f64::NAN,
+        state: State::<4>::repeat(f64::NAN),
+        v_lo: f64::NAN,
+        delta_lo: f64::NAN,
+        sweep: f64::NAN,
+        error,
+        evaluations,
+    }
 }
 
 /// The stance of (2.6) from touchdown (v, δ) to liftoff.
@@ -371,8 +554,7 @@ pub fn stance_map<S: Spring>(
     stance(hopper, v, delta, opts).0
 }
 
-/// [`stance_map`], with the liftoff's rise above the touchdown height (from the chart: exact
-/// where the stance is short).
+/// [`stance_map`], with the liftoff's rise above the touchdown height.
 fn stance<S: Spring>(
     hopper: &Hopper<S>,
     v: f64,
@@ -380,43 +562,49 @@ fn stance<S: Spring>(
     opts: &StanceOptions,
 ) -> (ExactLiftoff, f64) {
     let p = *hopper.params();
-    let undefined = |status, error, evaluations| {
-        let lo = ExactLiftoff {
-            status,
-            t: f64::NAN,
-            state: State::<4>::repeat(f64::NAN),
-            v_lo: f64::NAN,
-            delta_lo: f64::NAN,
-            sweep: f64::NAN,
-            error,
-            evaluations,
-        };
-        (lo, f64::NAN)
-    };
+    let undefined = |status| (no_liftoff(status, None, 0), f64::NAN);
     if v.is_nan() || delta.is_nan() {
-        return undefined(Status::NanInput, None, 0);
+        return undefined(Status::NanInput);
     }
     if !(delta > p.beta - FRAC_PI_2 && delta < p.beta) {
-        return undefined(Status::TouchdownOutOfRange, None, 0);
+        return undefined(Status::TouchdownOutOfRange);
     }
-    let sys = PointMass::new(hopper, v);
+    match entry(p.beta, delta) {
+        Entry::Outside => undefined(Status::TouchdownOutOfRange),
+        Entry::Grazing => stance_of(&GrazingPointMass::new(hopper, v), hopper, v, delta, opts),
+        Entry::Ordinary => stance_of(&PointMass::new(hopper, v), hopper, v, delta, opts),
+    }
+}
+
+fn stance_of<Sys: PointStance, S: Spring>(
+    sys: &Sys,
+    hopper: &Hopper<S>,
+    v: f64,
+    delta: f64,
+    opts: &StanceOptions,
+) -> (ExactLiftoff, f64) {
+    let p = hopper.params();
     let start = sys.start(v, delta);
-    if !sys.enters(&start) {
-        return undefined(Status::TouchdownOutOfRange, None, 0);
-    }
     if !finite(&start) || !finite(&sys.rhs(&start)) {
-        return undefined(Status::NumericalFailure, None, 0);
+        return (no_liftoff(Status::NumericalFailure, None, 0), f64::NAN);
     }
     let t_bound = stance_time_bound(p.eta0, p.g, v, opts.max_crossings);
-    let (t_end, opts) = charted_options(&sys, &start, t_bound, opts);
-    let start = State::<4>::from(start);
-    let (t, s, evaluations) = match integrate(&sys, &start, t_end, &opts, None) {
-        Ok(lo) => (lo.t * sys.chart.time, lo.y, lo.evaluations),
-        Err(f) => return undefined(f.status, f.error, f.evaluations),
+    let (t_end, opts) = charted_options(sys, &start, t_bound, opts);
+    let lifted = integrate(sys, &State::<4>::from(start), t_end, &opts, None);
+    let (t, s, evaluations) = match lifted {
+        Ok(lo) => (lo.t * sys.chart().time, lo.y, lo.evaluations),
+        Err(f) => return (no_liftoff(f.status, f.error, f.evaluations), f64::NAN),
     };
     let arr: [f64; 4] = s.into();
     let world = State::<4>::from(sys.world_state(&arr));
-    let [v_lo, delta_lo, sweep] = liftoff_fields(&sys, &arr);
+    let [v_lo, delta_lo, sweep] = liftoff_fields(sys, &arr);
+    let rise = sys.rise(&arr);
+    if !finite(&[t, v_lo, delta_lo, sweep, rise]) || !finite(world.as_slice()) {
+        return (
+            no_liftoff(Status::NumericalFailure, None, evaluations),
+            f64::NAN,
+        );
+    }
     let lifted = ExactLiftoff {
         status: if world[2] <= 0.0 {
             Status::Reversal
@@ -431,10 +619,6 @@ fn stance<S: Spring>(
         error: None,
         evaluations,
     };
-    let rise = sys.rise(&arr);
-    if !finite(&[t, v_lo, delta_lo, sweep, rise]) || !finite(world.as_slice()) {
-        return undefined(Status::NumericalFailure, None, evaluations);
-    }
     (lifted, rise)
 }
 
@@ -489,6 +673,22 @@ pub struct ExactJacobian {
     pub liftoff: Matrix3x2<f64>,
 }
 
+impl ExactJacobian {
+    fn undefined(status: Status, error: Option<OdeError>, evaluations: usize) -> Self {
+        Self {
+            step: ExactStep {
+                status,
+                v: f64::NAN,
+                delta: f64::NAN,
+                t_flight: f64::NAN,
+                liftoff: no_liftoff(status, error, evaluations),
+            },
+            map: Matrix2::repeat(f64::NAN),
+            liftoff: Matrix3x2::repeat(f64::NAN),
+        }
+    }
+}
+
 /// The return map with its exact Jacobian: the variational equations of (2.6) integrated with
 /// the state, the saltation term of the liftoff event, and the flight (2.5) differentiated in
 /// closed form.
@@ -499,52 +699,45 @@ pub fn return_map_jacobian<S: Spring>(
     opts: &StanceOptions,
 ) -> ExactJacobian {
     let p = *hopper.params();
-    let plain = |status, error, evaluations| ExactJacobian {
-        step: ExactStep {
-            status,
-            v: f64::NAN,
-            delta: f64::NAN,
-            t_flight: f64::NAN,
-            liftoff: ExactLiftoff {
-                status,
-                t: f64::NAN,
-                state: State::<4>::repeat(f64::NAN),
-                v_lo: f64::NAN,
-                delta_lo: f64::NAN,
-                sweep: f64::NAN,
-                error,
-                evaluations,
-            },
-        },
-        map: Matrix2::repeat(f64::NAN),
-        liftoff: Matrix3x2::repeat(f64::NAN),
-    };
     if v.is_nan() || delta.is_nan() {
-        return plain(Status::NanInput, None, 0);
+        return ExactJacobian::undefined(Status::NanInput, None, 0);
     }
     if !(delta > p.beta - FRAC_PI_2 && delta < p.beta) {
-        return plain(Status::TouchdownOutOfRange, None, 0);
+        return ExactJacobian::undefined(Status::TouchdownOutOfRange, None, 0);
     }
-    let sys = PointMass::new(hopper, v);
+    match entry(p.beta, delta) {
+        Entry::Outside => ExactJacobian::undefined(Status::TouchdownOutOfRange, None, 0),
+        Entry::Grazing => jacobian_of(&GrazingPointMass::new(hopper, v), hopper, v, delta, opts),
+        Entry::Ordinary => jacobian_of(&PointMass::new(hopper, v), hopper, v, delta, opts),
+    }
+}
+
+fn jacobian_of<Sys: PointStance, S: Spring>(
+    sys: &Sys,
+    hopper: &Hopper<S>,
+    v: f64,
+    delta: f64,
+    opts: &StanceOptions,
+) -> ExactJacobian {
+    let p = *hopper.params();
     let vd = seeded(v, Vector2::new(1.0, 0.0));
     let dd = seeded(delta, Vector2::new(0.0, 1.0));
     let start = sys.start(vd, dd);
     let values: [f64; 4] = std::array::from_fn(|i| start[i].re);
-    if !sys.enters(&values) {
-        return plain(Status::TouchdownOutOfRange, None, 0);
-    }
     if !finite(&values) || !finite(&sys.rhs(&values)) {
-        return plain(Status::NumericalFailure, None, 0);
+        return ExactJacobian::undefined(Status::NumericalFailure, None, 0);
     }
     let t_bound = stance_time_bound(p.eta0, p.g, v, opts.max_crossings);
-    let (t_end, opts) = charted_options(&sys, &values, t_bound, opts);
+    let (t_end, opts) = charted_options(sys, &values, t_bound, opts);
+    // The inputs' units: speed and angle.
+    let units = [sys.chart().speed, 1.0];
     let (t, s, evaluations) =
-        match integrate_sensitivities::<_, 4, 2, 12>(&sys, &start, t_end, &opts) {
+        match integrate_sensitivities::<_, 4, 2, 12>(sys, &start, units, t_end, &opts) {
             Ok(lo) => lo,
-            Err(f) => return plain(f.status, f.error, f.evaluations),
+            Err(f) => return ExactJacobian::undefined(f.status, f.error, f.evaluations),
         };
-    let t = t * sys.chart.time;
-    let fields = liftoff_fields(&sys, &s);
+    let t = t * sys.chart().time;
+    let fields = liftoff_fields(sys, &s);
     let world = sys.world_state(&s);
     let world_values: [f64; 4] = std::array::from_fn(|i| world[i].re);
     let liftoff = ExactLiftoff {
@@ -566,7 +759,7 @@ pub fn return_map_jacobian<S: Spring>(
         || !finite(&world_values)
         || !finite(d_liftoff.as_slice())
     {
-        return plain(Status::NumericalFailure, None, evaluations);
+        return ExactJacobian::undefined(Status::NumericalFailure, None, evaluations);
     }
     let mut out = ExactJacobian {
         step: ExactStep {
@@ -582,7 +775,7 @@ pub fn return_map_jacobian<S: Spring>(
     if !liftoff.status.is_ok() {
         return out;
     }
-    match flight_of(&sys, &s, p.g) {
+    match flight_of(sys, &s, p.g) {
         Some([vn, dn, tf]) => {
             let map = Matrix2::from_rows(&[gradient(&vn).transpose(), gradient(&dn).transpose()]);
             if !finite(&[vn.re, dn.re, tf.re]) || !finite(map.as_slice()) {

@@ -133,9 +133,12 @@ impl<Sys: StanceSystem<N>, const N: usize> Measure<N> for Measured<'_, Sys> {
 }
 
 /// The measure of a state with its sensitivities (the layout of [`integrate_sensitivities`]):
-/// the system's for the state, its linear part for each input's ∂y/∂p (they are measured as the
-/// world's ∂y/∂p).
-struct MeasuredSensitivities<'a, Sys, const N: usize, const K: usize>(&'a Sys);
+/// the system's for the state, and its linear part for each input's ∂y/∂p times the input's
+/// unit (so that each is measured in the state's units, whatever the hopper's).
+struct MeasuredSensitivities<'a, Sys, const N: usize, const K: usize> {
+    sys: &'a Sys,
+    input_units: [f64; K],
+}
 
 impl<'a, Sys: StanceSystem<N>, const N: usize, const K: usize>
     MeasuredSensitivities<'a, Sys, N, K>
@@ -143,8 +146,9 @@ impl<'a, Sys: StanceSystem<N>, const N: usize, const K: usize>
     #[inline(always)]
     fn rows<const M: usize>(&self, z: &State<M>, mut out: State<M>) -> State<M> {
         for k in 0..K {
-            let row = State::<N>::from_fn(|i, _| z[N + i * K + k]);
-            let m = self.0.measure_error(&row);
+            let unit = self.input_units[k];
+            let row = State::<N>::from_fn(|i, _| z[N + i * K + k] * unit);
+            let m = self.sys.measure_error(&row);
             for i in 0..N {
                 out[N + i * K + k] = m[i];
             }
@@ -159,7 +163,7 @@ impl<Sys: StanceSystem<N>, const N: usize, const K: usize, const M: usize> Measu
     #[inline(always)]
     fn size(&self, z: &State<M>) -> State<M> {
         let mut out = *z;
-        let s = self.0.measure(&State::<N>::from(head::<N, M>(z)));
+        let s = self.sys.measure(&State::<N>::from(head::<N, M>(z)));
         out.as_mut_slice()[..N].copy_from_slice(s.as_slice());
         self.rows(z, out)
     }
@@ -167,7 +171,7 @@ impl<Sys: StanceSystem<N>, const N: usize, const K: usize, const M: usize> Measu
     #[inline(always)]
     fn error(&self, e: &State<M>) -> State<M> {
         let mut out = *e;
-        let s = self.0.measure_error(&State::<N>::from(head::<N, M>(e)));
+        let s = self.sys.measure_error(&State::<N>::from(head::<N, M>(e)));
         out.as_mut_slice()[..N].copy_from_slice(s.as_slice());
         self.rows(e, out)
     }
@@ -278,9 +282,10 @@ fn run<const M: usize, R: FnMut(f64, &State<M>) -> State<M> + Copy, Ms: Measure<
 pub const MIN_STEPS: usize = 6;
 
 /// [`integrate`] carrying the derivatives of the state with respect to K inputs: `y0` holds the
-/// touchdown state with ∂y0/∂p. `M` must be N (K + 1): the state followed by ∂y/∂p row by row.
-/// Returns the liftoff time and state as dual numbers (with the saltation term of the liftoff
-/// event in their derivatives), and the evaluations spent.
+/// touchdown state with ∂y0/∂p, `input_units` the unit of each input (the error control holds
+/// ∂y/∂p times it to the state's tolerances). `M` must be N (K + 1): the state followed by ∂y/∂p
+/// row by row. Returns the liftoff time and state as dual numbers (with the saltation term of
+/// the liftoff event in their derivatives), and the evaluations spent.
 pub fn integrate_sensitivities<
     Sys: StanceSystem<N>,
     const N: usize,
@@ -289,6 +294,7 @@ pub fn integrate_sensitivities<
 >(
     sys: &Sys,
     y0: &[DualSVec64<K>; N],
+    input_units: [f64; K],
     t_end: f64,
     opts: &StanceOptions,
 ) -> Result<(DualSVec64<K>, [DualSVec64<K>; N], usize), StanceFailure> {
@@ -310,7 +316,7 @@ pub fn integrate_sensitivities<
     let rhs = |_t: f64, z: &State<M>| pack(&sys.rhs(&unpack(z)));
     let leg = |_t: f64, z: &State<M>| sys.leg(&head::<N, M>(z));
     let ground = |_t: f64, z: &State<M>| sys.height(&head::<N, M>(z));
-    let measure = MeasuredSensitivities::<Sys, N, K>(sys);
+    let measure = MeasuredSensitivities::<Sys, N, K> { sys, input_units };
     let opts = &in_measure_units(opts, sys.measure_unit());
     let Lifted {
         t,

@@ -16,7 +16,7 @@
 //! η0 sin β_e(t) (a zero of the difference at liftoff itself does not count), a stumble when the
 //! hip reaches the ground first.
 
-use crate::gravity::{StanceOptions, stance_time_bound};
+use crate::gravity::{Entry, GRAZING, StanceOptions, stance_time_bound};
 use crate::hopper::{Hopper, Protocol};
 use crate::hybrid::{
     Chart, Charted, StanceSystem, charted_options, compression, integrate, integrate_sensitivities,
@@ -225,21 +225,182 @@ impl<S: Spring> StanceSystem<8> for RigidBody<'_, S> {
     }
 }
 
-/// The rigid-body stance (2.4) in its touchdown [`Chart`], the frame of the placed leg: state
+/// What the maps need of a pitching stance system besides its equations: the state at
+/// touchdown, and the world state and the sweep at liftoff, generic so that seeded inputs carry
+/// their derivatives.
+pub trait BodyStance: Charted<8> {
+    /// The integrated state at the touchdown `td` (seeded inputs carry the derivatives).
+    fn start<T: Scalar, S: Spring>(&self, hopper: &Hopper<S>, td: [T; 4]) -> [T; 8];
+    /// The foot-relative world state (x, y, θ, ẋ, ẏ, θ̇) of an integrated state.
+    fn world_state<T: Scalar>(&self, y: &[T; 8]) -> [T; 6];
+    /// The clockwise angle from the touchdown ray of the centre of mass (`y0`, the integrated
+    /// state at touchdown) to its ray at `y`.
+    fn sweep<T: Scalar>(&self, y0: &[T; 8], y: &[T; 8]) -> T;
+}
+
+/// The rigid-body stance (2.4) in foot-centred Cartesian coordinates, in chart time (see
+/// [`Chart`]): [`RigidBody`]'s state (x, y, θ, cos θ, sin θ, w_x, w_y, ω), its velocities per
+/// unit of chart time. Used unless the stance is entered near glancing contact
+/// ([`GrazingBody`]).
+#[derive(Debug, Clone)]
+pub struct PitchingBody<'a, S: Spring> {
+    body: RigidBody<'a, S>,
+    /// 1 / η0, the scale of the error control's measure.
+    inv_length: f64,
+    /// V″(η0) (1/m + d²/I) T².
+    stiffness: f64,
+    chart: Chart,
+}
+
+impl<'a, S: Spring> PitchingBody<'a, S> {
+    /// The stance system of a hopper touching down in the state `td`.
+    pub fn new(hopper: &'a Hopper<S>, td: &Touchdown) -> Self {
+        let p = hopper.params();
+        let be = placement_angle(p.protocol, p.beta, td.theta);
+        let chart = Chart::new(p.eta0, p.g, td.v, be);
+        let t2 = chart.time * chart.time;
+        let mut body = RigidBody::new(hopper);
+        // Accelerations per unit of chart time squared.
+        body.g *= t2;
+        body.inv_m *= t2;
+        body.d_over_i *= t2;
+        Self {
+            body,
+            inv_length: 1.0 / p.eta0,
+            stiffness: body_stiffness(hopper) * t2,
+            chart,
+        }
+    }
+}
+
+/// V″(η0) (1/m + d²/I): the square of the leg's angular frequency at rest length.
+fn body_stiffness<S: Spring>(hopper: &Hopper<S>) -> f64 {
+    let p = hopper.params();
+    let inv_mass = 1.0 / p.m + p.inertia.map_or(0.0, |i| p.d * p.d / i);
+    hopper.spring().d2potential(p.eta0, 0.0, p.eta0) * inv_mass
+}
+
+fn half_period(stiffness: f64) -> f64 {
+    if stiffness > 0.0 {
+        std::f64::consts::PI / stiffness.sqrt()
+    } else {
+        f64::INFINITY
+    }
+}
+
+impl<S: Spring> StanceSystem<8> for PitchingBody<'_, S> {
+    #[inline]
+    fn rhs<T: Scalar>(&self, y: &[T; 8]) -> [T; 8] {
+        self.body.rhs(y)
+    }
+
+    #[inline]
+    fn leg<T: Scalar>(&self, y: &[T; 8]) -> T {
+        self.body.leg(y)
+    }
+
+    #[inline]
+    fn height(&self, y: &[f64; 8]) -> f64 {
+        self.body.height(y)
+    }
+
+    fn eta0(&self) -> f64 {
+        self.body.eta0
+    }
+
+    #[inline(always)]
+    fn measure(&self, y: &State<8>) -> State<8> {
+        self.measure_error(y)
+    }
+
+    #[inline(always)]
+    fn measure_error(&self, e: &State<8>) -> State<8> {
+        // Lengths and lengths per unit of chart time in units of η0 (η0 per unit is U).
+        let k = self.inv_length;
+        State::<8>::from([
+            e[0] * k,
+            e[1] * k,
+            e[2],
+            e[3],
+            e[4],
+            e[5] * k,
+            e[6] * k,
+            e[7],
+        ])
+    }
+}
+
+impl<S: Spring> Charted<8> for PitchingBody<'_, S> {
+    fn chart(&self) -> &Chart {
+        &self.chart
+    }
+
+    fn world(&self, y: &[f64; 8]) -> [f64; 6] {
+        self.world_state(y)
+    }
+
+    fn hip_motion(&self, y: &[f64; 8]) -> ([f64; 2], f64) {
+        let [_, _, _, cos, sin, vx, vy, om] = *y;
+        let f = self.rhs(y);
+        let d = self.body.d;
+        // H = G + d (−sin θ, cos θ): Ḣ = V − d ω (cos θ, sin θ), Ḧ = A − d (ω̇ (cos, sin) +
+        // ω² (−sin, cos)).
+        let hv = self.chart.to_chart(vx - d * om * cos, vy - d * om * sin);
+        let ha = self.chart.to_chart(
+            f[5] - d * (f[7] * cos - om * om * sin),
+            f[6] - d * (f[7] * sin + om * om * cos),
+        );
+        (hv, ha[1])
+    }
+
+    fn half_period(&self) -> f64 {
+        half_period(self.stiffness)
+    }
+}
+
+impl<S: Spring> BodyStance for PitchingBody<'_, S> {
+    fn start<T: Scalar, S2: Spring>(&self, hopper: &Hopper<S2>, td: [T; 4]) -> [T; 8] {
+        let mut s = to_stance(&touchdown_state(hopper, td));
+        for i in [5, 6, 7] {
+            s[i] *= self.chart.time;
+        }
+        s
+    }
+
+    fn world_state<T: Scalar>(&self, y: &[T; 8]) -> [T; 6] {
+        let per_time = 1.0 / self.chart.time;
+        let s = from_stance(y);
+        [
+            s[0],
+            s[1],
+            s[2],
+            s[3] * per_time,
+            s[4] * per_time,
+            s[5] * per_time,
+        ]
+    }
+
+    fn sweep<T: Scalar>(&self, y0: &[T; 8], y: &[T; 8]) -> T {
+        (y0[1] * y[0] - y0[0] * y[1]).atan2(y0[0] * y[0] + y0[1] * y[1])
+    }
+}
+
+/// The rigid-body stance (2.4) in its touchdown [`Chart`], the frame of the placed leg, for a
+/// stance entered near glancing contact (see [`PitchingBody`] otherwise): state
 /// (p, q, φ, C, S, w_p, w_q, ω), the displacement of the centre of mass from its touchdown
 /// position (along the leg circle's tangent and along the leg), the pitch turned since
 /// touchdown φ = θ − θ0 with C = cos φ − 1 and S = sin φ, the velocity and the pitch rate (per
 /// unit of chart time). The hip's displacement from its touchdown point (0, η0) is then
 /// (p, q) + d (b(θ) − b(θ0)), b = (−sin θ, cos θ), formed from C and S without cancellation, so
 /// that the compression keeps its relative precision however shallow the stance (as for the
-/// point mass, [`crate::gravity::PointMass`]). C′ = −ω S and S′ = ω (1 + C) keep the
+/// point mass, [`crate::gravity::GrazingPointMass`]). C′ = −ω S and S′ = ω (1 + C) keep the
 /// trigonometry off the right-hand side.
 #[derive(Debug, Clone)]
-pub struct PitchingBody<'a, S: Spring> {
+pub struct GrazingBody<'a, S: Spring> {
     spring: &'a S,
     eta0: f64,
-    /// −m / T²: a force over it is the acceleration in chart units, reversed.
-    force_unit: f64,
+    /// −T² / m: a force times it is the acceleration in chart units, reversed.
+    per_force: f64,
     /// The hip's offset d.
     d: f64,
     /// d m / I: the pitch acceleration per unit of the chart's b × a.
@@ -261,7 +422,7 @@ pub struct PitchingBody<'a, S: Spring> {
     chart: Chart,
 }
 
-impl<'a, S: Spring> PitchingBody<'a, S> {
+impl<'a, S: Spring> GrazingBody<'a, S> {
     /// The stance system of a hopper touching down in the state `td`.
     pub fn new(hopper: &'a Hopper<S>, td: &Touchdown) -> Self {
         let p = hopper.params();
@@ -277,7 +438,7 @@ impl<'a, S: Spring> PitchingBody<'a, S> {
         Self {
             spring: hopper.spring(),
             eta0: p.eta0,
-            force_unit: -p.m / (chart.time * chart.time),
+            per_force: -chart.time * chart.time / p.m,
             d,
             d_over_i: p.d * p.m / inertia,
             inv_length: 1.0 / p.eta0,
@@ -304,7 +465,7 @@ impl<'a, S: Spring> PitchingBody<'a, S> {
 
     /// The chart state at the touchdown `td` (seeded inputs carry the derivatives: the chart
     /// itself is fixed at the values).
-    pub fn start<T: Scalar, S2: Spring>(&self, hopper: &Hopper<S2>, td: [T; 4]) -> [T; 8] {
+    fn chart_start<T: Scalar, S2: Spring>(&self, hopper: &Hopper<S2>, td: [T; 4]) -> [T; 8] {
         let [v, delta, theta, omega] = td;
         let w = touchdown_state(hopper, td);
         let ch = &self.chart;
@@ -343,7 +504,7 @@ impl<'a, S: Spring> PitchingBody<'a, S> {
     }
 
     /// The foot-relative world state (x, y, θ, ẋ, ẏ, θ̇) of a chart state.
-    pub fn world_state<T: Scalar>(&self, y: &[T; 8]) -> [T; 6] {
+    fn chart_world_state<T: Scalar>(&self, y: &[T; 8]) -> [T; 6] {
         let ch = &self.chart;
         let [dx, dy] = ch.to_world(y[0], y[1]);
         let [vx, vy] = ch.to_world(y[5], y[6]);
@@ -369,14 +530,14 @@ impl<'a, S: Spring> PitchingBody<'a, S> {
     }
 }
 
-impl<S: Spring> StanceSystem<8> for PitchingBody<'_, S> {
+impl<S: Spring> StanceSystem<8> for GrazingBody<'_, S> {
     #[inline]
     fn rhs<T: Scalar>(&self, y: &[T; 8]) -> [T; 8] {
         let [_, _, _, cc, ss, wp, wq, om] = *y;
         let (ht, hn) = self.hip(y);
         let (rho, s) = compression(ht, hn, self.eta0);
         // −V′(η)/(m η): the leg force per unit mass and length, along O→H
-        let phi = self.spring.dpotential(rho, s, self.eta0) / (rho * self.force_unit);
+        let phi = self.spring.dpotential(rho, s, self.eta0) * (rho.recip() * self.per_force);
         let (ft, fnn) = (phi * ht, phi * (hn + self.eta0));
         // I θ̈ = d (b × F)
         let (cl, sl) = self.body;
@@ -454,13 +615,13 @@ impl<S: Spring> StanceSystem<8> for PitchingBody<'_, S> {
     }
 }
 
-impl<S: Spring> Charted<8> for PitchingBody<'_, S> {
+impl<S: Spring> Charted<8> for GrazingBody<'_, S> {
     fn chart(&self) -> &Chart {
         &self.chart
     }
 
     fn world(&self, y: &[f64; 8]) -> [f64; 6] {
-        self.world_state(y)
+        self.chart_world_state(y)
     }
 
     fn hip_motion(&self, y: &[f64; 8]) -> ([f64; 2], f64) {
@@ -480,6 +641,24 @@ impl<S: Spring> Charted<8> for PitchingBody<'_, S> {
         } else {
             f64::INFINITY
         }
+    }
+}
+
+impl<S: Spring> BodyStance for GrazingBody<'_, S> {
+    fn start<T: Scalar, S2: Spring>(&self, hopper: &Hopper<S2>, td: [T; 4]) -> [T; 8] {
+        self.chart_start(hopper, td)
+    }
+
+    fn world_state<T: Scalar>(&self, y: &[T; 8]) -> [T; 6] {
+        self.chart_world_state(y)
+    }
+
+    fn sweep<T: Scalar>(&self, y0: &[T; 8], y: &[T; 8]) -> T {
+        // With A the touchdown ray and D the displacement, atan2(A × D, |A|² + A·D): free of
+        // cancellation however short the stance.
+        let (at, an) = (y0[0] + self.com[0], y0[1] + self.com[1]);
+        let (dt, dn) = (y[0] - y0[0], y[1] - y0[1]);
+        (an * dt - at * dn).atan2(at * at + an * an + at * dt + an * dn)
     }
 }
 
@@ -532,8 +711,20 @@ pub fn stance_map<S: Spring>(
     td: &Touchdown,
     opts: &StanceOptions,
 ) -> PitchLiftoff {
-    let p = *hopper.params();
-    let undefined = |status, error, evaluations| PitchLiftoff {
+    let input = [td.v, td.delta, td.theta, td.omega];
+    if input.iter().any(|x| x.is_nan()) {
+        return no_liftoff(Status::NanInput, None, 0);
+    }
+    let grazing = GrazingBody::new(hopper, td);
+    match entry_of(&grazing, hopper, td) {
+        Err(status) => no_liftoff(status, None, 0),
+        Ok(Entry::Grazing) => stance_of(&grazing, hopper, td, opts),
+        Ok(_) => stance_of(&PitchingBody::new(hopper, td), hopper, td, opts),
+    }
+}
+
+fn no_liftoff(status: Status, error: Option<OdeError>, evaluations: usize) -> PitchLiftoff {
+    PitchLiftoff {
         status,
         t: f64::NAN,
         state: State::<6>::repeat(f64::NAN),
@@ -542,28 +733,56 @@ pub fn stance_map<S: Spring>(
         sweep: f64::NAN,
         error,
         evaluations,
-    };
-    let input = [td.v, td.delta, td.theta, td.omega];
-    if input.iter().any(|x| x.is_nan()) {
-        return undefined(Status::NanInput, None, 0);
     }
-    let sys = PitchingBody::new(hopper, td);
-    let start = sys.start(hopper, input);
-    if !sys.enters(&start) {
-        return undefined(Status::TouchdownOutOfRange, None, 0);
+}
+
+/// How the touchdown `td` enters the stance (see [`entry_of`]), or the status that ends the
+/// step at touchdown.
+pub fn entry<S: Spring>(hopper: &Hopper<S>, td: &Touchdown) -> Result<Entry, Status> {
+    entry_of(&GrazingBody::new(hopper, td), hopper, td)
+}
+
+/// How the touchdown `td` enters the stance, decided in the touchdown chart (its velocities
+/// keep their relative precision near glancing contact): [`Entry::Grazing`] when the hip's
+/// velocity is within [`GRAZING`] of the leg circle's tangent, or the status that ends the step
+/// at touchdown (no stance, or the body placed on the ground).
+fn entry_of<S: Spring>(
+    chart: &GrazingBody<'_, S>,
+    hopper: &Hopper<S>,
+    td: &Touchdown,
+) -> Result<Entry, Status> {
+    let y0 = chart.start(hopper, [td.v, td.delta, td.theta, td.omega]);
+    if !chart.enters(&y0) {
+        return Err(Status::TouchdownOutOfRange);
     }
-    if sys.com_world[1] <= 0.0 {
+    if chart.com_world[1] <= 0.0 {
         // The hip is placed so low (d cos θ ≥ η0 sin β_e) that the body is on the ground.
-        return undefined(Status::Fall, None, 0);
+        return Err(Status::Fall);
     }
+    let (ht, hn) = chart.hip_velocity(&y0);
+    Ok(if -hn < GRAZING * ht.hypot(hn) {
+        Entry::Grazing
+    } else {
+        Entry::Ordinary
+    })
+}
+
+fn stance_of<Sys: BodyStance, S: Spring>(
+    sys: &Sys,
+    hopper: &Hopper<S>,
+    td: &Touchdown,
+    opts: &StanceOptions,
+) -> PitchLiftoff {
+    let p = hopper.params();
+    let start = sys.start(hopper, [td.v, td.delta, td.theta, td.omega]);
     if !finite(&start) || !finite(&sys.rhs(&start)) {
-        return undefined(Status::NumericalFailure, None, 0);
+        return no_liftoff(Status::NumericalFailure, None, 0);
     }
     let t_bound = stance_time_bound(p.eta0, p.g, td.v, opts.max_crossings);
-    let (t_end, opts) = charted_options(&sys, &start, t_bound, opts);
-    let (t, s, evaluations) = match integrate(&sys, &State::<8>::from(start), t_end, &opts, None) {
-        Ok(lo) => (lo.t * sys.chart.time, lo.y, lo.evaluations),
-        Err(f) => return undefined(f.status, f.error, f.evaluations),
+    let (t_end, opts) = charted_options(sys, &start, t_bound, opts);
+    let (t, s, evaluations) = match integrate(sys, &State::<8>::from(start), t_end, &opts, None) {
+        Ok(lo) => (lo.t * sys.chart().time, lo.y, lo.evaluations),
+        Err(f) => return no_liftoff(f.status, f.error, f.evaluations),
     };
     let arr: [f64; 8] = s.into();
     let world = sys.world_state(&arr);
@@ -572,9 +791,9 @@ pub fn stance_map<S: Spring>(
     } else {
         Status::Ok
     };
-    let [v_lo, delta_lo, sweep] = liftoff_fields(&sys, &start, &arr);
+    let [v_lo, delta_lo, sweep] = liftoff_fields(sys, &start, &arr);
     if !finite(&[t, v_lo, delta_lo, sweep]) || !finite(&world) {
-        return undefined(Status::NumericalFailure, None, evaluations);
+        return no_liftoff(Status::NumericalFailure, None, evaluations);
     }
     PitchLiftoff {
         status,
@@ -588,22 +807,14 @@ pub fn stance_map<S: Spring>(
     }
 }
 
-/// Liftoff speed, angle above the horizontal, and the clockwise angle from the touchdown ray
-/// to the liftoff ray of the centre of mass (the sweep), from the chart states at touchdown
-/// (`s0`) and liftoff (`s`): with A the touchdown ray and D the displacement, the angle is
-/// atan2(A × D, |A|² + A·D), free of cancellation however short the stance.
-fn liftoff_fields<T: Scalar, S: Spring>(
-    sys: &PitchingBody<'_, S>,
-    s0: &[T; 8],
-    s: &[T; 8],
-) -> [T; 3] {
-    let [vx, vy] = sys.chart.to_world(s[5], s[6]);
-    let (at, an) = (s0[0] + sys.com[0], s0[1] + sys.com[1]);
-    let (dt, dn) = (s[0] - s0[0], s[1] - s0[1]);
+/// Liftoff speed, angle above the horizontal and the sweep from the integrated states at
+/// touchdown (`s0`) and liftoff (`s`).
+fn liftoff_fields<T: Scalar, Sys: BodyStance>(sys: &Sys, s0: &[T; 8], s: &[T; 8]) -> [T; 3] {
+    let w = sys.world_state(s);
     [
-        (s[5] * s[5] + s[6] * s[6]).sqrt() * (1.0 / sys.chart.time),
-        vy.atan2(vx),
-        (an * dt - at * dn).atan2(at * at + an * an + at * dt + an * dn),
+        (w[3] * w[3] + w[4] * w[4]).sqrt(),
+        w[4].atan2(w[3]),
+        sys.sweep(s0, s),
     ]
 }
 
@@ -954,7 +1165,6 @@ pub fn return_map_jacobian<S: Spring>(
     td: &Touchdown,
     opts: &StanceOptions,
 ) -> PitchJacobian {
-    let p = *hopper.params();
     let nan_step = |status, error, evaluations| PitchStep {
         status,
         next: Touchdown::nan(),
@@ -979,36 +1189,60 @@ pub fn return_map_jacobian<S: Spring>(
     if input.iter().any(|x| x.is_nan()) {
         return out;
     }
+    let grazing = GrazingBody::new(hopper, td);
+    match entry_of(&grazing, hopper, td) {
+        Err(status) => {
+            out.step = nan_step(status, None, 0);
+            out
+        }
+        Ok(Entry::Grazing) => jacobian_of(&grazing, hopper, td, opts),
+        Ok(_) => jacobian_of(&PitchingBody::new(hopper, td), hopper, td, opts),
+    }
+}
+
+fn jacobian_of<Sys: BodyStance, S: Spring>(
+    sys: &Sys,
+    hopper: &Hopper<S>,
+    td: &Touchdown,
+    opts: &StanceOptions,
+) -> PitchJacobian {
+    let p = *hopper.params();
+    let nan_step = |status, error, evaluations| PitchStep {
+        status,
+        next: Touchdown::nan(),
+        t_flight: f64::NAN,
+        liftoff: no_liftoff(status, error, evaluations),
+    };
+    let mut out = PitchJacobian {
+        step: nan_step(Status::NanInput, None, 0),
+        map: Matrix4::repeat(f64::NAN),
+        liftoff: Matrix3x4::repeat(f64::NAN),
+    };
+    let input = [td.v, td.delta, td.theta, td.omega];
     let seeds: [DualSVec64<4>; 4] =
         std::array::from_fn(|i| seeded(input[i], SVector::<f64, 4>::ith(i, 1.0)));
-    let sys = PitchingBody::new(hopper, td);
     let start = sys.start(hopper, seeds);
     let values: [f64; 8] = std::array::from_fn(|i| start[i].re);
-    if !sys.enters(&values) {
-        out.step = nan_step(Status::TouchdownOutOfRange, None, 0);
-        return out;
-    }
-    if sys.com_world[1] <= 0.0 {
-        out.step = nan_step(Status::Fall, None, 0);
-        return out;
-    }
     if !finite(&values) || !finite(&sys.rhs(&values)) {
         out.step = nan_step(Status::NumericalFailure, None, 0);
         return out;
     }
     let t_bound = stance_time_bound(p.eta0, p.g, td.v, opts.max_crossings);
-    let (t_end, opts) = &charted_options(&sys, &values, t_bound, opts);
+    let (t_end, opts) = &charted_options(sys, &values, t_bound, opts);
+    // The inputs' units: speed, angles and pitch rate.
+    let ch = sys.chart();
+    let units = [ch.speed, 1.0, 1.0, 1.0 / ch.time];
     let (t, s8, evaluations) =
-        match integrate_sensitivities::<_, 8, 4, 40>(&sys, &start, *t_end, opts) {
+        match integrate_sensitivities::<_, 8, 4, 40>(sys, &start, units, *t_end, opts) {
             Ok(lifted) => lifted,
             Err(f) => {
                 out.step = nan_step(f.status, f.error, f.evaluations);
                 return out;
             }
         };
-    let t = t * sys.chart.time;
+    let t = t * sys.chart().time;
     let s = sys.world_state(&s8);
-    let fields = liftoff_fields(&sys, &start, &s8);
+    let fields = liftoff_fields(sys, &start, &s8);
     let values: [f64; 6] = std::array::from_fn(|i| s[i].re);
     let status = if values[3] <= 0.0 {
         Status::Reversal

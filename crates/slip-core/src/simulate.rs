@@ -9,12 +9,14 @@
 
 use crate::error::Error;
 use crate::evaluate::{check_speeds, check_stance_options};
-use crate::gravity::{PointMass, StanceOptions, stance_time_bound};
+use crate::gravity::{
+    self, Entry, GrazingPointMass, PointMass, PointStance, StanceOptions, stance_time_bound,
+};
 use crate::gravity_free;
 use crate::hopper::Hopper;
 use crate::hybrid::{Charted, charted_options, integrate};
 use crate::ode::{DenseStep, Observation, State};
-use crate::pitch::{self, PitchingBody, Touchdown};
+use crate::pitch::{self, BodyStance, GrazingBody, PitchingBody, Touchdown};
 use crate::spring::Spring;
 use crate::status::Status;
 use std::f64::consts::FRAC_PI_2;
@@ -342,13 +344,12 @@ fn strides_loop<S: Spring>(
             ]
         };
         let entered = if pitching {
-            let sys = PitchingBody::new(hopper, &td);
-            sys.enters(&sys.start(hopper, [td.v, td.delta, td.theta, td.omega]))
+            // (A body placed on the ground falls at once in the stance's first step.)
+            !matches!(pitch::entry(hopper, &td), Err(Status::TouchdownOutOfRange))
         } else {
-            let sys = PointMass::new(hopper, td.v);
             td.delta > p.beta - FRAC_PI_2
                 && td.delta < p.beta
-                && sys.enters(&sys.start(td.v, td.delta))
+                && gravity::entry(p.beta, td.delta) != Entry::Outside
         };
         if !entered {
             return Status::TouchdownOutOfRange;
@@ -360,17 +361,32 @@ fn strides_loop<S: Spring>(
         let lifted = match (pitching, model) {
             (true, StanceModel::GravityFree) => return Status::NumericalFailure,
             (true, StanceModel::Gravity) => {
-                let sys = PitchingBody::new(hopper, &td);
-                let start = sys.start(hopper, [td.v, td.delta, td.theta, td.omega]);
-                run.stance(&sys, start, td.v, clock)
+                let input = [td.v, td.delta, td.theta, td.omega];
+                if pitch::entry(hopper, &td) == Ok(Entry::Grazing) {
+                    let sys = GrazingBody::new(hopper, &td);
+                    run.stance(&sys, sys.start(hopper, input), td.v, clock)
+                } else {
+                    let sys = PitchingBody::new(hopper, &td);
+                    run.stance(&sys, sys.start(hopper, input), td.v, clock)
+                }
             }
             (false, m) => {
-                let sys = if m == StanceModel::Gravity {
-                    PointMass::new(hopper, td.v)
+                let free = m == StanceModel::GravityFree;
+                if gravity::entry(p.beta, td.delta) == Entry::Grazing {
+                    let sys = if free {
+                        GrazingPointMass::without_gravity(hopper, td.v)
+                    } else {
+                        GrazingPointMass::new(hopper, td.v)
+                    };
+                    run.stance(&sys, sys.start(td.v, td.delta), td.v, clock)
                 } else {
-                    PointMass::without_gravity(hopper, td.v)
-                };
-                run.stance(&sys, sys.start(td.v, td.delta), td.v, clock)
+                    let sys = if free {
+                        PointMass::without_gravity(hopper, td.v)
+                    } else {
+                        PointMass::new(hopper, td.v)
+                    };
+                    run.stance(&sys, sys.start(td.v, td.delta), td.v, clock)
+                }
             }
         };
         let (t_st, mut lo) = match lifted {
