@@ -6,6 +6,12 @@
 //! singularity. The stance ends when the leg is back at rest length while extending (ρ = η0
 //! rising, also for the air spring, whose force is not zero there); it fails when the centre of
 //! mass reaches the ground (y = 0: ψ leaves (−π/2, π/2)) or when the integrator's bounds are hit.
+//!
+//! Time runs in the units of the stance's [`Chart`], and the error control measures the state in
+//! units of η0 and U, so the map does not depend on the hopper's units. A stance entered near
+//! glancing contact, whose compression is below the rounding of positions of size η0, is
+//! integrated as the displacement from touchdown in the frame of the touchdown leg
+//! ([`GrazingPointMass`]).
 
 use crate::hopper::Hopper;
 use crate::hybrid::{
@@ -64,7 +70,9 @@ pub fn stance_time_bound(eta0: f64, g: f64, v: f64, max_crossings: f64) -> f64 {
 /// time 2 η0 cos(β_e − δ) / v of the leg circle (a stance near glancing contact is about that
 /// long) and the half period π / w of the spring at rest length,
 /// w² = V″(η0) (1/m + d²/I). DOP853's error estimate is asymptotic: over a stance of only two or
-/// three steps (short, stiff air-spring stances) it underestimated the error fifty-fold.
+/// three steps (short, stiff air-spring stances) it underestimated the error fifty-fold. (The
+/// maps cap their stances by [`crate::hybrid::charted_options`], which also sees a slow stance
+/// near glancing contact that gravity draws into the leg: long, with a vanishing chord.)
 pub fn step_capped<S: Spring>(
     opts: &StanceOptions,
     hopper: &Hopper<S>,

@@ -23,8 +23,8 @@ pub trait StanceSystem<const N: usize> {
     /// The vector field ẏ = f(y) (autonomous).
     fn rhs<T: Scalar>(&self, y: &[T; N]) -> [T; N];
     /// The leg function: zero at touchdown, rising through zero at liftoff. η − η0, or any
-    /// function with its sign and zeros (a chart uses (η² − η0²)/η0², which it has without a
-    /// square root or cancellation).
+    /// function with its sign and zeros (a state of displacements from touchdown gives η² − η0²
+    /// without a square root or cancellation).
     fn leg<T: Scalar>(&self, y: &[T; N]) -> T;
     /// The height of the lowest of the centre of mass and the hip: the body falls at zero.
     fn height(&self, y: &[f64; N]) -> f64;
@@ -345,22 +345,20 @@ pub fn integrate_sensitivities<
     Ok((seeded(t, dt), y_lo, evaluations))
 }
 
-/// The frame and units in which a stance is integrated: its touchdown chart.
+/// The units and the frame of an integrated stance: its touchdown chart.
 ///
-/// The integrated state holds the displacement of the body from its touchdown position, resolved
-/// along the touchdown leg's circle (t, the forward tangent) and the leg itself (n, from the foot
-/// to the hip); time is counted in units of T = η0 / U, U = max(v, √(g η0)), so that velocities
-/// are lengths per unit T. Two things follow:
+/// Time is counted in units of T = η0 / U, U = max(v, √(g η0)), so that velocities are lengths
+/// per unit T, and the error control measures positions relative to the foot in units of η0 and
+/// velocities in units of U (see [`StanceSystem::measure`]): the integration does not see the
+/// hopper's units, and the same hopper in other units takes the same steps to the same relative
+/// result. Lengths stay in the hopper's unit (the spring law is evaluated at them directly).
 ///
-/// * the compression η0 − η, whose return to zero is liftoff, comes from the displacement
-///   without the cancellation of η0 − |G|: a stance entered near glancing contact is shorter and
-///   shallower than the rounding of positions of size η0 (its compression is about η0 times the
-///   square of the angle from glancing), and is integrated and ended at its own scale;
-/// * the integration does not see the hopper's units: its steps are fractions of T, and the
-///   error control measures the state in units of η0 and U (see [`StanceSystem::measure`]), so
-///   that the same hopper in other units takes the same steps to the same relative result.
-///
-/// Lengths stay in the hopper's unit (the spring law is evaluated at them directly).
+/// The frame is that of the touchdown leg: t along the forward tangent of its circle, n along
+/// the leg from the foot to the hip. A stance entered near glancing contact is integrated in it,
+/// as the displacement from the touchdown position: the compression η0 − η, whose return to
+/// zero is liftoff, then comes from the displacement without the cancellation of η0 − |H|, where
+/// such a stance is shorter and shallower than the rounding of positions of size η0 (its
+/// compression is about η0 times the square of the angle from glancing).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Chart {
     /// The leg's rest length η0, the unit in which the error control measures lengths.
@@ -449,11 +447,11 @@ pub fn compression<T: Scalar>(t: T, n: T, eta0: f64) -> (T, T) {
     (rho, s)
 }
 
-/// A stance system integrated in its touchdown [`Chart`].
+/// A stance system integrated in the units of its touchdown [`Chart`].
 pub trait Charted<const N: usize>: StanceSystem<N> {
     /// The chart.
     fn chart(&self) -> &Chart;
-    /// The foot-relative world state (x, y, θ, ẋ, ẏ, θ̇) of a chart state.
+    /// The foot-relative world state (x, y, θ, ẋ, ẏ, θ̇) of an integrated state.
     fn world(&self, y: &[f64; N]) -> [f64; 6];
     /// The hip's chart velocity (t, n) and the n component of its acceleration at `y` (lengths
     /// per unit of chart time and its square).

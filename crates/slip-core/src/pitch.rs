@@ -15,6 +15,11 @@
 //! the next touchdown is the first time the hip comes down through its placement height
 //! η0 sin β_e(t) (a zero of the difference at liftoff itself does not count), a stumble when the
 //! hip reaches the ground first.
+//!
+//! As for the point mass ([`crate::gravity`]), time runs in the units of the stance's
+//! [`Chart`] and the error control measures the state in units of η0 and U; a stance whose hip
+//! grazes the leg circle at touchdown is integrated as the displacement from touchdown in the
+//! frame of the placed leg ([`GrazingBody`]).
 
 use crate::gravity::{Entry, GRAZING, StanceOptions, stance_time_bound};
 use crate::hopper::{Hopper, Protocol};
