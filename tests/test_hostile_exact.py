@@ -462,11 +462,6 @@ def test_no_defined_exact_step_carries_a_nan():
             assert np.isfinite(r.delta[ok]).all() and np.isfinite(r.v[ok]).all()
 
 
-@pytest.mark.xfail(
-    strict=True,
-    reason="gravity-free map: the dual-number reciprocal of m v² (sweep.rs Geometry::new, "
-    "spring.rs LinearSpring::stance_constant) overflows its derivative for m v² < 1e-154",
-)
 def test_no_defined_gravity_free_step_carries_a_nan():
     h = slipfast.Hopper(slipfast.LinearSpring(k=5e-324), m=1e-200, eta0=1.0, beta=1.0, g=1e-80)
     lo, hi = h.touchdown_range

@@ -107,7 +107,9 @@ CASES = {
     ),
     "lyapunov_one_orbit": "AIR.lyapunov(1.714, n_max=10**12, full=True, progress=False)",
     "basins": (
-        "AIR.basins(np.linspace(1.6, 1.7, 32), 0.5, n_max=3 * 10**7, tol=1e-300, progress=False)"
+        # Chaotic speeds, and only an exact fixed point ends an orbit: each runs all of n_max.
+        "AIR.basins(np.linspace(1.705, 1.712, 32), 0.5, n_max=3 * 10**7, k_max=1, tol=1e-300,"
+        " progress=False)"
     ),
     "orbit_diagram": (
         "AIR.orbit_diagram(np.linspace(1.6, 1.7, 4), transient=10**12, keep=10, progress=False)"

@@ -527,7 +527,9 @@ class Hopper:
         rtol, atol : float, default 1e-10, 1e-12
             Integrator tolerances for ``stance="gravity"``. The defaults give the next
             touchdown state to about 1e-10 rad (δ) in the worst case and ~3e-12 typically
-            (against SciPy DOP853 at 1e-13); the error scales with the tolerance.
+            (against SciPy DOP853 at 1e-13); the error scales with the tolerance. ``atol`` is
+            in the stance's own units, lengths in η0 and speeds in max(v, √(g η0)), so the
+            same tolerances give the same accuracy in any units (see docs/limits.md).
         max_steps : int, default 100000
             Integrator step bound for ``stance="gravity"``, 1 to 10^12: a single point that hits
             it raises ``IntegrationError``; inside a batch it gets ``Status.NO_LIFTOFF``.

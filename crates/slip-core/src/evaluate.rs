@@ -157,6 +157,40 @@ fn record<T: Scalar>(step: &Step<T>, deriv: impl Fn(T) -> f64) -> StepRecord {
     }
 }
 
+/// `r`, or a NUMERICAL_FAILURE when it says OK but one of the fields it defines is not finite:
+/// at constants of extreme magnitude an intermediate (η² for η0 below ~1e-154, a product of
+/// the law's constants) can leave the range of doubles, and an OK status must mean a usable
+/// value and derivative.
+fn defined_or_failed(r: StepRecord, stage: Stage, derivative: bool) -> StepRecord {
+    if r.status != Status::Ok.code() {
+        return r;
+    }
+    let liftoff = [r.v_lo, r.delta_lo, r.sweep];
+    let next = if stage == Stage::Return {
+        [r.v, r.delta]
+    } else {
+        [0.0; 2]
+    };
+    let derivatives = match (derivative, stage) {
+        (false, _) => [0.0; 2],
+        (true, Stage::Return) => [r.ddelta, r.dsweep],
+        (true, Stage::Stance) => [0.0, r.dsweep],
+    };
+    if liftoff
+        .iter()
+        .chain(&next)
+        .chain(&derivatives)
+        .all(|x| x.is_finite())
+    {
+        r
+    } else {
+        StepRecord {
+            status: Status::NumericalFailure.code(),
+            ..StepRecord::default()
+        }
+    }
+}
+
 fn seeded(v: f64, delta: f64) -> (Dual64, Dual64) {
     (Dual64::from_re(v), Dual64::from_re(delta).derivative())
 }
@@ -260,12 +294,13 @@ pub fn gravity_free_batch<S: Spring>(
         ));
     }
     let eval = |i: usize| -> StepRecord {
-        if derivative {
+        let r = if derivative {
             let (vi, di) = seeded(v[i], delta[i]);
             record(&step_of(hopper, stage, vi, di), |x: Dual64| x.eps)
         } else {
             record(&step_of(hopper, stage, v[i], delta[i]), |_| f64::NAN)
-        }
+        };
+        defined_or_failed(r, stage, derivative)
     };
     exec.map_chunked(v.len(), CHUNK, &eval, |start, recs| out.write(start, recs))
 }

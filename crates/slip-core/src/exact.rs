@@ -272,5 +272,31 @@ pub fn exact_point<S: Spring>(
         r.times[1] = f64::NAN;
         r.jacobian = [f64::NAN; 16];
     }
-    r
+    defined_or_failed(r, stage, state_dimension(hopper), derivative)
+}
+
+/// `r`, or a NUMERICAL_FAILURE when it says OK but one of the fields it defines is not finite
+/// (constants of extreme magnitude can take an intermediate out of the range of doubles): an
+/// OK status must mean a usable value and derivative.
+fn defined_or_failed(r: ExactRecord, stage: Stage, dim: usize, derivative: bool) -> ExactRecord {
+    if r.status != Status::Ok.code() {
+        return r;
+    }
+    let ret = stage == Stage::Return;
+    let finite = |x: &[f64]| x.iter().all(|x| x.is_finite());
+    let ok = finite(&r.liftoff)
+        && finite(&r.times[..if ret { 2 } else { 1 }])
+        && (!ret || finite(&r.next[..dim]))
+        && (!derivative || finite(&r.dliftoff[..3 * dim]))
+        && (!derivative || !ret || finite(&r.jacobian[..dim * dim]));
+    if ok {
+        r
+    } else {
+        ExactRecord {
+            status: Status::NumericalFailure.code(),
+            error: r.error,
+            evaluations: r.evaluations,
+            ..ExactRecord::default()
+        }
+    }
 }

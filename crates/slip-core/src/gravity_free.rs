@@ -38,20 +38,43 @@ pub struct Step<T> {
 
 /// 1 − S with S = 1 − (2gη0/v²)(sin(β + Δψ) − sin β), without cancellation.
 #[inline]
-fn one_minus_s<T: Scalar>(g: f64, eta0: f64, beta: f64, v: T, sweep: T) -> T {
+fn one_minus_s<T: Scalar, S: Spring>(hopper: &Hopper<S>, v: T, sweep: T) -> T {
+    use crate::units::{binary_exponent, ldexp};
+    let p = hopper.params();
     let half = sweep * 0.5;
-    (half + beta).cos() * half.sin() * (v * v).recip() * (4.0 * g * eta0)
+    // 4 g η0 / v² with v and η0 scaled into [1, 2) by powers of two: the same bits in any units
+    // so scaled, and no dual 1/v² (whose derivative factor overflows for v below ~1e-154).
+    let vv = v.value();
+    let speed = if vv.is_finite() && vv > 0.0 {
+        -binary_exponent(vv)
+    } else {
+        0
+    };
+    let length = -binary_exponent(p.eta0);
+    let c = 4.0 * ldexp(p.g, 2 * speed - length) * ldexp(p.eta0, length);
+    let r = (v * ldexp(1.0, speed)).recip();
+    (half + p.beta).cos() * half.sin() * (r * r * c)
 }
 
 /// The stance map P_st of (2.18), with the status of the liftoff.
 pub fn stance_map<T: Scalar, S: Spring>(hopper: &Hopper<S>, v: T, delta: T) -> Liftoff<T> {
+    stance(hopper, v, delta).0
+}
+
+/// [`stance_map`] and the 1 − S of its liftoff speed (NaN when the stance is undefined), which
+/// the flight needs too.
+fn stance<T: Scalar, S: Spring>(hopper: &Hopper<S>, v: T, delta: T) -> (Liftoff<T>, T) {
     let p = hopper.params();
     let (vv, dv) = (v.value(), delta.value());
-    let undefined = |status| Liftoff {
-        status,
-        sweep: T::nan(),
-        v_lo: T::nan(),
-        delta_lo: T::nan(),
+    let undefined = |status| {
+        let nan = T::nan();
+        let liftoff = Liftoff {
+            status,
+            sweep: nan,
+            v_lo: nan,
+            delta_lo: nan,
+        };
+        (liftoff, nan)
     };
     if vv.is_nan() || dv.is_nan() {
         return undefined(Status::NanInput);
@@ -63,15 +86,17 @@ pub fn stance_map<T: Scalar, S: Spring>(hopper: &Hopper<S>, v: T, delta: T) -> L
     if !sweep.value().is_finite() {
         return undefined(Status::NumericalFailure);
     }
-    let s = -one_minus_s(p.g, p.eta0, p.beta, v, sweep) + 1.0;
+    let oms = one_minus_s(hopper, v, sweep);
+    let s = -oms + 1.0;
     let delta_lo = delta - sweep + (PI - 2.0 * p.beta); // (2.16)
     if s.value() < 0.0 {
-        return Liftoff {
+        let liftoff = Liftoff {
             status: Status::NoLiftoffEnergy,
             sweep,
             v_lo: T::nan(),
             delta_lo,
         };
+        return (liftoff, oms);
     }
     let v_lo = v * s.sqrt(); // (2.14): v_LO² = v² S
     let status = if delta_lo.value() >= FRAC_PI_2 {
@@ -79,12 +104,13 @@ pub fn stance_map<T: Scalar, S: Spring>(hopper: &Hopper<S>, v: T, delta: T) -> L
     } else {
         Status::Ok
     };
-    Liftoff {
+    let liftoff = Liftoff {
         status,
         sweep,
         v_lo,
         delta_lo,
-    }
+    };
+    (liftoff, oms)
 }
 
 /// The return map P of (2.20): touchdown (v, δ) to the next touchdown, with the reason when it
@@ -97,7 +123,7 @@ pub fn stance_map<T: Scalar, S: Spring>(hopper: &Hopper<S>, v: T, delta: T) -> L
 /// whenever the liftoff is not downward (a straight flight that never descends).
 pub fn return_map<T: Scalar, S: Spring>(hopper: &Hopper<S>, v: T, delta: T) -> Step<T> {
     let p = hopper.params();
-    let liftoff = stance_map(hopper, v, delta);
+    let (liftoff, oms) = stance(hopper, v, delta);
     let undefined = |status, liftoff| Step {
         status,
         v: T::nan(),
@@ -108,7 +134,6 @@ pub fn return_map<T: Scalar, S: Spring>(hopper: &Hopper<S>, v: T, delta: T) -> S
         return undefined(liftoff.status, liftoff);
     }
     let theta = liftoff.delta_lo;
-    let oms = one_minus_s(p.g, p.eta0, p.beta, v, liftoff.sweep);
     let (sin_t, cos_t) = theta.sin_cos();
     let radicand = sin_t * sin_t + oms * cos_t * cos_t;
     // Liftoff lower than touchdown, sin(β + Δψ) < sin β (geometric: also when g = 0).

@@ -42,6 +42,7 @@ pub mod simulate;
 pub mod spring;
 pub mod status;
 pub mod sweep;
+pub mod units;
 
 pub use batch::Executor;
 pub use control::Control;

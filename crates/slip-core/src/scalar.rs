@@ -100,3 +100,22 @@ pub fn gradient<const K: usize>(x: &DualSVec64<K>) -> SVector<f64, K> {
     x.eps
         .unwrap_generic(nalgebra::Const::<K>, nalgebra::Const::<1>)
 }
+
+/// 1/(m v²) as a `T`, through r = 1/(v √m) squared.
+///
+/// A dual reciprocal carries −1/b² as its derivative factor: for b = m v² below ~1e-154 that
+/// overflows, and a zero derivative part times it is NaN. v √m = √(m v²) stays within
+/// [1e-150, 1e150] for the speeds the maps accept (m v² in [1e-300, 1e300]), so every part
+/// stays finite.
+#[inline(always)]
+pub fn per_mv2<T: Scalar>(m: f64, v: T) -> T {
+    let vv = v.value();
+    let mv2 = m * vv * vv;
+    if (1e-100..=1e100).contains(&mv2) {
+        // Far from both ends (and so in the stance's own units): the plain reciprocal.
+        (v * v * m).recip()
+    } else {
+        let r = (v * m.sqrt()).recip();
+        r * r
+    }
+}

@@ -106,6 +106,19 @@ pub trait Spring: Send + Sync + std::fmt::Debug {
         None
     }
 
+    /// The same law in units where lengths are multiplied by 2^`length` and energies by
+    /// 2^`energy`, or `None` when it cannot re-express its constants (a formula, a host
+    /// function: those are evaluated in the hopper's units). Scaling by powers of two is exact,
+    /// so the law computes the same bits in either; the gravity-free stance uses it to work with
+    /// η0, m and v of order one, where no intermediate (η² V, a product of three lengths) can
+    /// leave the range of doubles.
+    fn in_units(&self, _length: i32, _energy: i32) -> Option<Self>
+    where
+        Self: Sized,
+    {
+        None
+    }
+
     /// The divided difference W[x, y] = (W(x) − W(y)) / (x − y) of W(η) = η² V(η).
     ///
     /// The default is exact in exact arithmetic for every law: a direct difference when x and y
@@ -165,6 +178,13 @@ impl Spring for LinearSpring {
     }
 
     #[inline]
+    fn in_units(&self, length: i32, energy: i32) -> Option<Self> {
+        // k is an energy over a length squared.
+        let k = crate::units::ldexp(self.k, energy - 2 * length);
+        (k.is_normal()).then_some(Self { k })
+    }
+
+    #[inline]
     fn potential<T: Scalar>(&self, _eta: T, s: T, _eta0: f64) -> T {
         s * s * (0.5 * self.k)
     }
@@ -196,7 +216,7 @@ impl Spring for LinearSpring {
         let mv2_lo = qe + pe * vv;
         let diff = (q - u) + (mv2_lo - ue - re * eta0);
         let w0 = diff / (q + mv2_lo);
-        let w0_t = -(v * v * m).recip() * (self.k * eta0 * eta0) + 1.0;
+        let w0_t = -crate::scalar::per_mv2(m, v) * (self.k * eta0 * eta0) + 1.0;
         w0_t + (w0 - w0_t.value())
     }
 
@@ -258,6 +278,13 @@ impl Spring for AirSpring {
     }
 
     #[inline]
+    fn in_units(&self, length: i32, energy: i32) -> Option<Self> {
+        // c is an energy times a length squared.
+        let c = crate::units::ldexp(self.c, energy + 2 * length);
+        (c.is_normal()).then_some(Self { c })
+    }
+
+    #[inline]
     fn potential<T: Scalar>(&self, eta: T, s: T, eta0: f64) -> T {
         // (1/η² − 1/η0²) = s (η0 + η) / (η² η0²)
         s * (eta + eta0) / (eta * eta) * (0.5 * self.c / (eta0 * eta0))
@@ -304,6 +331,13 @@ impl Spring for AirSpringLls {
 
     fn with_constant(&self, name: &str, value: f64) -> Option<Result<Self, Error>> {
         (name == "c").then(|| Self::new(value))
+    }
+
+    #[inline]
+    fn in_units(&self, length: i32, energy: i32) -> Option<Self> {
+        // c is an energy times a length squared.
+        let c = crate::units::ldexp(self.c, energy + 2 * length);
+        (c.is_normal()).then_some(Self { c })
     }
 
     #[inline]
@@ -377,6 +411,16 @@ impl Spring for SpringLaw {
                 .with_constant(name, value)
                 .map(|r| r.map(SpringLaw::Custom)),
             SpringLaw::Callable(_) => None,
+        }
+    }
+
+    #[inline]
+    fn in_units(&self, length: i32, energy: i32) -> Option<Self> {
+        match self {
+            SpringLaw::Linear(l) => l.in_units(length, energy).map(SpringLaw::Linear),
+            SpringLaw::Air(l) => l.in_units(length, energy).map(SpringLaw::Air),
+            SpringLaw::AirLls(l) => l.in_units(length, energy).map(SpringLaw::AirLls),
+            SpringLaw::Custom(_) | SpringLaw::Callable(_) => None,
         }
     }
 

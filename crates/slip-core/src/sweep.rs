@@ -82,7 +82,7 @@ impl<T: Scalar> Geometry<T> {
             a,
             e,
             kin: Kinetic {
-                eps: (v * v * m).recip() * 2.0,
+                eps: crate::scalar::per_mv2(m, v) * 2.0,
                 c0: spring.stance_constant(eta0, m, v),
             },
         }
@@ -137,8 +137,57 @@ fn dq_from(eps: f64, zeta: f64, v: f64, dv: f64) -> f64 {
 /// Requires δ strictly inside (β − π/2, β).
 pub fn turning_point<T: Scalar, S: Spring>(hopper: &Hopper<S>, v: T, delta: T) -> TurningPoint<T> {
     let p = hopper.params();
-    let geo = Geometry::new(hopper.spring(), p.eta0, p.m, p.beta, v, delta);
-    solve_turning_point(hopper.spring(), p.eta0, &geo)
+    let natural = Natural::of(hopper, v.value());
+    let (spring, eta0, m, speed, length) = match &natural {
+        Some(n) => (&n.spring, n.eta0, n.m, n.speed, n.length),
+        None => (hopper.spring(), p.eta0, p.m, 1.0, 0),
+    };
+    let geo = Geometry::new(spring, eta0, m, p.beta, v * speed, delta);
+    let tp = solve_turning_point(spring, eta0, &geo);
+    let per_length = crate::units::ldexp(1.0, -length);
+    TurningPoint {
+        zeta: tp.zeta * per_length,
+        s: tp.s * per_length,
+    }
+}
+
+/// The hopper's law, rest length and mass in units where η0, m and v lie in [1, 2) (powers of
+/// two, so that a stance in range gives the same bits): the stance's intermediates (ζ² V, a
+/// product of three lengths) then stay in the range of doubles for any units of the hopper.
+/// `None` when the law cannot be re-expressed (a formula or host function: computed as given).
+struct Natural<S> {
+    spring: S,
+    eta0: f64,
+    m: f64,
+    /// v in the new units is v · `speed`.
+    speed: f64,
+    /// Lengths in the new units are lengths · 2^`length`.
+    length: i32,
+}
+
+impl<S: Spring> Natural<S> {
+    #[inline]
+    fn of(hopper: &Hopper<S>, v: f64) -> Option<Self> {
+        use crate::units::{binary_exponent, ldexp};
+        let p = hopper.params();
+        if !(v.is_finite() && v > 0.0) {
+            return None;
+        }
+        let (length, speed, mass) = (
+            -binary_exponent(p.eta0),
+            -binary_exponent(v),
+            -binary_exponent(p.m),
+        );
+        // Time scales by 2^(length − speed), so energy (m v²) by 2^(mass + 2 speed).
+        let spring = hopper.spring().in_units(length, mass + 2 * speed)?;
+        Some(Natural {
+            spring,
+            eta0: ldexp(p.eta0, length),
+            m: ldexp(p.m, mass),
+            speed: ldexp(1.0, speed),
+            length,
+        })
+    }
 }
 
 fn solve_turning_point<T: Scalar, S: Spring>(
@@ -225,9 +274,17 @@ pub fn sweep_angle<T: Scalar, S: Spring>(hopper: &Hopper<S>, v: T, delta: T) -> 
     if dv == p.beta || dv == p.beta - FRAC_PI_2 {
         return T::zero();
     }
-    let eta0 = p.eta0;
-    let spring = hopper.spring();
-    let geo = Geometry::new(spring, eta0, p.m, p.beta, v, delta);
+    let natural = Natural::of(hopper, vv);
+    let (spring, eta0, m, speed) = match &natural {
+        Some(n) => (&n.spring, n.eta0, n.m, n.speed),
+        None => (hopper.spring(), p.eta0, p.m, 1.0),
+    };
+    sweep_in(spring, eta0, m, p.beta, v * speed, delta)
+}
+
+/// Δψ of a stance strictly inside the touchdown range, in whatever units the law is given in.
+fn sweep_in<T: Scalar, S: Spring>(spring: &S, eta0: f64, m: f64, beta: f64, v: T, delta: T) -> T {
+    let geo = Geometry::new(spring, eta0, m, beta, v, delta);
     let tp = solve_turning_point(spring, eta0, &geo);
     let (zb, sb) = (tp.zeta, tp.s);
     // u-substitution: ζ = ζ_b + s_b u², Δψ = 4 a √s_b ∫₀¹ du / (ζ √G[ζ, ζ_b]).
@@ -323,6 +380,26 @@ mod tests {
                 / (12.0 * step);
             assert!((r.eps - fd).abs() < 1e-8, "{v} {d}: {} vs {fd}", r.eps);
             assert!((r.re - f(d)).abs() <= 4e-16, "{} vs {}", r.re, f(d));
+        }
+    }
+
+    #[test]
+    fn the_stance_is_the_same_in_units_scaled_by_powers_of_two() {
+        // Lengths by 2^-330 (ζ² V would be ~1e-400 in those units), masses by 2^200.
+        let (l, m) = (2f64.powi(-330), 2f64.powi(200));
+        let base = linear();
+        let scaled = Hopper::new(LinearSpring { k: 100.0 * m }, Params::new(m, 1.5 * l, 1.25))
+            .unwrap();
+        for &(v, d) in &[(5.0, 0.3), (1.75, -0.2), (20.0, 1.2499), (3.0, -0.3207963)] {
+            let want: f64 = sweep_angle(&base, v, d);
+            assert_eq!(sweep_angle::<f64, _>(&scaled, v * l, d).to_bits(), want.to_bits());
+            let tp: TurningPoint<f64> = turning_point(&scaled, v * l, d);
+            let zb = turning_point::<f64, _>(&base, v, d).zeta;
+            assert_eq!((tp.zeta / l).to_bits(), zb.to_bits());
+            let x = Dual64::from_re(d).derivative();
+            let r: Dual64 = sweep_angle(&scaled, Dual64::from_re(v * l), x);
+            let b: Dual64 = sweep_angle(&base, Dual64::from_re(v), x);
+            assert_eq!((r.re, r.eps), (b.re, b.eps));
         }
     }
 
