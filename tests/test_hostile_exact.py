@@ -470,3 +470,20 @@ def test_no_defined_gravity_free_step_carries_a_nan():
     ok = r.status == Status.OK
     assert ok.any()
     assert np.isfinite(r.ddelta[ok]).all() and np.isfinite(r.dsweep[ok]).all()
+
+
+def test_a_stance_whose_fall_speed_overflows_gives_finite_samples_and_short_messages():
+    # g η0 = 1e600: the stance's unit of speed is √g √η0 = 1e300, not inf.
+    h = slipfast.Hopper(slipfast.AirSpring(1.7976931348623157e308), m=1.0, eta0=1e300,
+                        beta=1.5707963267948963, g=1e300)  # fmt: skip
+    r = h.simulate(5.0, 0.3, points=2, stance="gravity")
+    s = r.samples
+    for x in (s.t, s.x, s.y, s.vx, s.vy):
+        assert np.isfinite(x).all()
+    # An integrator bound's message prints times like any other number (six digits).
+    # Figure 7's hopper in units of 1e-100 m and 1e-100 s: three steps take it to t = 4.5e98
+    # (0.0454 s in the paper's units), which the message gives in the hopper's units.
+    big = slipfast.Hopper(slipfast.LinearSpring(1e-198), m=1.0, eta0=1.5e100, beta=1.25,
+                          g=9.81e-100)  # fmt: skip
+    with pytest.raises(slipfast.IntegrationError, match=r"before t = 4\.54\d+e\+98$"):
+        big.return_map(5.0, 0.3, stance="gravity", max_steps=3)

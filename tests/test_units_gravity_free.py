@@ -12,6 +12,7 @@ first, with status OK.
 from __future__ import annotations
 
 import numpy as np
+import pytest
 from hypothesis import assume, given
 from hypothesis import strategies as st
 
@@ -138,3 +139,18 @@ def test_at_any_constants_an_ok_step_is_finite(k, m, eta0, g, stiffness, beta):
     s = h.stance_map(np.full(delta.shape, v), delta, derivative=True)
     ok = s.status == Status.OK
     assert np.isfinite(s.sweep[ok]).all() and np.isfinite(s.dsweep[ok]).all()
+
+
+def test_a_gait_whose_multiplier_overflows_is_not_reported():
+    # A vanishing law and gravity: the map's derivative at the root is not finite, and the map
+    # says NUMERICAL_FAILURE there, so the search must not report a gait with λ = −inf.
+    h = slipfast.Hopper(slipfast.AirSpringLLS(5e-324), m=1.0, eta0=1.0, beta=0.5, g=5e-324)
+    r = h.fixed_points(1e-8)
+    assert np.isfinite(r.multiplier).all() and np.isfinite(r.delta).all()
+
+
+def test_a_sweep_derivative_out_of_range_is_an_error_not_a_nan():
+    # k η0² / (m v²) ≈ 1.6e314: the law cannot be put in the stance's units.
+    h = slipfast.Hopper(slipfast.LinearSpring(1.0), m=1e-300, eta0=1e8, beta=1e-8, g=9.81)
+    with pytest.raises(slipfast.InvalidParameterError, match="derivative is not representable"):
+        h.sweep_angle(np.array([8.0]), np.array([1e-9]), derivative=True)

@@ -342,7 +342,11 @@ pub fn sweep_batch<S: Spring>(
         }
     };
     exec.map_chunked(v.len(), CHUNK, &eval, write)?;
-    overflow_check("the sweep angle", v, delta, values.iter().copied())
+    overflow_check("the sweep angle", v, delta, values.iter().copied())?;
+    match derivatives {
+        Some(d) => overflow_check("the sweep angle's derivative", v, delta, d.iter().copied()),
+        None => Ok(()),
+    }
 }
 
 /// Valid inputs must give finite results; where they do not, say so instead of returning NaN.

@@ -601,7 +601,10 @@ fn stance_of<Sys: PointStance, S: Spring>(
     let lifted = integrate(sys, &State::<4>::from(start), t_end, &opts, None);
     let (t, s, evaluations) = match lifted {
         Ok(lo) => (lo.t * sys.chart().time, lo.y, lo.evaluations),
-        Err(f) => return (no_liftoff(f.status, f.error, f.evaluations), f64::NAN),
+        Err(f) => {
+            let error = f.error.map(|e| e.in_time_unit(sys.chart().time));
+            return (no_liftoff(f.status, error, f.evaluations), f64::NAN);
+        }
     };
     let arr: [f64; 4] = s.into();
     let world = State::<4>::from(sys.world_state(&arr));
@@ -742,7 +745,10 @@ fn jacobian_of<Sys: PointStance, S: Spring>(
     let (t, s, evaluations) =
         match integrate_sensitivities::<_, 4, 2, 12>(sys, &start, units, t_end, &opts) {
             Ok(lo) => lo,
-            Err(f) => return ExactJacobian::undefined(f.status, f.error, f.evaluations),
+            Err(f) => {
+                let error = f.error.map(|e| e.in_time_unit(sys.chart().time));
+                return ExactJacobian::undefined(f.status, error, f.evaluations);
+            }
         };
     let t = t * sys.chart().time;
     let fields = liftoff_fields(sys, &s);

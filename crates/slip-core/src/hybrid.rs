@@ -378,7 +378,14 @@ pub struct Chart {
 impl Chart {
     /// The chart of a stance entered at speed `v` with the leg at `leg_angle` from the ground.
     pub fn new(eta0: f64, g: f64, v: f64, leg_angle: f64) -> Self {
-        let speed = v.max((g * eta0).sqrt());
+        // √(g η0), also where g η0 alone overflows.
+        let ge = g * eta0;
+        let fall = if ge.is_finite() {
+            ge.sqrt()
+        } else {
+            g.sqrt() * eta0.sqrt()
+        };
+        let speed = v.max(fall);
         let (sin, cos) = leg_angle.sin_cos();
         Self {
             length: eta0,

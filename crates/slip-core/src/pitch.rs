@@ -787,7 +787,10 @@ fn stance_of<Sys: BodyStance, S: Spring>(
     let (t_end, opts) = charted_options(sys, &start, t_bound, opts);
     let (t, s, evaluations) = match integrate(sys, &State::<8>::from(start), t_end, &opts, None) {
         Ok(lo) => (lo.t * sys.chart().time, lo.y, lo.evaluations),
-        Err(f) => return no_liftoff(f.status, f.error, f.evaluations),
+        Err(f) => {
+            let error = f.error.map(|e| e.in_time_unit(sys.chart().time));
+            return no_liftoff(f.status, error, f.evaluations);
+        }
     };
     let arr: [f64; 8] = s.into();
     let world = sys.world_state(&arr);
@@ -1241,7 +1244,8 @@ fn jacobian_of<Sys: BodyStance, S: Spring>(
         match integrate_sensitivities::<_, 8, 4, 40>(sys, &start, units, *t_end, opts) {
             Ok(lifted) => lifted,
             Err(f) => {
-                out.step = nan_step(f.status, f.error, f.evaluations);
+                let error = f.error.map(|e| e.in_time_unit(ch.time));
+                out.step = nan_step(f.status, error, f.evaluations);
                 return out;
             }
         };

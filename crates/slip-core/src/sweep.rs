@@ -388,11 +388,14 @@ mod tests {
         // Lengths by 2^-330 (ζ² V would be ~1e-400 in those units), masses by 2^200.
         let (l, m) = (2f64.powi(-330), 2f64.powi(200));
         let base = linear();
-        let scaled = Hopper::new(LinearSpring { k: 100.0 * m }, Params::new(m, 1.5 * l, 1.25))
-            .unwrap();
+        let scaled =
+            Hopper::new(LinearSpring { k: 100.0 * m }, Params::new(m, 1.5 * l, 1.25)).unwrap();
         for &(v, d) in &[(5.0, 0.3), (1.75, -0.2), (20.0, 1.2499), (3.0, -0.3207963)] {
             let want: f64 = sweep_angle(&base, v, d);
-            assert_eq!(sweep_angle::<f64, _>(&scaled, v * l, d).to_bits(), want.to_bits());
+            assert_eq!(
+                sweep_angle::<f64, _>(&scaled, v * l, d).to_bits(),
+                want.to_bits()
+            );
             let tp: TurningPoint<f64> = turning_point(&scaled, v * l, d);
             let zb = turning_point::<f64, _>(&base, v, d).zeta;
             assert_eq!((tp.zeta / l).to_bits(), zb.to_bits());

@@ -96,7 +96,7 @@ pub struct Stats {
 #[derive(Debug, Clone, Copy, PartialEq, Error)]
 pub enum OdeError {
     /// More than `max_steps` steps.
-    #[error("more than {max_steps} integration steps before t = {t}")]
+    #[error("more than {max_steps} integration steps before t = {}", crate::error::short(*t))]
     TooManySteps {
         /// Where the integration stopped.
         t: f64,
@@ -106,7 +106,7 @@ pub enum OdeError {
         evaluations: usize,
     },
     /// The step size fell below `h_min`.
-    #[error("integration step {h:e} below the minimum at t = {t}")]
+    #[error("integration step {} below the minimum at t = {}", crate::error::short(*h), crate::error::short(*t))]
     StepTooSmall {
         /// Where the integration stopped.
         t: f64,
@@ -118,6 +118,27 @@ pub enum OdeError {
 }
 
 impl OdeError {
+    /// The error of an integration whose time variable is in units of `unit`, in those units'
+    /// base (what its message should show a user).
+    pub fn in_time_unit(self, unit: f64) -> Self {
+        match self {
+            OdeError::TooManySteps {
+                t,
+                max_steps,
+                evaluations,
+            } => OdeError::TooManySteps {
+                t: t * unit,
+                max_steps,
+                evaluations,
+            },
+            OdeError::StepTooSmall { t, h, evaluations } => OdeError::StepTooSmall {
+                t: t * unit,
+                h: h * unit,
+                evaluations,
+            },
+        }
+    }
+
     /// Right-hand-side evaluations spent before the bound was hit.
     pub fn evaluations(&self) -> usize {
         match *self {
