@@ -100,11 +100,11 @@ def test_in_any_units_the_map_is_the_same_to_rounding(law, length, time, mass):
     base, want, _ = scaled_map(law, 1.0, 1.0, 1.0)
     got, have, _ = scaled_map(law, L, T, M)
     ok = (base.status == Status.OK) & (got.status == Status.OK)
-    # Inputs rounded in other units differ by ulps; the map's conditioning (dδ/dδ up to ~10,
-    # its derivative's up to ~1e3 near the ends) turns them into these.
+    # Inputs rounded in other units differ by ulps; over 500 random unit systems the angles
+    # moved by at most 3.6e-15 and the derivatives by 1.9e-14 of max(1, |x|).
     assert ok.mean() > 0.5
-    np.testing.assert_allclose(have[:5, ok], want[:5, ok], rtol=0, atol=1e-12)
-    np.testing.assert_allclose(have[5:, ok], want[5:, ok], rtol=1e-9, atol=1e-9)
+    np.testing.assert_allclose(have[:5, ok], want[:5, ok], rtol=0, atol=1e-13)
+    np.testing.assert_allclose(have[5:, ok], want[5:, ok], rtol=1e-12, atol=1e-12)
     assert_ok_means_finite(got)
 
 

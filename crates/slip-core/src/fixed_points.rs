@@ -68,14 +68,14 @@ impl Model {
                     Dual64::from_re(delta).derivative(),
                 );
                 match s.status {
-                    Status::Ok => finite((s.delta.re, s.delta.eps)),
+                    Status::Ok => finite([s.delta.re, s.delta.eps]).map(|[x, d]| (x, d)),
                     other => Err(other),
                 }
             }
             Model::Gravity(opts) => {
                 let j = gravity::return_map_jacobian(hopper, v, delta, opts);
                 match j.step.status {
-                    Status::Ok => finite((j.step.delta, j.map[(1, 1)])),
+                    Status::Ok => finite([j.step.delta, j.map[(1, 1)]]).map(|[x, d]| (x, d)),
                     other => Err(other),
                 }
             }
@@ -100,7 +100,7 @@ impl Model {
                 match s.status {
                     Status::Ok => {
                         let d = gradient(&s.delta);
-                        finite((s.delta.re, d[1], d[0]))
+                        finite([s.delta.re, d[1], d[0]]).map(|[x, a, b]| (x, a, b))
                     }
                     other => Err(other),
                 }
@@ -108,7 +108,8 @@ impl Model {
             Model::Gravity(opts) => {
                 let j = gravity::return_map_jacobian(hopper, v, delta, opts);
                 match j.step.status {
-                    Status::Ok => finite((j.step.delta, j.map[(1, 1)], j.map[(1, 0)])),
+                    Status::Ok => finite([j.step.delta, j.map[(1, 1)], j.map[(1, 0)]])
+                        .map(|[x, a, b]| (x, a, b)),
                     other => Err(other),
                 }
             }
@@ -128,7 +129,7 @@ impl Model {
             }
         };
         if status == Status::Ok {
-            finite((next, 0.0)).map(|(next, _)| next)
+            finite([next]).map(|[next]| next)
         } else {
             Err(status)
         }
@@ -138,27 +139,11 @@ impl Model {
 /// A step and its derivatives, or NUMERICAL_FAILURE where one is not finite (constants of
 /// extreme magnitude): what the maps report there too, so the analyses never meet an OK step
 /// they cannot use.
-fn finite<X: Finite>(x: X) -> Result<X, Status> {
-    if x.finite() {
+fn finite<const N: usize>(x: [f64; N]) -> Result<[f64; N], Status> {
+    if x.iter().all(|x| x.is_finite()) {
         Ok(x)
     } else {
         Err(Status::NumericalFailure)
-    }
-}
-
-trait Finite {
-    fn finite(&self) -> bool;
-}
-
-impl Finite for (f64, f64) {
-    fn finite(&self) -> bool {
-        self.0.is_finite() && self.1.is_finite()
-    }
-}
-
-impl Finite for (f64, f64, f64) {
-    fn finite(&self) -> bool {
-        self.0.is_finite() && self.1.is_finite() && self.2.is_finite()
     }
 }
 
