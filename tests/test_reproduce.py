@@ -42,7 +42,7 @@ def test_the_reports_numbers_agree_with_the_paper_or_a_documented_slip(quick_run
     # Eight cells per row: a "|" inside a cell (|μ|) is escaped.
     assert all(len(r) == 8 for r in rows), [r for r in rows if len(r) != 8]
     verdicts = {r[6] for r in rows}
-    assert verdicts <= {"yes", "corrected (SPEC §4)"}, verdicts
+    assert verdicts <= {"yes", "corrected"}, verdicts
     by_quantity = {r[1]: r for r in rows}
     # Figure 8 and section 3.2.1, each within its stated tolerance (item 8 of the issue).
     for quantity, paper, tol in [
@@ -61,8 +61,10 @@ def test_the_reports_numbers_agree_with_the_paper_or_a_documented_slip(quick_run
         "attracting period-2 gait at v̄ = 3.95",
         "chaos for the linear spring",
         "the larger fixed point disappears at",
+        "gaps at δ < 0 below v̄_SN (v̄ = 0.8)",
+        "every stumble at v̄ = 8 violates (2.26)",
     }
-    assert all("SPEC §4" in r[7] for r in corrected)
+    assert all("(paper-notes.md#" in r[7] for r in corrected)
 
 
 def test_only_selects_figures_and_8_means_both_panels(tmp_path):

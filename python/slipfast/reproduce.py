@@ -1,9 +1,10 @@
 """``slipfast reproduce``: every figure of the paper (2–15) and a report of its numbers.
 
-Each figure is computed with the paper's parameters (SPEC §4 corrections applied, and said
-where), drawn with :mod:`slipfast.plot` and saved as a PNG. The report (``report.md`` and a
-self-contained ``report.html`` with the figures inline) lists each published number or claim,
-ours, the relative difference and whether they agree within the stated tolerance.
+Each figure is computed with the paper's parameters (where the printed paper slips, corrected
+as ``docs/paper-notes.md`` explains, and said where), drawn with :mod:`slipfast.plot` and saved
+as a PNG. The report (``report.md`` and a self-contained ``report.html`` with the figures
+inline) lists each published number or claim, ours, the relative difference and whether they
+agree within the stated tolerance; a row the paper notes explain links to its section.
 ``quick=True`` lowers the sweeps' resolutions (not the numbers' accuracy) to run in well under
 a minute on two cores.
 """
@@ -21,6 +22,7 @@ from typing import Any
 
 import numpy as np
 
+from slipfast import _paper_notes
 from slipfast._progress import AUTO_THRESHOLD, progress_callback
 from slipfast._validate import progress_flag, show
 from slipfast.exceptions import InvalidParameterError
@@ -51,10 +53,13 @@ class Comparison:
     tolerance : float or None
         The relative tolerance a number is held to.
     note : str
-        Why a printed value differs, where SPEC §4 explains it.
+        Why a printed value differs, in a phrase.
     corrected : bool
-        The printed value is one of the paper's slips (SPEC §4): ours is the corrected one,
-        checked against the independent reference in the test suite.
+        The printed value is one of the paper's slips: ours is the corrected one, checked
+        against the independent reference in the test suite.
+    slip : str
+        The heading of the section of the paper notes (``docs/paper-notes.md``) that explains
+        the difference, or ``""``.
 
     """
 
@@ -67,23 +72,28 @@ class Comparison:
     tolerance: float | None = None
     note: str = ""
     corrected: bool = False
+    slip: str = ""
 
 
 def number(
-    figure: str, quantity: str, paper: float, ours: float | None, tol: float, note: str = ""
-) -> Comparison:
+    figure: str, quantity: str, paper: float, ours: float | None, tol: float, note: str = "",
+    slip: str = "",
+) -> Comparison:  # fmt: skip
     """A published number against ours, held to a relative tolerance."""
     if ours is None or not math.isfinite(ours):
-        return Comparison(figure, quantity, f"{paper:g}", "none", None, False, tol, note)
+        return Comparison(figure, quantity, f"{paper:g}", "none", None, False, tol, note, slip=slip)
     rel = abs(ours / paper - 1.0)
-    return Comparison(figure, quantity, f"{paper:g}", f"{ours:.6g}", rel, rel <= tol, tol, note)
+    return Comparison(
+        figure, quantity, f"{paper:g}", f"{ours:.6g}", rel, rel <= tol, tol, note, slip=slip
+    )
 
 
 def claim(
-    figure: str, quantity: str, paper: str, ours: str, agrees: bool, note: str = ""
-) -> Comparison:
+    figure: str, quantity: str, paper: str, ours: str, agrees: bool, note: str = "",
+    slip: str = "",
+) -> Comparison:  # fmt: skip
     """A published claim (a case, an existence, a stability) against ours."""
-    return Comparison(figure, quantity, paper, ours, None, agrees, None, note)
+    return Comparison(figure, quantity, paper, ours, None, agrees, None, note, slip=slip)
 
 
 @dataclass
@@ -141,14 +151,14 @@ def fig3(fig: Any, quick: bool) -> list[Comparison]:
         stumbles = bool(np.any(h.return_map(v, d).status == Status.STUMBLE))
         ours = "a" if top < low else "b" if top < high else "d" if stumbles else "c"
         out.append(claim("3", f"case at v̄ = {v}", f"({case})", f"({ours})", ours == case))
-    # SPEC §4.2: the sweep approaches π − 2β + 2δ as 1/v̄², not as the printed 1/v̄ of (2.30).
+    # The sweep approaches π − 2β + 2δ as 1/v̄², not as the printed 1/v̄ of (2.30).
     delta = 0.3
     gaps = [PI - 2 * h.beta + 2 * delta - h.sweep_angle(v, delta) for v in (100.0, 200.0)]
     rate = math.log2(gaps[0] / gaps[1])
     out.append(Comparison(
         "(2.30)", "order of Δψ → π − 2β + 2δ as v̄ → ∞", "1/v̄", f"1/v̄^{rate:.3f}", None,
         False, note="the deviation is O(1/v̄²); (2.31), (B.8)–(B.10), (C.2), (C.3) inherit the "
-        "slip (SPEC §4.2)", corrected=abs(rate - 2.0) < 0.01,
+        "slip", corrected=abs(rate - 2.0) < 0.01, slip="The order of (2.30)",
     ))  # fmt: skip
     return out
 
@@ -162,7 +172,7 @@ def fig4(fig: Any, quick: bool) -> list[Comparison]:
     for col, (k, v) in enumerate([(2000.0, 45.0), (1000.0, 35.0), (250.0, 15.0), (100.0, 8.0)]):
         for row, beta in enumerate([0.95, 1.0]):
             h = _hopper(k, beta)
-            speed, note = v, ""
+            speed, note, slip = v, "", ""
             fp = h.fixed_points(speed, stance="gravity")
             found = "exists"
             if not np.any(fp.stable):
@@ -172,6 +182,7 @@ def fig4(fig: Any, quick: bool) -> list[Comparison]:
                 fp = h.fixed_points(speed, stance="gravity")
                 found = f"exists from v̄_SN = {sn:.5g}" if sn is not None else "none"
                 note = f"v̄ = {v:g} is just below the saddle node; drawn at v̄ = {speed:g}"
+                slip = "The upper gait of Figure 4(d)"
             stable = fp.delta[fp.stable]
             ax = axs[row, col]
             if stable.size:
@@ -181,7 +192,8 @@ def fig4(fig: Any, quick: bool) -> list[Comparison]:
             ax.set_title(f"k = {k:g}, β = {beta}, v̄ = {speed:g}", fontsize=8)
             out.append(claim("4", f"stable gait, k = {k:g}, β = {beta}, v̄ = {v:g}",
                              "exists", found if stable.size else "none",
-                             bool(stable.size) and abs(speed / v - 1) < 2e-3, note))  # fmt: skip
+                             bool(stable.size) and abs(speed / v - 1) < 2e-3, note,
+                             slip))  # fmt: skip
     return out
 
 
@@ -253,25 +265,47 @@ def fig7(fig: Any, quick: bool) -> list[Comparison]:
               sn is not None and gp is not None and sn < gp),
     ]  # fmt: skip
     if gp is not None:
-        # SPEC §4.6: a period-doubling cascade reaches λ > 0 before the gap opens.
+        # A period-doubling cascade reaches λ > 0 before the gap opens.
         v = np.linspace(3.945, gp * (1 - 1e-4), 25)
         res = h.lyapunov(v, full=True, progress=False)
         chaos = np.nan_to_num(np.asarray(res.exponent), nan=-1.0) > 0
         first = f"λ > 0 from v̄ = {v[chaos][0]:.4f}, below v̄_GP" if chaos.any() else "none"
         out.append(Comparison(
             "§3.1", "chaos for the linear spring", "not seen", first, None, not chaos.any(),
-            note="a period-doubling cascade of the gravity-free map reaches λ > 0 (SPEC §4.6)",
-            corrected=bool(chaos.any()),
+            note="a period-doubling cascade of the gravity-free map reaches λ > 0",
+            corrected=bool(chaos.any()), slip="Chaos for the linear spring",
         ))  # fmt: skip
-    # SPEC §4.4: the upper branch ends at the change of type, not at 5.9.
+    # The low-speed gaps at δ < 0 have no liftoff energy; they are not failures of (2.26).
+    low = h.return_map(0.8, np.linspace(-0.3, -0.01, 50)).status
+    empty = int(np.count_nonzero(low == Status.NO_LIFTOFF_ENERGY))
+    out.append(Comparison(
+        "§2.1.5, §3.1", "gaps at δ < 0 below v̄_SN (v̄ = 0.8)", "(2.26) fails",
+        f"v_LO² < 0 at {empty} of {low.size} angles", None, False,
+        note="no liftoff energy (its own status), not a stumble", corrected=empty == low.size,
+        slip="Gaps at negative touchdown angles",
+    ))  # fmt: skip
+    # (2.26) compares squares: it passes downward liftoffs from below the touchdown height.
+    d = np.linspace(h.beta - PI / 2, h.beta, 2001)[1:-1]
+    psi = h.sweep_angle(8.0, d)
+    energy = 2 * h.g * h.eta0 * (np.sin(h.beta) - np.sin(h.beta + psi))
+    printed = np.sin(d + PI - psi - 2 * h.beta) ** 2 >= energy / (8.0**2 + energy)
+    stumble = h.return_map(8.0, d).status == Status.STUMBLE
+    missed = int(np.count_nonzero(stumble & printed))
+    out.append(Comparison(
+        "(2.26)", "every stumble at v̄ = 8 violates (2.26)", "yes",
+        f"no: {missed} of {int(stumble.sum())} stumbles satisfy it", None, missed == 0,
+        note="downward liftoffs from below the touchdown height stumble", corrected=missed > 0,
+        slip="Downward liftoff below the touchdown height",
+    ))  # fmt: skip
+    # The upper branch ends at the change of type, not at 5.9.
     vc = h.natural_speed()
     upper_below = h.fixed_points(0.99 * vc).delta.size == 2
     upper_above = h.fixed_points(1.01 * vc).delta.size == 2
     out.append(Comparison(
         "§3.1", "the larger fixed point disappears at", "v̄ ≈ 5.9",
         f"v̄_c = η0 √(k/m) = {vc:.4f} (change of type)", None, False,
-        note="no parameter set of the paper gives 5.9 in the gravity-free map (SPEC §4.4)",
-        corrected=upper_below and not upper_above,
+        note="no parameter set of the paper gives 5.9 in the gravity-free map",
+        corrected=upper_below and not upper_above, slip="The end of the upper branch",
     ))  # fmt: skip
     return out
 
@@ -292,11 +326,12 @@ def fig8a(fig: Any, quick: bool) -> list[Comparison]:
 
 
 def fig8b(fig: Any, quick: bool) -> list[Comparison]:
-    """Figure 8(b): the air spring's bifurcation diagram (η0 = 1.25, SPEC §4.1)."""
+    """Figure 8(b): the air spring's bifurcation diagram (η0 = 1.25, see the paper notes)."""
     h = _air(23.0, 1.25, 1.25)
     _diagram(fig, h, 2.0, 12.0)
-    note = "the caption's η0 = 1.5 gives no 3.95; η0 = 1.25 (Figures 10, 11) does (SPEC §4.1)"
-    return [number("8(b)", "saddle-node speed v̄_SN", 3.95, h.saddle_node_speed(), 5e-3, note)]
+    note = "the caption's η0 = 1.5 gives no 3.95; η0 = 1.25 (Figures 10, 11) does"
+    return [number("8(b)", "saddle-node speed v̄_SN", 3.95, h.saddle_node_speed(), 5e-3, note,
+                   "The leg length of Figure 8(b)")]  # fmt: skip
 
 
 def fig9(fig: Any, quick: bool) -> list[Comparison]:
@@ -318,8 +353,9 @@ def fig9(fig: Any, quick: bool) -> list[Comparison]:
             None,
             bool(attracting),
             note="it exists at 3.95 but is not attracting in the gravity-free map; the "
-            "attracting period-2 window lies just below (SPEC §4.5)",
+            "attracting period-2 window lies just below",
             corrected=not attracting and bool(below) and bool(at_caption),
+            slip="The period-2 gait of Figure 9",
         )
     ]
     best = [o for o in h.periodic_orbits(3.87, 2) if o.stable]
@@ -327,7 +363,10 @@ def fig9(fig: Any, quick: bool) -> list[Comparison]:
         run = h.simulate(3.87, float(best[0].points[0]), strides=4)
         trajectory(run, ax=axs[0])
         axs[0].set_aspect("auto")
-        axs[0].set_title("period-2 gait at v̄ = 3.87 (SPEC §4.5)", fontsize=9)
+        axs[0].set_title(
+            "period-2 gait at v̄ = 3.87 (at 3.95 it is not attracting: see the paper notes)",
+            fontsize=9,
+        )
         return_map(h, 3.87, ax=axs[1], show_stance_map=False)
         p = best[0].points
         axs[1].plot(p, np.roll(p, -1), "s", color="C3", label="period-2 orbit")
@@ -358,7 +397,7 @@ def _fig12_hopper() -> Hopper:
 
 
 def fig12(fig: Any, quick: bool) -> list[Comparison]:
-    """Figure 12: Lyapunov exponents over [1.515, 1.7162] (SPEC §4.3), magnified near chaos."""
+    """Figure 12: Lyapunov exponents over [1.515, 1.7162] (printed 7.162), magnified near chaos."""
     from slipfast.plot import lyapunov
 
     h = _fig12_hopper()
@@ -381,9 +420,10 @@ def fig12(fig: Any, quick: bool) -> list[Comparison]:
     rg = hg.lyapunov(vg, delta0=d0, stance="gravity", progress=False)
     ok = (np.asarray(rg.status) == Status.OK) & (np.nan_to_num(rg.exponent, nan=-1.0) > 0)
     chaos_g = float(vg[ok][0]) if ok.any() else None
-    slip = "the printed range [1.515, 7.162] is read as [1.515, 1.7162] (SPEC §4.3)"
+    note = "the printed range [1.515, 7.162] is read as [1.515, 1.7162]"
+    slip = "The speed range of section 3.2.1"
     return [
-        number("12, §3.2.1", "gap onset v̄_GP, gravity-free", 1.7162, gp, 2e-3, slip),
+        number("12, §3.2.1", "gap onset v̄_GP, gravity-free", 1.7162, gp, 2e-3, note, slip),
         number("12, §3.2.1", "first λ > 0, gravity-free", 1.713, chaos, 2e-3),
         number("§3.2.1", "gap onset v̄_GP, gravity in stance", 1.697, gp_g, 2e-3),
         number("§3.2.1", "first λ > 0, gravity in stance", 1.6932, chaos_g, 2e-3),
@@ -516,14 +556,15 @@ def reproduce(
     return made
 
 
-def _rows(made: Sequence[Made]) -> list[list[str]]:
+def _rows(made: Sequence[Made], link: Callable[[str], str]) -> list[list[str]]:
     rows = []
     for m in made:
         for c in m.comparisons:
             rel = "" if c.relative is None else f"{100 * c.relative:.3f} %"
             tol = "" if c.tolerance is None else f"{100 * c.tolerance:g} %"
-            verdict = "yes" if c.agrees else "corrected (SPEC §4)" if c.corrected else "**no**"
-            rows.append([c.figure, c.quantity, c.paper, c.ours, rel, tol, verdict, c.note])
+            verdict = "yes" if c.agrees else "corrected" if c.corrected else "**no**"
+            note = c.note + (f" ({link(c.slip)})" if c.slip else "")
+            rows.append([c.figure, c.quantity, c.paper, c.ours, rel, tol, verdict, note])
     return rows
 
 
@@ -531,16 +572,23 @@ HEADER = ["figure", "quantity", "paper", "slipfast", "difference", "tolerance", 
 
 
 def write_report(made: Sequence[Made], folder: Path, quick: bool) -> None:
-    """``report.md`` and the self-contained ``report.html`` in ``folder``."""
-    rows = _rows(made)
+    """``report.md``, the self-contained ``report.html`` and the paper notes in ``folder``.
+
+    A row that differs from the print, or agrees only once a slip of the paper is corrected,
+    links to the section of the paper notes that explains it: ``paper-notes.md`` (written
+    beside ``report.md``) from the Markdown report, the notes' copy inside the HTML page.
+    """
+    notes_name = _paper_notes.FILE_NAME
+    (folder / notes_name).write_text(_paper_notes.text(), encoding="utf-8")
+    rows = _rows(made, lambda s: f"[paper notes]({_paper_notes.link(s)})")
     agree = sum(r[6] == "yes" for r in rows)
-    corrected = sum(r[6].startswith("corrected") for r in rows)
+    corrected = sum(r[6] == "corrected" for r in rows)
     mode = "quick (reduced sweep resolution)" if quick else "full resolution"
     lines = [
         "# slipfast reproduces *A Simply Stabilized Running Model*",
         "",
         f"{len(made)} figures, {mode}; {agree} of {len(rows)} comparisons agree, "
-        f"{corrected} differ by a documented slip of the paper (SPEC §4).",
+        f"{corrected} differ by a documented slip of the paper ([paper notes]({notes_name})).",
         "",
         "| " + " | ".join(HEADER) + " |",
         "|" + "---|" * len(HEADER),
@@ -551,10 +599,17 @@ def write_report(made: Sequence[Made], folder: Path, quick: bool) -> None:
         lines += [f"## Figure {m.key}: {m.title}", "", f"![Figure {m.key}]({m.png.name})",
                   "", f"({m.seconds:.1f} s)", ""]  # fmt: skip
     (folder / "report.md").write_text("\n".join(lines), encoding="utf-8")
-    cells = "".join(
-        "<tr>" + "".join(f"<td>{html.escape(x).replace('**', '')}</td>" for x in r) + "</tr>"
-        for r in rows
-    )
+    marker = "\x00"  # stands for a link while the cells are escaped
+    html_rows = _rows(made, lambda s: marker + _paper_notes.link(s, base=""))
+
+    def cell(x: str) -> str:
+        text, _, target = x.partition(marker)
+        out = html.escape(text).replace("**", "")
+        if target:
+            out += f'<a href="{html.escape(target.rstrip(")"))}">paper notes</a>)'
+        return out
+
+    cells = "".join("<tr>" + "".join(f"<td>{cell(x)}</td>" for x in r) + "</tr>" for r in html_rows)
     figures = "".join(
         f"<h2>Figure {html.escape(m.key)}: {html.escape(m.title)}</h2>"
         f'<img alt="Figure {html.escape(m.key)}" style="max-width:100%" '
@@ -566,10 +621,12 @@ def write_report(made: Sequence[Made], folder: Path, quick: bool) -> None:
         "<!doctype html><html><head><meta charset='utf-8'><title>slipfast reproduce</title>"
         "<style>body{font-family:sans-serif;max-width:1100px;margin:auto}"
         "td,th{border:1px solid #ccc;padding:3px 6px;font-size:90%}table{border-collapse:collapse}"
-        "</style></head><body><h1>slipfast reproduces <i>A Simply Stabilized Running Model</i></h1>"
+        "pre{background:#f4f4f4;padding:6px}</style></head><body>"
+        "<h1>slipfast reproduces <i>A Simply Stabilized Running Model</i></h1>"
         f"<p>{len(made)} figures, {mode}; {agree} of {len(rows)} comparisons agree, "
-        f"{corrected} differ by a documented slip of the paper (SPEC §4).</p>"
+        f'{corrected} differ by a documented slip of the paper (<a href="#notes-on-the-printed-'
+        'paper">paper notes</a>, at the end of this page).</p>'
         "<table><tr>" + "".join(f"<th>{h}</th>" for h in HEADER) + f"</tr>{cells}</table>"
-        f"{figures}</body></html>"
+        f"{figures}{_paper_notes.to_html()}</body></html>"
     )
     (folder / "report.html").write_text(page, encoding="utf-8")
