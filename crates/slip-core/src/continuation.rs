@@ -1090,7 +1090,7 @@ mod tests {
             let distance = (s.delta - p.delta).abs() / (p.multiplier - 1.0).abs();
             assert!(distance < 1e-12, "{p:?} {}", s.delta);
         }
-        // The upper branch ends at the change of type (section 2.1.6, SPEC §4.4): δ̄ → β at
+        // The upper branch ends at the change of type (section 2.1.6; docs/paper-notes.md, "The end of the upper branch"): δ̄ → β at
         // v_c = η0 √(k/m).
         let v_c = 1.5 * 50.0_f64.sqrt();
         assert_eq!(b.ends.map(|e| e.why), [End::TouchdownRange, End::Bound]);

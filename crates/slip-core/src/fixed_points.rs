@@ -572,8 +572,8 @@ pub(crate) fn least_margin<S: Spring>(
 }
 
 /// The gap's onset v̄_GP: the lowest speed in [v_lo, v_hi] at which the map stumbles
-/// somewhere inside the touchdown range ((2.26) fails; SPEC §4.7's no-liftoff-energy points
-/// are not part of the gap). Scanned on `scan` geometric steps, then the least stumble margin
+/// somewhere inside the touchdown range ((2.26) fails; the points with no liftoff energy are
+/// not part of the gap). Scanned on `scan` geometric steps, then the least stumble margin
 /// over δ is bisected to zero in v to a relative 1e-10. `None` if the gap is open at `v_lo`
 /// already or nowhere in the range.
 pub fn gap_onset_speed<S: Spring>(

@@ -1,7 +1,7 @@
 //! The exact stance with gravity for the hip at the centre of mass (d = 0): (2.6), with the
 //! ballistic flight (2.5) in closed form.
 //!
-//! Stance is integrated in foot-centred Cartesian coordinates (SPEC §5): with ρ = √(x² + y²),
+//! Stance is integrated in foot-centred Cartesian coordinates (free of the polar singularity): with ρ = √(x² + y²),
 //! m ẍ = −V′(ρ) x/ρ and m ÿ = −V′(ρ) y/ρ − m g, a right-hand side with no trigonometry and no 1/ζ
 //! singularity. The stance ends when the leg is back at rest length while extending (ρ = η0
 //! rising, also for the air spring, whose force is not zero there); it fails when the centre of

@@ -116,7 +116,7 @@ fn stance<T: Scalar, S: Spring>(hopper: &Hopper<S>, v: T, delta: T) -> (Liftoff<
 /// The return map P of (2.20): touchdown (v, δ) to the next touchdown, with the reason when it
 /// is undefined (the next state is then NaN).
 ///
-/// The second component uses SPEC §3's stable form δ_{n+1} = atan2(√(1 − S cos²θ), √S cos θ),
+/// The second component uses the stable form δ_{n+1} = atan2(√(1 − S cos²θ), √S cos θ),
 /// θ = δ_LO, with 1 − S cos²θ = sin²θ + (1 − S) cos²θ. The step stumbles when the liftoff point
 /// lies below the touchdown height and the flight's apex does not reach it, which is inequality
 /// (2.26) for an upward liftoff (θ > 0) and always so for a downward one; with g = 0, also
@@ -143,7 +143,7 @@ pub fn return_map<T: Scalar, S: Spring>(hopper: &Hopper<S>, v: T, delta: T) -> S
         return undefined(Status::Stumble, liftoff);
     }
     // Without gravity the flight is a straight line: a liftoff that is not downward never
-    // descends to the touchdown height (SPEC §1: touchdown is a descending crossing).
+    // descends to the touchdown height (touchdown is a descending crossing).
     if p.g == 0.0 && sin_t.value() >= 0.0 {
         return undefined(Status::Stumble, liftoff);
     }

@@ -1,7 +1,7 @@
 //! A stance phase as an ODE with events, and its integration, with or without sensitivities.
 //!
 //! A [`StanceSystem`] is the right-hand side of the stance equations in foot-centred Cartesian
-//! coordinates (SPEC §5), the leg function η − η0 whose rise through zero is liftoff, and the
+//! coordinates, the leg function η − η0 whose rise through zero is liftoff, and the
 //! height whose fall to zero is a fall. [`integrate`] runs it from touchdown to liftoff;
 //! [`integrate_sensitivities`] also carries ∂y/∂p for K touchdown inputs p: the variational
 //! equations are the right-hand side evaluated in [`DualSVec64`] numbers, integrated with the state

@@ -38,7 +38,7 @@ pub struct Rule {
     pub n_max: usize,
     /// ε of (3.2).
     pub tol: f64,
-    /// Run all N̄ iterations (SPEC §5: the rule can stop early by coincidence).
+    /// Run all N̄ iterations (the rule (3.2) can stop early by coincidence).
     pub full: bool,
 }
 

@@ -1,7 +1,7 @@
 //! The pitching body, d > 0 (section 2.3): stance (2.4), flight (2.5), and the four-dimensional
 //! touchdown-to-touchdown map of (v, δ, θ, θ̇).
 //!
-//! Geometry (SPEC §1): the hip is at H = G + d (−sin θ, cos θ), the leg runs from the foot O to H
+//! Geometry: the hip is at H = G + d (−sin θ, cos θ), the leg runs from the foot O to H
 //! and η = |H| (2.1). Stance is integrated in foot-centred Cartesian coordinates, state
 //! (x, y, θ, ẋ, ẏ, θ̇) of the centre of mass G and the pitch: the leg force F = −V′(η) H/η acts
 //! at the hip, so m G̈ = F − m g ŷ and I θ̈ = d (−sin θ F_y − cos θ F_x), which is (2.4) in these

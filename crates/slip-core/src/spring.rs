@@ -2,7 +2,7 @@
 //!
 //! Everything downstream sees a law only through the [`Spring`] trait: the potential V, its
 //! derivatives, and the divided difference of W(η) = η² V(η) that keeps the radicand of (2.10)
-//! free of cancellation near the turning point (SPEC §5). A point on the leg is passed as the pair
+//! free of cancellation near the turning point. A point on the leg is passed as the pair
 //! (η, s) with s = η0 − η the compression, both accurate, so a law can use whichever form is
 //! cancellation-free near rest length.
 

@@ -10,7 +10,7 @@ pub enum Status {
     Ok = 0,
     /// The touchdown angle is outside the open range (β − π/2, β) in which a stance is entered.
     TouchdownOutOfRange = 1,
-    /// The liftoff point lies higher than the energy allows: v_LO² < 0 in (2.14) (SPEC §4.7).
+    /// The liftoff point lies higher than the energy allows: v_LO² < 0 in (2.14) (docs/paper-notes.md, "Gaps at negative touchdown angles").
     NoLiftoffEnergy = 2,
     /// The body lifts off moving backwards (δ_LO ≥ π/2, horizontal velocity ≤ 0): locomotion
     /// reverses.

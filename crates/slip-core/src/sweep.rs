@@ -6,8 +6,8 @@
 //!
 //! * ζ_b is solved to the last bit, in the compression s = η0 − ζ when the root lies in the upper
 //!   half of the leg (near glancing contact) and in ζ otherwise, so that both ζ_b and s_b carry full
-//!   relative precision (SPEC §5: an error ε in ζ_b would move Δψ by √ε).
-//! * The substitution ζ = ζ_b + s_b u² (SPEC §5) removes the inverse square root at ζ_b, and
+//!   relative precision (an error ε in ζ_b would move Δψ by √ε).
+//! * The substitution ζ = ζ_b + s_b u² removes the inverse square root at ζ_b, and
 //!   writing Q = (ζ − ζ_b) G[ζ, ζ_b] with the law's cancellation-free divided difference G[·,·] of
 //!   G(ζ) = ζ²(1 − ε V(ζ)) leaves a smooth integrand over a fixed interval:
 //!   Δψ = 4 a √s_b ∫₀¹ du / (ζ √G[ζ, ζ_b]).

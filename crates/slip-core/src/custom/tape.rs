@@ -2,7 +2,7 @@
 //!
 //! Compilation folds the parameters (and η0, once the law is bound to a hopper) into constants,
 //! shares repeated subexpressions, and reads the compression `eta0 - eta` from the core's
-//! accurate compression s instead of subtracting (SPEC §5: near rest length s carries full
+//! accurate compression s instead of subtracting (near rest length s carries full
 //! relative precision, η0 − η does not). The tape is evaluated by [`Tape::eval`] over `f64` and
 //! dual numbers (values and exact derivatives) and by [`Tape::slope`] in divided-difference
 //! arithmetic (the cancellation-free W[x, y] of the sweep quadrature).
