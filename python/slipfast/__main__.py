@@ -29,12 +29,31 @@ def main(argv: list[str] | None = None) -> int:
         prog="python -m slipfast",
         description="Gravity-free SLIP return map (section 2.1) of a linear-spring hopper.",
     )
-    parser.add_argument("--k", type=float, default=100.0, help="stiffness (default 100)")
-    parser.add_argument("--m", type=float, default=1.0, help="mass (default 1)")
-    parser.add_argument("--eta0", type=float, default=1.5, help="rest length (default 1.5)")
-    parser.add_argument("--beta", type=float, default=1.25, help="touchdown angle (default 1.25)")
-    parser.add_argument("--v", type=float, default=5.0, help="speed v̄ (default 5, Figure 6(c))")
-    parser.add_argument("--points", type=_rows, default=12, help="rows of the table (1 to 1000)")
+    parser.add_argument(
+        "--k", type=float, default=100.0, help="stiffness k in N/m (default %(default)g)"
+    )
+    parser.add_argument("--m", type=float, default=1.0, help="mass m in kg (default %(default)g)")
+    parser.add_argument(
+        "--eta0", type=float, default=1.5, help="leg rest length η0 in m (default %(default)g)"
+    )
+    parser.add_argument(
+        "--beta",
+        type=float,
+        default=1.25,
+        help="touchdown leg angle β in rad (default %(default)g)",
+    )
+    parser.add_argument(
+        "--v",
+        type=float,
+        default=5.0,
+        help="touchdown speed v̄ in m/s (default %(default)g, Figure 6(c))",
+    )
+    parser.add_argument(
+        "--points",
+        type=_rows,
+        default=12,
+        help="rows of the table, 1 to 1000 (default %(default)s)",
+    )
     args = parser.parse_args(argv)
     try:
         hopper = Hopper(LinearSpring(args.k), m=args.m, eta0=args.eta0, beta=args.beta)
