@@ -310,7 +310,7 @@ def test_bifurcation_follows_other_parameters_at_a_given_speed(capsys):
     code, out, _ = run(capsys, "bifurcation", "--range", "50", "200", "--parameter", "k",
                        "--v", "5", "--format", "json")  # fmt: skip
     assert code == 0
-    (sn,) = [r["k"] for r in json.loads(out) if r["event"] == "saddle-node"]
+    (sn,) = [r["k"] for r in json.loads(out) if r["event"] == "saddle node"]
     assert sn == pytest.approx(139.554, rel=1e-5)
 
 

@@ -1,23 +1,58 @@
-"""The ``slipfast`` command: one-off computations on a hopper given by options or a file.
+r"""The ``slipfast`` command: one-off computations on a hopper given by options or a file.
 
 ::
 
     slipfast map --v 5 --delta 0.1 0.3 0.5              # return map P₂ of (2.20)
-    slipfast fixed-points --v 4 5 6 --format csv        # gaits and multipliers (2.24)
-    slipfast lyapunov --v-range 1.515 1.7162 50         # exponents (3.1)–(3.2), Figure 12
+    slipfast fixed-points --v 4 5 6 --format csv        # gaits and their multipliers (2.24)
+    slipfast lyapunov --spring air --c 0.01839 --eta0 0.173 --beta 0.961 \
+        --v-range 1.515 1.7162 50                       # exponents (3.1)–(3.2), Figure 12
     slipfast bifurcation --range 3 14 --format json     # branches, saddle nodes, the gap
+    slipfast --version
 
 The hopper is the paper's Figures 3 and 6 one (k = 100, m = 1, η0 = 1.5, β = 1.25) unless options or
 ``--hopper FILE`` (TOML or JSON with the keys of the options: ``spring``, ``k`` or ``c``, ``m``,
 ``eta0``, ``beta``, ``g``, ``d``, ``inertia``, ``protocol``) say otherwise; options override the
 file. ``slipfast reproduce [--out DIR] [--only 3,8a,12] [--quick]`` makes every figure of the
-paper and a report (see :mod:`slipfast.reproduce`). Exit codes: 0 done, 2 bad options or
-parameters (a one-line message names them), 1 a failure to read or write a file, 3 a
-reproduced number that disagrees with the paper beyond its tolerance and no documented slip
-explains, 130 interrupted (Ctrl-C). A hopper file holds at most 1 MiB; each key must have
-its type (numbers, strings, ``checked`` a boolean, ``parameters`` a table of numbers) and
-belong to the spring law in use; ``--v-range`` and ``--delta-range`` take at most 10^6 points
-and ``map`` makes at most 10^6 rows.
+paper and a report (see :mod:`slipfast.reproduce`).
+
+Units: the hopper is dimensional, in SI units: lengths (η0, d) in m, the mass in kg, k in N/m,
+the air springs' c in N·m³ (V = c/2 (1/η² − 1/η0²) is in J), g in m/s², the inertia in kg·m²,
+angles (β, δ, Δψ, θ) in radians, θ̇ in rad/s, and speeds v̄ (touchdown speeds, (2.20)) in m/s.
+The nondimensional system of section 4 is the unit hopper ``--m 1 --eta0 1 --k k̃ --g g̃``
+(``--c c̃`` for an air spring), whose speeds are in units of the characteristic speed v0 (see
+:mod:`slipfast.nondimensional`). Multipliers, ``ddelta`` (dδ_next/dδ) and Lyapunov exponents
+(per stride) have no unit.
+
+Defaults said aloud: ``map`` and ``fixed-points`` without ``--v`` or ``--v-range`` use v̄ = 5 m/s
+(Figure 6(c)) and ``map`` without ``--delta`` or ``--delta-range`` 10 touchdown angles evenly
+inside (β − π/2, β); each such choice is one line on stderr (``slipfast map: no --v or
+--v-range given: ...``), after the results, so that stdout stays a table, CSV or JSON.
+
+Rows: ``fixed-points`` prints every speed asked for, a speed without a gait as one row with
+``gaits`` 0 and the other columns empty (``–`` in a table, an empty field in CSV, ``null`` in
+JSON). ``bifurcation`` rows are events in words, ordered by the parameter: ``saddle node``,
+``period doubling``, ``gap opens``, ``gap closes``, and ``branch N starts …`` or ``branch N
+ends …`` with why: ``at the edge of the speed range`` (or of the parameter's), ``where its
+touchdown angle δ reaches β`` (or ``0``), ``where the map becomes undefined (stumble)``,
+``where the speed leaves its valid range``, ``where the gait solver stops converging`` or ``at
+the most points a branch may have``. The ``branch`` column numbers the branch an event is on
+(from 1, in the order the branches were found and followed; empty for the gap's events).
+
+Numbers: CSV and JSON carry every digit (Python's shortest round-trip form; JSON writes an
+undefined exponent as ``NaN``). In a table each column has one format: angles (rad), θ̇
+(rad/s), multipliers, ``ddelta`` and exponents 6 decimals; speeds and the bifurcation parameter
+7 significant digits for the column's largest entry, every entry with as many decimals. A
+column whose largest entry reaches 10^7 (or, for significant digits, stays below 10^-3) is in
+scientific notation instead. Counts and iterations are whole numbers, an undefined number is
+``nan``, an empty cell ``–``.
+
+Exit codes: 0 done (also for ``--help`` and ``--version``), 2 bad options or parameters (a
+one-line message names them), 1 a failure to read or write a file, 3 a reproduced number that
+disagrees with the paper beyond its tolerance and no documented slip explains, 130
+interrupted (Ctrl-C). A hopper file holds at most 1 MiB; each key must have its type
+(numbers, strings, ``checked`` a boolean, ``parameters`` a table of numbers) and belong to the
+spring law in use; ``--v-range`` and ``--delta-range`` take at most 10^6 points and ``map``
+makes at most 10^6 rows.
 """
 
 from __future__ import annotations
@@ -35,6 +70,7 @@ from typing import Any, NoReturn
 
 import numpy as np
 
+from slipfast._core import __version__
 from slipfast._validate import show
 from slipfast.hopper import Hopper
 from slipfast.pitching import PitchingFixedPoints
@@ -71,6 +107,8 @@ MAX_POINTS = 10**6
 
 EXIT_OK, EXIT_IO, EXIT_USAGE, EXIT_DISAGREE = 0, 1, 2, 3
 EXIT_INTERRUPT = 130
+DEFAULT_SPEED = 5.0
+"""The speed of ``map`` and ``fixed-points`` without ``--v``: Figure 6(c)'s, in m/s."""
 
 
 class UsageError(Exception):
@@ -89,33 +127,78 @@ class _Parser(argparse.ArgumentParser):
 
 
 def _hopper_options(p: argparse.ArgumentParser) -> None:
-    g = p.add_argument_group("hopper (default: Figures 3 and 6's)")
-    g.add_argument("--hopper", metavar="FILE", help="a TOML or JSON file with the hopper's keys")
-    g.add_argument("--spring", choices=sorted(SPRINGS), help="leg-spring law (default linear)")
-    g.add_argument("--k", type=float, help="linear stiffness k (default 100)")
-    g.add_argument("--c", type=float, help="air-spring constant c")
+    g = p.add_argument_group("hopper (default: Figures 3 and 6's; SI units)")
     g.add_argument(
-        "--expression", help="V(eta) of a custom spring, e.g. 'k/2*(eta0-eta)^2 + a*(eta0-eta)^4'"
+        "--hopper",
+        metavar="FILE",
+        help="a TOML or JSON file with the hopper's keys, in the options' units; options "
+        "override it (default: none)",
+    )
+    g.add_argument(
+        "--spring",
+        choices=sorted(SPRINGS),
+        help="leg-spring law: linear k/2 (η − η0)², air c/2 (1/η² − 1/η0²), air-lls "
+        "c/2 (1/η − 1/η0)², custom --expression (default linear)",
+    )
+    g.add_argument("--k", type=float, help="linear stiffness k in N/m (default 100)")
+    g.add_argument(
+        "--c",
+        type=float,
+        help="air-spring constant c in N·m³ (no default: the air springs need it)",
+    )
+    g.add_argument(
+        "--expression",
+        help="V(eta) of a custom spring in J, lengths in m, e.g. "
+        "'k/2*(eta0-eta)^2 + a*(eta0-eta)^4' (no default: the custom spring needs it)",
     )
     g.add_argument(
         "--spring-parameter",
         action="append",
         metavar="NAME=VALUE",
-        help="a custom spring's parameter (repeat for each)",
+        help="a custom spring's parameter, in the units its formula gives it (k in N/m above, "
+        "a in N/m³); repeat for each (default: none)",
     )
-    g.add_argument("--m", type=float, help="mass (default 1)")
-    g.add_argument("--eta0", type=float, help="leg rest length η0 (default 1.5)")
-    g.add_argument("--beta", type=float, help="touchdown angle β (default 1.25)")
-    g.add_argument("--g", type=float, help="gravity (default 9.81)")
-    g.add_argument("--d", type=float, help="hip offset d (default 0)")
-    g.add_argument("--inertia", type=float, help="pitch inertia I (needed for d > 0)")
-    g.add_argument("--protocol", choices=["inertial", "body"], help="leg placement (d > 0)")
+    g.add_argument("--m", type=float, help="mass m in kg (default 1)")
+    g.add_argument("--eta0", type=float, help="leg rest length η0 in m (default 1.5)")
+    g.add_argument(
+        "--beta",
+        type=float,
+        help="touchdown leg angle β from the ground in rad, in (0, π/2) (default 1.25)",
+    )
+    g.add_argument("--g", type=float, help="gravitational acceleration g in m/s² (default 9.81)")
+    g.add_argument(
+        "--d",
+        type=float,
+        help="hip offset d from the centre of mass in m; d > 0 pitches (default 0)",
+    )
+    g.add_argument(
+        "--inertia",
+        type=float,
+        help="pitch moment of inertia I in kg·m², needed for d > 0 (default: none)",
+    )
+    g.add_argument(
+        "--protocol",
+        choices=["inertial", "body"],
+        help="leg placement for d > 0: hip at η0 sin β (inertial) or η0 sin(β − θ) (body) "
+        "at touchdown (default inertial)",
+    )
     o = p.add_argument_group("output")
-    o.add_argument("--stance", choices=["gravity-free", "gravity"], help="stance model")
     o.add_argument(
-        "--format", choices=["table", "csv", "json"], default="table", help="(default table)"
+        "--stance",
+        choices=["gravity-free", "gravity"],
+        help="stance model: gravity-free (section 2.1) or gravity (integrated) (default "
+        "gravity-free; gravity, its only model, for d > 0)",
     )
-    o.add_argument("--output", "-o", metavar="FILE", help="write here instead of stdout")
+    o.add_argument(
+        "--format",
+        choices=["table", "csv", "json"],
+        default="table",
+        help="table: aligned, one rounded format per column; csv, json: every digit "
+        "(default %(default)s)",
+    )
+    o.add_argument(
+        "--output", "-o", metavar="FILE", help="write here instead of stdout (default: stdout)"
+    )
 
 
 def _read_file(path: str) -> dict[str, Any]:
@@ -284,6 +367,11 @@ def _range(name: str, lo: float, hi: float, n: float) -> np.ndarray:
 def _speeds(args: argparse.Namespace) -> np.ndarray:
     if args.v_range is not None:
         return _range("--v-range", *args.v_range)
+    if args.v is None:
+        args.notes.append(
+            f"no --v or --v-range given: speed v = {DEFAULT_SPEED:g} m/s (Figure 6(c)'s)"
+        )
+        return np.array([DEFAULT_SPEED])
     return np.asarray(args.v, dtype=np.float64)
 
 
@@ -300,6 +388,10 @@ def cmd_map(h: Hopper, args: argparse.Namespace) -> Table:
     else:
         lo, hi = h.touchdown_range
         delta = np.linspace(lo, hi, 12)[1:-1]
+        args.notes.append(
+            f"no --delta or --delta-range given: {delta.size} touchdown angles evenly inside "
+            f"(β − π/2, β) = ({lo:.6f}, {hi:.6f}) rad"
+        )
     if v.size * delta.size > MAX_POINTS:
         raise UsageError(
             f"map makes a row per speed and angle: at most 10^6 rows; got {v.size} speeds "
@@ -325,23 +417,30 @@ def _opt(a: Any, i: int) -> float | None:
 
 
 def cmd_fixed_points(h: Hopper, args: argparse.Namespace) -> Table:
-    """Fixed-point rows: v, δ̄, the multiplier(s), stable."""
+    """Fixed-point rows: v, the gaits' count, δ̄, the multiplier(s), stable.
+
+    A speed without a gait is one row with count 0 and the gait's columns None.
+    """
     rows: list[list[Any]] = []
+    width = 5 if h.pitching else 3  # the gait's columns after v and the count
     for v in _speeds(args):
         found = h.fixed_points(float(v), stance=args.stance, progress=False)
-        if isinstance(found, PitchingFixedPoints):
-            for i in range(len(found.delta)):
+        n = len(found.delta)
+        if n == 0:
+            rows.append([float(v), 0] + [None] * width)
+        elif isinstance(found, PitchingFixedPoints):
+            for i in range(n):
                 rows.append(
-                    [float(v), float(found.delta[i]), float(found.theta[i]),
+                    [float(v), n, float(found.delta[i]), float(found.theta[i]),
                      float(found.omega[i]), float(np.abs(found.multipliers[i]).max()),
                      bool(found.stable[i])]
                 )  # fmt: skip
         else:
             for d, mu, st in zip(found.delta, found.multiplier, found.stable, strict=True):
-                rows.append([float(v), float(d), float(mu), bool(st)])
+                rows.append([float(v), n, float(d), float(mu), bool(st)])
     if h.pitching:
-        return ["v", "delta", "theta", "omega", "max_abs_multiplier", "stable"], rows
-    return ["v", "delta", "multiplier", "stable"], rows
+        return ["v", "gaits", "delta", "theta", "omega", "max_abs_multiplier", "stable"], rows
+    return ["v", "gaits", "delta", "multiplier", "stable"], rows
 
 
 def cmd_lyapunov(h: Hopper, args: argparse.Namespace) -> Table:
@@ -358,19 +457,100 @@ def cmd_lyapunov(h: Hopper, args: argparse.Namespace) -> Table:
     return ["v", "exponent", "iterations", "status"], rows
 
 
+# What a bifurcation parameter is called in words, where the hopper's own law owns it.
+PARAMETER_WORDS = {"v": "speed", "beta": "leg angle β", "g": "gravity g", "m": "mass m",
+                   "eta0": "rest length η0"}  # fmt: skip
+SPRING_CONSTANT_WORDS = {"linear": ("k", "stiffness k"), "air": ("c", "spring constant c"),
+                         "air-lls": ("c", "spring constant c")}  # fmt: skip
+
+
+def _parameter_words(h: Hopper, parameter: str) -> str:
+    """The parameter as a user reads it: ``speed``, ``stiffness``, or its own name."""
+    spring = h.spring
+    law = (
+        "linear" if isinstance(spring, LinearSpring)
+        else "air" if isinstance(spring, AirSpring)
+        else "air-lls" if isinstance(spring, AirSpringLLS)
+        else ""
+    )  # fmt: skip
+    key, words = SPRING_CONSTANT_WORDS.get(law, ("", ""))
+    if parameter == key:
+        return words
+    return PARAMETER_WORDS.get(parameter, parameter)
+
+
+def _end_words(h: Hopper, parameter: str, end: Any) -> str:
+    """Why a branch ends, in words: ``at the edge of the speed range``."""
+    name = _parameter_words(h, parameter)
+    reason = str(end.reason)
+    if reason == "bound":
+        return f"at the edge of the {name} range"
+    if reason == "touchdown-range":
+        # The branch leaves (0, β) through the side its last gait is nearer to.
+        return "where its touchdown angle δ reaches " + ("β" if end.delta > h.beta / 2 else "0")
+    if reason == "undefined":
+        status = Status(int(end.status))
+        why = "NaN input" if status == Status.NAN_INPUT else status.name.lower().replace("_", " ")
+        return f"where the map becomes undefined ({why})"
+    if reason == "invalid-parameter":
+        return f"where the {name} leaves its valid range"
+    if reason == "no-convergence":
+        return "where the gait solver stops converging"
+    if reason == "max-points":
+        return "at the most points a branch may have"
+    return "where " + reason.replace("-", " ")
+
+
+EVENT_WORDS = {"saddle-node": "saddle node", "period-doubling": "period doubling"}
+
+
 def cmd_bifurcation(h: Hopper, args: argparse.Namespace) -> Table:
-    """Bifurcation rows: each located event (saddle node, doubling, gap onset or closing)."""
+    """Bifurcation rows, ordered by the parameter: event in words, p, δ̄, λ, branch (from 1)."""
     lo, hi = args.range
     d = h.bifurcation_diagram((lo, hi), parameter=args.parameter, v=args.v, stance=args.stance,
                               progress=False)  # fmt: skip
-    rows: list[list[Any]] = [[b.kind, b.p, b.delta, b.multiplier] for b in d.bifurcations]
-    rows += [["gap-onset", float(p), None, None] for p in d.gap_onsets]
-    rows += [["gap-closing", float(p), None, None] for p in d.gap_closings]
-    for i, br in enumerate(d.branches):
-        for end, where in zip(br.ends, ("start", "end"), strict=True):
-            rows.append([f"branch-{i}-{where}:{end.reason}", end.p, end.delta, None])
+    rows: list[list[Any]] = []
+    for i, br in enumerate(d.branches, start=1):
+        for b in br.bifurcations:
+            kind = EVENT_WORDS.get(b.kind, b.kind.replace("-", " "))
+            rows.append([kind, float(b.p), float(b.delta), float(b.multiplier), i])
+    rows += [["gap opens", float(p), None, None, None] for p in d.gap_onsets]
+    rows += [["gap closes", float(p), None, None, None] for p in d.gap_closings]
+    for i, br in enumerate(d.branches, start=1):
+        for end, what in zip(br.ends, ("starts", "ends"), strict=True):
+            event = f"branch {i} {what} {_end_words(h, args.parameter, end)}"
+            rows.append([event, float(end.p), float(end.delta), None, i])
     rows.sort(key=lambda r: float(r[1]))
-    return ["event", args.parameter, "delta", "multiplier"], rows
+    return ["event", args.parameter, "delta", "multiplier", "branch"], rows
+
+
+# A table's number formats (CSV and JSON keep every digit). Angles, θ̇, multipliers and
+# exponents matter by their distance from a value (0, ±1), so they get a fixed number of
+# decimals; speeds and the bifurcation parameter (any column not named here) matter
+# relative to their size, so they get significant digits.
+DECIMALS = dict.fromkeys(
+    ("delta", "delta_next", "sweep", "theta", "omega", "ddelta", "multiplier",
+     "max_abs_multiplier", "exponent"),
+    6,
+)  # fmt: skip
+DIGITS = 7
+
+
+def column_format(values: Sequence[Any], name: str) -> str:
+    """The one format spec of a table column's floats.
+
+    ``DECIMALS[name]`` decimals, or else ``DIGITS`` significant digits for the column's largest
+    magnitude; scientific notation (with as many digits) where the largest reaches 10^7, or,
+    for significant digits, stays below 10^-3, where fixed point would print runs of zeros.
+    """
+    top = max((abs(x) for x in values if isinstance(x, float) and math.isfinite(x)), default=0.0)
+    decimals = DECIMALS.get(name)
+    if decimals is not None:
+        return f".{decimals}e" if top >= 1e7 else f".{decimals}f"
+    if top >= 1e7 or 0.0 < top < 1e-3:
+        return f".{DIGITS - 1}e"
+    magnitude = math.floor(math.log10(top)) if top > 0.0 else 0
+    return f".{max(DIGITS - 1 - magnitude, 0)}f"
 
 
 def render(cols: list[str], rows: list[list[Any]], fmt: str) -> str:
@@ -383,64 +563,209 @@ def render(cols: list[str], rows: list[list[Any]], fmt: str) -> str:
         w.writerow(cols)
         w.writerows(["" if x is None else x for x in r] for r in rows)
         return buf.getvalue()
-
-    def cell(x: Any) -> str:
-        if x is None:
-            return "–"
-        if isinstance(x, float):
-            return f"{x:.10g}"
-        return str(x)
-
-    text = [[cell(x) for x in r] for r in rows]
-    widths = [max([len(c)] + [len(r[i]) for r in text]) for i, c in enumerate(cols)]
-    lines = ["  ".join(c.rjust(w) for c, w in zip(cols, widths, strict=True))]
-    lines += ["  ".join(x.rjust(w) for x, w in zip(r, widths, strict=True)) for r in text]
+    columns = []
+    for j, name in enumerate(cols):
+        values = [r[j] for r in rows]
+        spec = column_format(values, name)
+        cells = [
+            "–" if x is None else format(x, spec) if isinstance(x, float) else str(x)
+            for x in values
+        ]
+        width = max([len(name)] + [len(c) for c in cells])
+        # Words read from the left, numbers line up on the right.
+        text = any(isinstance(x, str) for x in values)
+        columns.append([c.ljust(width) if text else c.rjust(width) for c in [name, *cells]])
+    lines = ["  ".join(line).rstrip() for line in zip(*columns, strict=True)]
     return "\n".join(lines) + "\n"
+
+
+def _examples(*lines: str) -> str:
+    """An epilog of example command lines, one a line (kept by RawDescriptionHelpFormatter)."""
+    return "examples:\n" + "\n".join(f"  {line}" for line in lines)
 
 
 def parser() -> argparse.ArgumentParser:
     """The command line."""
+    raw = argparse.RawDescriptionHelpFormatter
     top = _Parser(
         prog="slipfast",
         description="SLIP running model (Ghigliazza et al. 2003): maps, gaits, exponents.",
+        epilog=_examples(
+            "slipfast map --v 5 --delta 0.1 0.3 0.5",
+            "slipfast fixed-points --v 4 5 6 --format csv",
+            "slipfast bifurcation --range 3 14",
+            "slipfast reproduce --only 3 --quick",
+            "slipfast COMMAND --help     # its options, their units and defaults",
+        ),
+        formatter_class=raw,
     )
+    top.add_argument(
+        "--version", action="version", version=f"%(prog)s {__version__}",
+        help="print the version and exit",
+    )  # fmt: skip
     sub = top.add_subparsers(dest="command", required=True, metavar="COMMAND")
 
-    def speeds(p: argparse.ArgumentParser, default: list[float] | None) -> None:
-        p.add_argument("--v", type=float, nargs="+", default=default, help="speed(s) v̄")
-        p.add_argument("--v-range", type=float, nargs=3, metavar=("LO", "HI", "N"))
+    def speeds(p: argparse.ArgumentParser, default: str) -> None:
+        p.add_argument(
+            "--v", type=float, nargs="+", help=f"touchdown speed(s) v̄ in m/s ({default})"
+        )
+        p.add_argument(
+            "--v-range",
+            type=float,
+            nargs=3,
+            metavar=("LO", "HI", "N"),
+            help="N speeds evenly from LO to HI m/s, instead of --v (default: none)",
+        )
 
-    p = sub.add_parser("map", help="the return map at speeds and touchdown angles")
-    speeds(p, [5.0])
-    p.add_argument("--delta", type=float, nargs="+", help="touchdown angles δ")
-    p.add_argument("--delta-range", type=float, nargs=3, metavar=("LO", "HI", "N"))
+    p = sub.add_parser(
+        "map",
+        help="the return map at speeds and touchdown angles",
+        formatter_class=raw,
+        description="The return map P₂ of (2.20) at every speed and touchdown angle.\n\n"
+        "columns: v (m/s), delta and delta_next (the touchdown angle δ and the next, rad),\n"
+        "sweep (Δψ of (2.10), rad), ddelta (dδ_next/dδ, none for d > 0), status.",
+        epilog=_examples(
+            "slipfast map                     # v = 5 m/s, 10 angles (both said on stderr)",
+            "slipfast map --v 5 --delta 0.1 0.3 0.5",
+            "slipfast map --v-range 4 6 3 --delta-range 0 0.6 7 --format csv -o map.csv",
+            "slipfast map --spring air --c 23 --v 3.5 --delta 0.2   # Figure 10(b)'s hopper",
+        ),
+    )
+    speeds(p, "default 5, Figure 6(c)'s")
+    p.add_argument(
+        "--delta",
+        type=float,
+        nargs="+",
+        help="touchdown angle(s) δ, the velocity's direction from the horizontal, in rad, in "
+        "(β − π/2, β) (default: 10 evenly inside it)",
+    )
+    p.add_argument(
+        "--delta-range",
+        type=float,
+        nargs=3,
+        metavar=("LO", "HI", "N"),
+        help="N angles evenly from LO to HI rad, instead of --delta (default: none)",
+    )
     _hopper_options(p)
     p.set_defaults(run=cmd_map)
 
-    p = sub.add_parser("fixed-points", help="period-1 gaits with their multipliers")
-    speeds(p, [5.0])
+    p = sub.add_parser(
+        "fixed-points",
+        help="period-1 gaits with their multipliers",
+        formatter_class=raw,
+        description="The period-1 gaits at every speed: the fixed points δ̄ of (2.20), where\n"
+        "Δψ(v̄, δ̄) = π − 2β.\n\n"
+        "columns: v (m/s), gaits (how many at v: 0 leaves the others empty), delta (δ̄, rad),\n"
+        "multiplier (λ₂ of (2.24)), stable (|λ| < 1); for d > 0 theta (rad), omega (rad/s)\n"
+        "and max_abs_multiplier of the pitching map instead of multiplier.",
+        epilog=_examples(
+            "slipfast fixed-points --v 4 5 6          # no gait at 4 m/s: below the saddle node",
+            "slipfast fixed-points --v-range 4.3 6 5 --format json",
+            "slipfast fixed-points --beta 1 --d 0.015 --inertia 0.0225 --v 7.93   # Figure 5(a)",
+        ),
+    )
+    speeds(p, "default 5, Figure 6(c)'s")
     _hopper_options(p)
     p.set_defaults(run=cmd_fixed_points)
 
-    p = sub.add_parser("lyapunov", help="Lyapunov exponents (3.1) over speeds")
-    speeds(p, None)
-    p.add_argument("--n-max", type=int, default=10_000, help="N̄ of (3.2) (default 10000)")
-    p.add_argument("--tol", type=float, default=1e-6, help="ε of (3.2) (default 1e-6)")
+    p = sub.add_parser(
+        "lyapunov",
+        help="Lyapunov exponents (3.1) over speeds",
+        formatter_class=raw,
+        description="Lyapunov exponents (3.1) of δ ↦ P₂(v̄, δ) with the stopping rule (3.2).\n\n"
+        "columns: v (m/s), exponent (per stride; nan where the orbit left the map's domain),\n"
+        "iterations (K of (3.2)), status (why an orbit ended early).",
+        epilog=_examples(
+            "slipfast lyapunov --spring air --c 0.01839 --eta0 0.173 --beta 0.961 \\",
+            "    --v-range 1.515 1.7162 50           # Figure 12",
+            "slipfast lyapunov --v 4.5 5 --n-max 2000 --tol 1e-8",
+        ),
+    )
+    speeds(p, "no default: give --v or --v-range")
+    p.add_argument(
+        "--n-max",
+        type=int,
+        default=10_000,
+        help="N̄ of (3.2): the most strides per speed (default %(default)s)",
+    )
+    p.add_argument(
+        "--tol",
+        type=float,
+        default=1e-6,
+        help="ε of (3.2): stop when the exponent changes by less, per stride (default %(default)s)",
+    )
     _hopper_options(p)
     p.set_defaults(run=cmd_lyapunov)
 
-    p = sub.add_parser("bifurcation", help="saddle nodes, doublings and the gap over a range")
-    p.add_argument("--range", type=float, nargs=2, required=True, metavar=("LO", "HI"))
-    p.add_argument("--parameter", default="v", help="v (default), beta, k, c, g, m, eta0")
-    p.add_argument("--v", type=float, help="the speed, for a --parameter other than v")
+    p = sub.add_parser(
+        "bifurcation",
+        help="saddle nodes, doublings and the gap over a range",
+        formatter_class=raw,
+        description="Every branch of period-1 gaits over a range of a parameter, its saddle\n"
+        "nodes and period doublings, and where the gap opens and closes (section 3).\n\n"
+        "columns: event (in words), the parameter (its unit), delta (δ̄, rad), multiplier\n"
+        "(λ₂, ±1 at a bifurcation), branch (the branch it is on, from 1).",
+        epilog=_examples(
+            "slipfast bifurcation --range 3 14                      # Figures 3 and 6's hopper",
+            "slipfast bifurcation --k 50 --beta 0.8 --range 6 14    # Figure 8(a)",
+            "slipfast bifurcation --parameter k --v 5 --range 50 200 --format json",
+        ),
+    )
+    p.add_argument(
+        "--range",
+        type=float,
+        nargs=2,
+        required=True,
+        metavar=("LO", "HI"),
+        help="the parameter's range in its unit: v m/s, beta rad, k N/m, c N·m³, g m/s², "
+        "m kg, eta0 m (required)",
+    )
+    p.add_argument(
+        "--parameter",
+        default="v",
+        help="the parameter: v, beta, k, c, g, m, eta0, or a custom spring's parameter "
+        "(default %(default)s)",
+    )
+    p.add_argument(
+        "--v",
+        type=float,
+        help="the speed in m/s, for a --parameter other than v (default: none; needed then)",
+    )
     _hopper_options(p)
     p.set_defaults(run=cmd_bifurcation)
 
-    p = sub.add_parser("reproduce", help="every figure of the paper and a report of its numbers")
-    p.add_argument("--out", default="slipfast-figures", help="directory (default slipfast-figures)")
-    p.add_argument("--only", help="figures to make, e.g. 3,8a,12 (8 is 8a and 8b)")
-    p.add_argument("--quick", action="store_true", help="reduced sweep resolution, < 1 minute")
-    p.add_argument("--no-progress", action="store_true", help="no progress bar")
+    p = sub.add_parser(
+        "reproduce",
+        help="every figure of the paper and a report of its numbers",
+        formatter_class=raw,
+        description="Every figure of the paper and report.md, report.html comparing its\n"
+        "numbers with ours; exit code 3 if one disagrees beyond its tolerance.",
+        epilog=_examples(
+            "slipfast reproduce                       # every figure, full resolution",
+            "slipfast reproduce --only 3,8a,12 --quick --out figs",
+        ),
+    )
+    p.add_argument(
+        "--out",
+        metavar="DIR",
+        default="slipfast-figures",
+        help="directory for the figures and the report (default %(default)s)",
+    )
+    p.add_argument(
+        "--only",
+        metavar="FIGURES",
+        help="figures to make, e.g. 3,8a,12 (8 is 8a and 8b) (default: all)",
+    )
+    p.add_argument(
+        "--quick",
+        action="store_true",
+        help="reduced sweep resolution, < 1 minute (default: full resolution)",
+    )
+    p.add_argument(
+        "--no-progress",
+        action="store_true",
+        help="no progress bar (default: a bar when tqdm is installed)",
+    )
     p.set_defaults(run=None)
     return top
 
@@ -479,6 +804,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     """Run the command; returns its exit code."""
     top = parser()
     args = top.parse_args(argv)
+    args.notes = []  # defaults said aloud on stderr once the results are out
     if getattr(args, "v", None) is None and getattr(args, "v_range", None) is None:
         if args.command == "lyapunov":
             top.exit(EXIT_USAGE, "slipfast lyapunov: give --v or --v-range\n")
@@ -500,6 +826,8 @@ def main(argv: Sequence[str] | None = None) -> int:
                 raise FileFailure(f"cannot write {args.output}: {err.strerror or err}") from None
         else:
             sys.stdout.write(text)
+        for note in args.notes:
+            print(f"slipfast {args.command}: {note}", file=sys.stderr)
     except UsageError as err:
         _error(args.command, err)
         return EXIT_USAGE
