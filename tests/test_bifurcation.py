@@ -4,7 +4,7 @@ Every branch point must be a fixed point of the SciPy reference map, its multipl
 reference's derivative; the located saddle node must be where the reference's P(δ) − δ first
 touches zero (its extremum over δ changes sign across it), the located period doubling where the
 reference's derivative is −1, and the change of type must end the linear spring's upper branch at
-v_c = η0 √(k/m) (SPEC §4.4) but not the air spring's (section 3.2).
+v_c = η0 √(k/m) (docs/paper-notes.md) but not the air spring's (section 3.2).
 """
 
 from __future__ import annotations

@@ -128,8 +128,8 @@ def test_bad_input():
 
 def test_figure_8_saddle_node_speeds():
     """Figure 8: v̄_SN = 8.12 for the linear spring (k = 50, η0 = 1.5, β = 0.8) and 3.95 for the
-    air spring (c = 23, β = 1.25) with η0 = 1.25 (SPEC §4.1: the caption's 1.5 gives 3.28),
-    each within 0.5 %. The gravity-free v̄_SN does not depend on g (SPEC §3)."""
+    air spring (c = 23, β = 1.25) with η0 = 1.25 (the caption's 1.5 gives 3.28: see the paper
+    notes), each within 0.5 %. The gravity-free v̄_SN does not depend on g."""
     lin = slipfast.Hopper(slipfast.LinearSpring(50.0), eta0=1.5, beta=0.8)
     air = slipfast.Hopper(slipfast.AirSpring(23.0), eta0=1.25, beta=1.25)
     v_lin, v_air = lin.saddle_node_speed(), air.saddle_node_speed()
@@ -167,7 +167,7 @@ def test_saddle_node_is_where_the_reference_sweep_first_reaches_pi_minus_2_beta(
 def test_section_3_2_1_gap_onset_speeds():
     """Section 3.2.1: the gap opens at v̄_GP = 1.7162 for the gravity-free map (β = 0.961,
     c/m = 0.01839, η0 = 0.173) and at 1.697 with gravity in stance (c/m = 0.03839, η0 = 0.17),
-    each within 0.2 % (SPEC §4.3: sensitive to the last printed digits of β and η0). The
+    each within 0.2 % (sensitive to the last printed digits of β and η0: docs/paper-notes.md). The
     saddle node of the first, 1.5128, is where the paper's speed range starts (1.515)."""
     free = slipfast.Hopper(slipfast.AirSpring(0.01839), eta0=0.173, beta=0.961)
     v_free = free.gap_onset_speed()

@@ -31,7 +31,7 @@ def test_points_continue_the_reference_orbit():
 
 
 def test_attractors_are_the_stable_periodic_orbits():
-    # Below the doubling the fixed point, then the stable period-2 orbit (SPEC §4.5: near 3.87).
+    # Below the doubling the fixed point, then the stable period-2 orbit (near 3.87).
     h = fig7()
     od = h.orbit_diagram(np.array([3.80, 3.90]), keep=8, progress=False)
     fixed = h.fixed_points(3.80)

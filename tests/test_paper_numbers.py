@@ -1,5 +1,5 @@
 """The paper's qualitative results as tests: Figure 3's four cases, Figure 4's stable gaits with
-gravity in stance, and the period-doubling cascade of Figure 7's hopper (SPEC §4.6)."""
+gravity in stance, and the period-doubling cascade of Figure 7's hopper (docs/paper-notes.md)."""
 
 from __future__ import annotations
 
@@ -54,8 +54,9 @@ def test_figure_4d_upper_sits_at_its_saddle_node():
 
 
 def test_figure_7_period_doubling_cascade_reaches_chaos_before_the_gap():
-    """SPEC §4.6: for Figure 7's hopper (k = 10, β = π/4), gravity-free, the lower gait
-    period-doubles, a stable period-4 orbit follows, and λ > 0 before the gap opens."""
+    """Chaos for the linear spring (docs/paper-notes.md): for Figure 7's hopper (k = 10,
+    β = π/4), gravity-free, the lower gait period-doubles, a stable period-4 orbit follows,
+    and λ > 0 before the gap opens."""
     h = slipfast.Hopper(slipfast.LinearSpring(10.0), eta0=1.5, beta=math.pi / 4)
     v_gp = h.gap_onset_speed()
     assert v_gp is not None

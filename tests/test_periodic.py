@@ -24,7 +24,7 @@ def ref(v, d):
 @pytest.mark.parametrize(("v", "stable"), [(3.87, True), (3.95, False)])
 def test_figure_9_period_two_orbit(v, stable):
     """A period-2 gait at Figure 9's parameters; at the caption's v̄ = 3.95 it exists but does
-    not attract (SPEC §4.5), just below (3.87, past the period doubling) it does."""
+    not attract (docs/paper-notes.md), just below (3.87, past the period doubling) it does."""
     orbits = fig9().periodic_orbits(v, 2)
     assert len(orbits) == 1
     orbit = orbits[0]

@@ -102,7 +102,7 @@ def test_a_branch_in_the_lowest_decade_of_the_range_is_seeded():
                        gap_samples=0, progress=False)  # fmt: skip
     _, c = s.saddle_nodes
     assert c.size == 1 and 0.3 < c[0] < 0.33
-    # The fold is the gravity-free sweep's: the same at every g̃ (SPEC §3).
+    # The fold is the gravity-free sweep's: the same at every g̃.
     h = slipfast.Hopper(slipfast.AirSpring(float(c[0]) * 1.001), m=1.0, eta0=1.0, beta=1.0, g=0.5)
     assert h.fixed_points(1.0).delta.size == 0
     h = slipfast.Hopper(slipfast.AirSpring(float(c[0]) * 0.999), m=1.0, eta0=1.0, beta=1.0, g=0.5)

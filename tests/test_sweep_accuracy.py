@@ -2,7 +2,8 @@
 
 References: a 30-digit mpmath quadrature (tests/reference/mp_sweep.py), the SciPy reference
 (tests/reference/scipy_map.py), the air spring's closed form (A.2)/(A.3), the high-speed limit of
-SPEC §4.2 and the limits at both ends of the touchdown range.
+the order of (2.30) as docs/paper-notes.md corrects it, and the limits at both ends of the
+touchdown range.
 """
 
 from __future__ import annotations
@@ -21,7 +22,7 @@ from reference import mp_sweep, scipy_map
 # The acceptance bound of the issue: 1e-12 rad against 30-digit mpmath.
 MP_TOL = 1e-12
 
-# Parameter sets: Figure 3/7 (linear), Figure 11 (air, η0 = 1.25 per SPEC §4.1), others.
+# Parameter sets: Figure 3/7 (linear), Figure 11 (air, η0 = 1.25: see the paper notes), others.
 PARAMS = [
     ("linear", 100.0, 1.0, 1.5, 1.25),
     ("linear", 10.0, 1.0, 1.25, math.pi / 4),
@@ -142,7 +143,7 @@ def test_air_spring_matches_the_printed_closed_forms_in_high_precision(form):
 
 
 def _k_coefficient(law, p, m, eta0, beta, d):
-    """SPEC §4.2: K = (2a/m) ∫₀ᵀ (−V′(ρ))/ρ dt.
+    """The coefficient of the paper notes' "The order of (2.30)": K = (2a/m) ∫₀ᵀ (−V′(ρ))/ρ dt.
 
     With a = η0 sin(β − δ), T = η0 cos(β − δ), ρ = √(a² + t²).
     """
@@ -161,7 +162,7 @@ def _k_coefficient(law, p, m, eta0, beta, d):
 
 @pytest.mark.parametrize(("law", "p", "m", "eta0", "beta"), PARAMS)
 def test_high_speed_limit_is_the_line_with_a_one_over_v_squared_deficit(law, p, m, eta0, beta):
-    # SPEC §4.2 (the printed (2.30) has the wrong order): Δψ = π − 2β + 2δ − K/v̄² + O(v̄⁻⁴).
+    # The printed (2.30) has the wrong order (paper notes): Δψ = π − 2β + 2δ − K/v̄² + O(v̄⁻⁴).
     hopper = make_hopper(law, p, m, eta0, beta)
     for f in [0.3, 0.6, 0.8]:
         d = inside(beta, f)

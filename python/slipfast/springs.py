@@ -114,7 +114,7 @@ class AirSpring(_Law):
     Parameters
     ----------
     c : float
-        Strength in N·m, finite and > 0.
+        Strength in N·m³ (V is in J), finite and > 0.
     """
 
     c: float
@@ -130,7 +130,7 @@ class AirSpringLLS(_Law):
     Parameters
     ----------
     c : float
-        Strength in N·m, finite and > 0.
+        Strength in N·m³ (V is in J), finite and > 0.
     """
 
     c: float

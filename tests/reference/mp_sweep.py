@@ -14,7 +14,7 @@ other:
   is exact because zeta^2 V(zeta) is a polynomial of degree <= 4 for all three
   laws (Q' has degree <= 3);
 * the substitution is zeta = zeta_b / cos(phi), phi in [0, arccos(zeta_b/eta0)]
-  (SPEC section 5), which gives
+  (the substitution of the core), which gives
 
       dpsi = int_0^phi_max 2 sqrt(2) a cos(phi/2) sqrt(zeta) / (zeta_b sqrt(D(zeta))) dphi,
 

@@ -1,8 +1,9 @@
 """Double-precision SciPy reference for the SLIP maps with an arbitrary leg-spring potential.
 
-Written from the paper's (2.5)-(2.20) and SPEC.md only; the spring law enters as two Python
-callables, ``V(eta)`` and ``dV(eta)`` (= dV/deta, negative under compression), which must accept
-NumPy arrays.  Point mass (d = 0) throughout.  Plain scalar code: clarity over speed.
+Written from the paper's (2.5)-(2.20) and the project's conventions only; the spring law
+enters as two Python callables, ``V(eta)`` and ``dV(eta)`` (= dV/deta, negative under
+compression), which must accept NumPy arrays.  Point mass (d = 0) throughout.  Plain scalar
+code: clarity over speed.
 
 Gravity-free stance, the quadrature (2.10)
 ------------------------------------------
@@ -36,7 +37,7 @@ zeta = 2^j zeta_b (phi = acos(2^-j)), where the integrand changes on the scale z
 Turning point.  Solved by brentq to rtol = 4 eps: on the compression s_b = eta0 - zeta_b when
 s_b <= eta0 / 2 (full relative precision near glancing contact), on zeta_b itself otherwise.
 
-Flight (2.5), (2.14)-(2.20) and SPEC section 1
+Flight (2.5), (2.14)-(2.20) and the project's conventions
 -----------------------------------------------
 The foot is at the origin on the ground y = 0; touchdown puts the centre of mass at
 (-eta0 cos beta, eta0 sin beta) with velocity v (cos delta, -sin delta); the next touchdown is

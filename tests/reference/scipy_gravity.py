@@ -2,8 +2,8 @@
 
 Written from Ghigliazza, Altendorfer, Holmes & Koditschek, "A Simply Stabilized
 Running Model" (SIAM J. Appl. Dyn. Syst. 2003), section 2 (equations (2.2)-(2.6),
-the touchdown condition of section 2.1.4, and section 2.2), with the conventions
-of SPEC.md.  It is meant to check an independent implementation, so it favours
+the touchdown condition of section 2.1.4, and section 2.2), with the project's
+conventions (README).  It is meant to check an independent implementation, so it favours
 clarity and robustness over speed: plain scalar Python, SciPy's DOP853.
 
 Model
@@ -20,14 +20,14 @@ ground, touches down when G reaches the height eta0 sin(beta):
 
 Stance: the Lagrangian of (2.2)-(2.3) with d = 0 gives the polar equations
 (2.6).  They are integrated here in the equivalent foot-centred Cartesian form
-(SPEC section 5, "Stance coordinates"),
+(free of the polar singularity),
 
     m x'' = -V'(rho) x / rho,   m y'' = -V'(rho) y / rho - m g,   rho = |G|,
 
 which has no trigonometry and no 1/zeta singularity.  selfcheck_gravity.py
 compares it with a direct integration of (2.6).
 
-Liftoff (SPEC section 1): the first time after touchdown that rho returns to
+Liftoff (the project's conventions): the first time after touchdown that rho returns to
 eta0 while extending (rho increasing), also for the air spring whose force is
 not zero there.
 
@@ -193,7 +193,7 @@ def _check_params(law, p, m, eta0, beta, g, v):
 
 
 def potential_derivative(law, p, eta, eta0):
-    """V'(eta) for the spring laws of SPEC section 2 (d = 0, so eta = zeta).
+    """V'(eta) for the built-in spring laws (d = 0, so eta = zeta).
 
     ``"linear"``: k (eta - eta0); ``"air"``: -c / eta^3 (the inverse cubic
     force of section 2.1.1); ``"air_lls"``: -c (eta0 - eta) / (eta^3 eta0).

@@ -1,7 +1,7 @@
 """Double-precision reference for the gravity-free SLIP return map (section 2.1).
 
 Written from the paper's equations (2.7)-(2.26) and Appendix A only, with the
-conventions of SPEC.md.  Plain scalar Python (math + SciPy); clarity over speed.
+project's conventions (README).  Plain scalar Python (math + SciPy); clarity over speed.
 
 Notation used throughout
 ------------------------
@@ -132,7 +132,7 @@ def _check_params(law, p, m, eta0, v):
 # spring potentials
 # ----------------------------------------------------------------------------
 def potential(law, p, eta, eta0):
-    """Leg-spring potential V(eta) (SPEC section 2; paper section 2.1).
+    """Leg-spring potential V(eta) (paper section 2.1).
 
     Parameters
     ----------
@@ -430,7 +430,7 @@ def return_map(law, p, m, eta0, beta, g, v, delta):
     Stance: dpsi from (2.10); liftoff (2.18) = (2.14), (2.16):
     ``v_lo^2 = v^2 + 2 g eta0 (sin beta - sin(beta + dpsi))``,
     ``delta_lo = delta + pi - dpsi - 2 beta``.  Flight (2.19)-(2.20) with
-    v_{n+1} = v and, in the stable form of SPEC section 3,
+    v_{n+1} = v and, in the stable form,
     ``S = 1 - (4 g eta0 / v^2) cos(beta + dpsi/2) sin(dpsi/2)`` (= v_lo^2/v^2),
     ``delta_next = atan2(sqrt(1 - S cos^2 delta_lo), sqrt(S) cos delta_lo)``,
     where 1 - S cos^2 = sin^2 delta_lo + (1 - S) cos^2 delta_lo is summed
@@ -438,7 +438,7 @@ def return_map(law, p, m, eta0, beta, g, v, delta):
 
     Status (first that applies, in this order; ``STATUS`` gives the codes):
     TOUCHDOWN_OUT_OF_RANGE if delta is not strictly inside (beta - pi/2, beta);
-    NO_LIFTOFF_ENERGY if v_lo^2 < 0 (SPEC 4.7); REVERSAL if delta_lo >= pi/2;
+    NO_LIFTOFF_ENERGY if v_lo^2 < 0 (see the paper notes); REVERSAL if delta_lo >= pi/2;
     STUMBLE if the liftoff height h_lo = eta0 sin(beta + dpsi) is below the
     touchdown height h_td = eta0 sin(beta) and the flight cannot reach h_td on
     a descending branch: w <= 0 or w^2 < 2 g (h_td - h_lo), w = v_lo

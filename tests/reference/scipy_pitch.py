@@ -3,7 +3,7 @@
 Written from Ghigliazza, Altendorfer, Holmes & Koditschek, "A Simply Stabilized
 Running Model" (SIAM J. Appl. Dyn. Syst. 2003), section 2: (2.1)-(2.5) and the
 two touchdown protocols of section 2, with the project's conventions
-(SPEC.md).  It is meant to check an independent implementation (which
+(the project's conventions, README).  It is meant to check an independent implementation (which
 integrates the stance in Cartesian coordinates), so it integrates the stance in
 the paper's *polar* coordinates (zeta, psi, theta) with (2.4) as printed.  It
 favours clarity and robustness over speed: plain scalar Python, SciPy's DOP853.

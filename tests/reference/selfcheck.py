@@ -56,7 +56,7 @@ def param_sets(quick):
         ("linear", 10.0, 1.0, 1.25, math.pi / 4, [2.0, 3.95, 10.0]),  # Fig. 9; v_c = 3.953
         ("linear", 654.0, 2.5, 1.5, math.pi / 4, [3.0, 30.0]),
         ("air", 23.0, 1.0, 1.5, 1.25, vs),  # Fig. 10/11 (as printed)
-        ("air", 23.0, 1.0, 1.25, 1.25, [3.95, 8.0]),  # SPEC 4.1
+        ("air", 23.0, 1.0, 1.25, 1.25, [3.95, 8.0]),  # eta0 = 1.25: see the paper notes
         ("air", 2.0, 1.7, 1.0, math.pi / 4, [0.5, 4.0]),
         ("air_lls", 5.0, 1.0, 1.5, 1.25, vs),
         ("air_lls", 0.5, 2.0, 1.0, 1.0, [0.3, 3.0]),
@@ -179,7 +179,7 @@ def main():
         ("air", 23.0, 1.0, 1.5, 1.25, 9.81, [1.75, 3.5, 6.0]),
         ("air_lls", 5.0, 1.0, 1.5, 1.25, 9.81, [2.0, 6.0]),
         ("linear", 100.0, 1.0, 1.5, 1.25, 0.0, [5.0]),
-        ("linear", 100.0, 1.0, 1.5, 1.0, 9.81, [1.0, 1.5]),  # NO_LIFTOFF_ENERGY gaps (SPEC 4.7)
+        ("linear", 100.0, 1.0, 1.5, 1.0, 9.81, [1.0, 1.5]),  # NO_LIFTOFF_ENERGY gaps (paper notes)
     ]
     for law, p, m, eta0, beta, g, vs in g_cases:
         for v in vs:
