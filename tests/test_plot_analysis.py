@@ -593,6 +593,31 @@ def test_the_sheet_surface_needs_a_3d_axes(sheet_14):
         analysis.sheet(sheet_14, ax=three, kind="map")
 
 
+def test_the_sheet_surfaces_legend_names_its_colours(sheet_14):
+    ax = analysis.sheet(sheet_14, kind="surface")
+    render(ax)
+    legend = ax.get_legend()
+    keys = dict(zip((t.get_text() for t in legend.get_texts()), legend.legend_handles, strict=True))
+    (surface,) = by_gid(ax, "surface")
+    # The surface's faces have exactly the two colours its legend names.
+    faces = {tuple(np.round(c, 6)) for c in surface.get_facecolor()}
+    named = {
+        tuple(np.round(keys[f"surface: {n}"].get_facecolor(), 6)) for n in ("stable", "unstable")
+    }
+    assert faces == named
+
+
+def test_a_legend_that_would_hide_data_goes_outside_the_axes(sheet_14):
+    # The map's cells fill the axes: on a new figure (whose layout makes room), the legend
+    # is beside the axes; on a figure without a layout engine, inside it.
+    ax = analysis.sheet(sheet_14, resolution=50)
+    render(ax)
+    assert ax.get_legend().get_window_extent().x0 >= ax.get_window_extent().x1
+    bare = analysis.sheet(sheet_14, ax=plt.figure().add_subplot(), resolution=50)
+    render(bare)
+    assert bare.get_window_extent().contains(*bare.get_legend().get_window_extent().p0)
+
+
 def test_sheet_bad_arguments(sheet_14):
     with pytest.raises(slipfast.InvalidParameterError, match="kind"):
         analysis.sheet(sheet_14, kind="contour")

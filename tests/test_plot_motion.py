@@ -171,6 +171,39 @@ def test_a_stumble_is_drawn_to_the_ground():
     np.testing.assert_allclose(height.get_ydata(), ETA0 * math.sin(1.1), rtol=1e-12)
 
 
+def legend_entries(ax):
+    legend = ax.get_legend()
+    return {t.get_text(): h for t, h in zip(legend.get_texts(), legend.legend_handles, strict=True)}
+
+
+def test_the_legend_names_the_path_the_line_styles_and_the_touchdown_height(figure_4d):
+    with no_warnings():
+        ax = trajectory(figure_4d)
+    entries = legend_entries(ax)
+    assert list(entries) == ["centre of mass", "stance", "flight", "touchdown height"]
+    com = lines(ax, "com-stance")[0]
+    # The path's key is its colour, solid: not its first line, which is a stance.
+    assert entries["centre of mass"].get_color() == com.get_color()
+    assert entries["centre of mass"].get_linestyle() == "-"
+    assert entries["stance"].get_linestyle() == "-." and entries["flight"].get_linestyle() == "-"
+    assert entries["touchdown height"].get_linestyle() == ":"
+    # The keys of the styles are no lines of the axes.
+    assert {line.get_gid() for line in ax.get_lines()} == {
+        "com-stance", "com-flight", "touchdown-height",
+    }  # fmt: skip
+    with no_warnings():
+        bare = trajectory(figure_4d, legend=False, touchdown_height=False)
+    assert bare.get_legend() is None
+
+
+def test_a_pitching_hoppers_legend_names_the_hip_in_its_colour(figure_5a):
+    with no_warnings():
+        ax = trajectory(figure_5a)
+    entries = legend_entries(ax)
+    assert list(entries) == ["centre of mass", "hip", "stance", "flight", "touchdown height"]
+    assert entries["hip"].get_color() == lines(ax, "hip-flight")[0].get_color()
+
+
 def test_trajectory_draws_on_the_axes_given(figure_4d):
     _, given = plt.subplots()
     before = plt.get_fignums()
@@ -216,6 +249,18 @@ def test_pitch_shades_the_stances_in_both_panels(figure_5a):
         assert all(np.mean(p.get_facecolor()[:3]) > 0.8 for p in shaded)
     # The flights are not shaded: the first flight starts where the first stance ends.
     assert run.flight(0).t[-1] > intervals[0][1] + 0.1
+
+
+def test_each_pitch_panel_names_the_shading(figure_5a):
+    with no_warnings():
+        panels = pitch(figure_5a)
+    for panel in panels:
+        (stance,) = panel.get_legend().legend_handles
+        assert panel.get_legend().get_texts()[0].get_text() == "stance"
+        assert stance.get_facecolor() == patches(panel, "stance")[0].get_facecolor()
+    with no_warnings():
+        bare = pitch(figure_5a, legend=False)
+    assert bare[0].get_legend() is None and bare[1].get_legend() is None
 
 
 def test_pitch_draws_on_the_axes_given(figure_5a):

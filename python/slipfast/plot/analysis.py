@@ -17,7 +17,7 @@ from typing import Any, Literal
 import numpy as np
 import numpy.typing as npt
 from matplotlib.axes import Axes
-from matplotlib.colors import BoundaryNorm, ListedColormap
+from matplotlib.colors import BoundaryNorm, ListedColormap, to_rgba
 from matplotlib.patches import Patch, PathPatch
 from matplotlib.path import Path
 
@@ -68,6 +68,15 @@ _FAILURE_COLORS = {
     Status.NO_LIFTOFF: "#8c6d46",
 }
 _UNDECIDED_COLOR = "black"
+
+# The automatic inset: its size and margin in axes fractions, and how far above the bottom
+# its tick labels stay, so that the undefined speeds' ticks there remain visible.
+_INSET_SIZE = (0.42, 0.4)
+_INSET_MARGIN = 0.02
+_RUG_CLEARANCE = 0.05
+
+# The lofted surface's colours by the stability of the gaits it joins, as ``_loft`` gives them.
+_SURFACE_KEYS = (("C0", "stable"), ("C3", "unstable"))
 
 _SHEET_CLASSES = ("no period-1 gait", "unstable gaits only", "a stable gait")
 _SHEET_COLORS = ("white", "#f6cfc9", "#bcd8ec")
@@ -214,14 +223,19 @@ def lyapunov(
     *,
     ax: Axes | None = None,
     inset: tuple[float, float] | None = None,
-    inset_bounds: Sequence[float] = (0.1, 0.1, 0.42, 0.4),
+    inset_bounds: Sequence[float] | None = None,
 ) -> Axes:
     """Draw the Lyapunov exponents λ against the speed v̄, with a zero line: Figure 12.
 
     Where an orbit left the map's domain (a stumble into the gap, ...) the exponent is
     undefined: the curve breaks and a tick at the bottom of the axes marks the speed. With
     ``inset`` a magnified inset axes shows that speed range (Figure 12(b)), its frame
-    indicated on the main axes.
+    indicated on the main axes. Unless ``inset_bounds`` places it, the inset goes where it
+    hides the least of the curves: of six places along the top and the bottom of the axes,
+    the one whose box (with the inset's tick labels) covers the fewest points of the lines
+    drawn, sampled evenly along them, and never over the magnified range itself. The legend
+    then takes the emptiest corner that the inset leaves free. Both are placed for the limits
+    at the time of the call.
 
     Parameters
     ----------
@@ -236,8 +250,9 @@ def lyapunov(
     inset : tuple of float, optional
         ``(v_lo, v_hi)``: the speed range of a magnified inset, vertically scaled to the
         defined exponents in it.
-    inset_bounds : sequence of float, default (0.1, 0.1, 0.42, 0.4)
-        The inset's ``(x0, y0, width, height)`` in axes fractions.
+    inset_bounds : sequence of float, optional
+        The inset's ``(x0, y0, width, height)`` in axes fractions, finite with width and
+        height > 0; by default a box 0.42 wide and 0.4 high where it hides the least data.
 
     Returns
     -------
@@ -248,8 +263,9 @@ def lyapunov(
     Raises
     ------
     InvalidParameterError
-        When ``v`` does not fit the exponents, is not recorded, or ``inset`` is not an
-        increasing pair.
+        When ``v`` does not fit the exponents, is not recorded, ``inset`` is not an
+        increasing pair, or ``inset_bounds`` is not four finite numbers with width and
+        height > 0.
 
     Examples
     --------
@@ -270,31 +286,53 @@ def lyapunov(
     status = np.atleast_1d(np.asarray(result.status))
     speeds = _recorded("v", v, result, exponent.shape)
     window = None if inset is None else value_range("inset", inset)
-    bounds = [float(b) for b in inset_bounds]
-    if len(bounds) != 4:
-        raise InvalidParameterError(f"inset_bounds must be (x0, y0, width, height); got {bounds}")
+    bounds = None if inset_bounds is None else _box("inset_bounds", inset_bounds)
     xs, ys, bad = _curves(speeds, exponent, status)
     ax = _axes.axes(ax)
     _exponents(ax, xs, ys, bad, label=True)
     ax.set_xlabel(_LABELS["v"])
     ax.set_ylabel("λ")
-    if bad.size or ax.get_legend() is not None:
-        _legend(ax)
-    if window is not None:
-        child = ax.inset_axes((bounds[0], bounds[1], bounds[2], bounds[3]))
+    keyed = bool(bad.size) or ax.get_legend() is not None
+    if window is None:
+        if keyed:
+            _legend(ax)
+        return ax
+    seen = [
+        y[(x >= window[0]) & (x <= window[1]) & np.isfinite(y)] for x, y in zip(xs, ys, strict=True)
+    ]
+    inside = np.concatenate(seen) if seen else np.empty(0)
+    lo, hi = (min(inside.min(), 0.0), max(inside.max(), 0.0)) if inside.size else (-1.0, 1.0)
+    pad = 0.05 * (hi - lo) if hi > lo else 1.0
+    ylim = (float(lo - pad), float(hi + pad))
+
+    def zoom(box: _axes.Box) -> Axes:
+        child = ax.inset_axes(box)
         child.set_gid("inset")
         _exponents(child, xs, ys, bad, label=False)
         child.set_xlim(*window)
-        seen = [
-            y[(x >= window[0]) & (x <= window[1]) & np.isfinite(y)]
-            for x, y in zip(xs, ys, strict=True)
-        ]
-        inside = np.concatenate(seen) if seen else np.empty(0)
-        lo, hi = (min(inside.min(), 0.0), max(inside.max(), 0.0)) if inside.size else (-1, 1)
-        pad = 0.05 * (hi - lo) if hi > lo else 1.0
-        child.set_ylim(lo - pad, hi + pad)
+        child.set_ylim(*ylim)
         child.tick_params(labelsize="small")
-        ax.indicate_inset_zoom(child, edgecolor="0.3")
+        return child
+
+    clear: list[_axes.Box] = []
+    if bounds is None:
+        # Limits first: autoscaling is lazy, and the transforms read the current view.
+        ax.get_xlim(), ax.get_ylim()
+        to_axes = ax.transData + ax.transAxes.inverted()
+        (x0, y0), (x1, y1) = to_axes.transform([(window[0], ylim[0]), (window[1], ylim[1])])
+        magnified = (float(x0), float(y0), float(x1 - x0), float(y1 - y0))
+        trial = zoom((0.3, 0.3, *_INSET_SIZE))
+        room = _label_room(ax, trial)
+        trial.remove()
+        boxes = _inset_places(room)
+        points = _axes.data_points(ax)
+        cover = [_with_room(b, room) for b in boxes]
+        best = _axes.emptiest(points, cover, keep_clear=[magnified])
+        bounds, clear = boxes[best], [cover[best], magnified]
+    child = zoom(bounds)
+    ax.indicate_inset_zoom(child, edgecolor="0.3")
+    if keyed:
+        _legend(ax, keep_clear=clear or [_with_room(bounds, _label_room(ax, child))])
     return ax
 
 
@@ -464,7 +502,8 @@ def sheet(
     ``kind="surface"`` draws the sheet in (stiffness group, g̃, δ̄) space on a 3-D axes, as the
     upper panels do: each slice's branches (stable solid, unstable dashed), a surface lofted
     between consecutive slices (stable blue, unstable red), the saddle nodes and period
-    doublings, and the gap's edges δ in each slice, thick and black.
+    doublings, and the gap's edges δ in each slice, thick and black. Its legend names the
+    surface's two colours too.
 
     Parameters
     ----------
@@ -561,14 +600,64 @@ def sheet(
     ax.set_xlabel(_LABELS.get(sheet.stiffness, sheet.stiffness))
     ax.set_ylabel("g̃")
     if legend:
-        ax.legend(handles=handles, fontsize="small")
+        _axes.place_legend(ax, ax.legend(handles=handles, fontsize="small"))
     return ax
 
 
-def _legend(ax: Axes) -> None:
-    """A legend of the axes' labelled artists, if there are any (else matplotlib warns)."""
+def _legend(ax: Axes, keep_clear: Sequence[_axes.Box] = ()) -> None:
+    """A legend of the axes' labelled artists, if there are any (else matplotlib warns).
+
+    It goes where it hides none of the data (and none of the boxes ``keep_clear``, such as an
+    inset), or else outside the axes on the right when the figure has a layout engine.
+    """
     if ax.get_legend_handles_labels()[0]:
-        ax.legend()
+        _axes.place_legend(ax, ax.legend(), keep_clear=keep_clear)
+
+
+def _box(label: str, bounds: Sequence[float]) -> _axes.Box:
+    """``(x0, y0, width, height)``, checked: four finite numbers, width and height > 0."""
+    b = float_array(label, bounds).reshape(-1)
+    if b.size != 4 or not np.all(np.isfinite(b)) or not (b[2] > 0 and b[3] > 0):
+        raise InvalidParameterError(
+            f"{label} must be (x0, y0, width, height), finite with width and height > 0; "
+            f"got {list(b.tolist())}"
+        )
+    return float(b[0]), float(b[1]), float(b[2]), float(b[3])
+
+
+def _label_room(ax: Axes, child: Axes) -> tuple[float, float, float, float]:
+    """The room ``child``'s tick labels take on its left, bottom, right and top.
+
+    In fractions of ``ax``, with a tenth to spare for the layout's shrinking of ``ax``.
+    """
+    tight, frame = child.get_tightbbox(), child.get_window_extent()
+    if tight is None:
+        return 0.0, 0.0, 0.0, 0.0
+    w, h = ax.bbox.width, ax.bbox.height
+    return (
+        1.1 * max(frame.x0 - tight.x0, 0.0) / w,
+        1.1 * max(frame.y0 - tight.y0, 0.0) / h,
+        1.1 * max(tight.x1 - frame.x1, 0.0) / w,
+        1.1 * max(tight.y1 - frame.y1, 0.0) / h,
+    )
+
+
+def _inset_places(room: tuple[float, float, float, float]) -> list[_axes.Box]:
+    """The inset's candidate boxes: left, middle and right, along the bottom, then the top.
+
+    Along the bottom the inset keeps clear of the undefined speeds' ticks.
+    """
+    w, h = _INSET_SIZE
+    left, bottom, right, top = room
+    xs = [left + _INSET_MARGIN, 0.5 * (1.0 - w + left - right), 1.0 - w - right - _INSET_MARGIN]
+    ys = [bottom + _RUG_CLEARANCE, 1.0 - h - top - _INSET_MARGIN]
+    return [(x, y, w, h) for y in ys for x in xs]
+
+
+def _with_room(box: _axes.Box, room: tuple[float, float, float, float]) -> _axes.Box:
+    """``box`` grown by the room of its tick labels."""
+    left, bottom, right, top = room
+    return box[0] - left, box[1] - bottom, box[2] + left + right, box[3] + bottom + top
 
 
 def _runs(branch: Branch) -> list[tuple[Array, Array, bool]]:
@@ -927,9 +1016,7 @@ def _surface(
     from mpl_toolkits.mplot3d.art3d import Poly3DCollection  # type: ignore[import-untyped]
 
     if ax is None:
-        import matplotlib.pyplot as plt
-
-        ax = plt.figure().add_subplot(projection="3d")
+        ax = _axes.figure().add_subplot(projection="3d")
     # Axes3D's methods take z; the 2-D Axes type that the stubs give does not know them.
     ax3: Any = ax
     lo, hi = slices[0].range
@@ -959,6 +1046,11 @@ def _surface(
         surface = Poly3DCollection(faces, facecolors=colors, edgecolors="none", alpha=0.35)
         surface.set_gid("surface")
         ax3.add_collection3d(surface)
+        for color, name in _SURFACE_KEYS:
+            if color in colors:
+                handles[f"surface-{name}"] = Patch(
+                    facecolor=to_rgba(color, 0.35), edgecolor="none", label=f"surface: {name}"
+                )
     for kind, marker, face, name in _BIFURCATION_MARKERS:
         found = [
             (b.p, gt, b.delta)
@@ -977,7 +1069,15 @@ def _surface(
     ax3.set_ylabel("g̃")
     ax3.set_zlabel("δ̄ (rad)")
     if legend and handles:
-        order = ["stable-branch", "unstable-branch", "saddle-node", "period-doubling", "gap-edge"]
+        order = [
+            "stable-branch",
+            "unstable-branch",
+            "surface-stable",
+            "surface-unstable",
+            "saddle-node",
+            "period-doubling",
+            "gap-edge",
+        ]
         ax3.legend(handles=[handles[k] for k in order if k in handles], fontsize="small")
     return ax
 
@@ -1019,7 +1119,7 @@ def _loft(
                     )
                 )
                 share = (a[2][i] + a[2][i + 1] + b[2][i] + b[2][i + 1]) / 4
-                colors.append("C0" if share >= 0.5 else "C3")
+                colors.append(_SURFACE_KEYS[0][0] if share >= 0.5 else _SURFACE_KEYS[1][0])
     return faces, colors
 
 

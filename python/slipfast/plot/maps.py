@@ -20,7 +20,7 @@ from matplotlib.colors import to_rgba
 from slipfast._validate import float_array
 from slipfast.exceptions import InvalidParameterError
 from slipfast.hopper import Hopper, Stance
-from slipfast.plot._axes import axes
+from slipfast.plot._axes import axes, place_legend
 from slipfast.results import FixedPoints, MapResult
 from slipfast.status import Status
 
@@ -136,7 +136,7 @@ def sweep_angle(
     ax.set_xlim(d[0], d[-1])
     ax.set_xlabel(r"touchdown angle $\delta_n$ (rad)")
     ax.set_ylabel(r"sweep angle $\Delta\psi$ (rad)")
-    ax.legend(fontsize="small")
+    place_legend(ax, ax.legend(fontsize="small"))
     return ax
 
 
@@ -230,7 +230,7 @@ def stumble_condition(
     ax.set_xlim(d[0], d[-1])
     ax.set_xlabel(r"touchdown angle $\delta_n$ (rad)")
     ax.set_ylabel("sides of (2.26)")
-    ax.legend(fontsize="small")
+    place_legend(ax, ax.legend(fontsize="small"))
     return ax
 
 
@@ -364,7 +364,7 @@ def return_map(
     ax.set_xlim(d[0], d[-1])
     ax.set_xlabel(r"$\delta_n$ (rad)")
     ax.set_ylabel(r"$\delta_{n+1}$ (rad)" + (r", $\delta_n^{LO}$" if show_stance_map else ""))
-    ax.legend(fontsize="small")
+    place_legend(ax, ax.legend(fontsize="small"))
     return ax
 
 

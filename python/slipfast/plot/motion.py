@@ -8,22 +8,26 @@ touchdown height dotted (Figures 6 and 10).
 from __future__ import annotations
 
 from collections.abc import Sequence
-from typing import Any
+from typing import Any, Final
 
 import numpy as np
 import numpy.typing as npt
 from matplotlib.axes import Axes
+from matplotlib.lines import Line2D
 
 from slipfast.exceptions import InvalidParameterError
 from slipfast.plot import _axes
 from slipfast.trajectory import Phase, Samples, Trajectory
 
-STANCE_STYLE = "-."
+STANCE_STYLE: Final = "-."
 """Line style of stance phases (the paper's "chain dotted")."""
-FLIGHT_STYLE = "-"
+FLIGHT_STYLE: Final = "-"
 """Line style of flight phases."""
-TOUCHDOWN_STYLE = ":"
+TOUCHDOWN_STYLE: Final = ":"
 """Line style of the touchdown height."""
+
+# The legend's keys of the two line styles, grey: they stand for every path's colour.
+_STYLE_KEY_COLOR = "0.3"
 
 # Touchdown heights closer than this (relative) are one height: the inertial protocol places
 # every touchdown at η0 sin β up to the event location's rounding.
@@ -36,6 +40,7 @@ def trajectory(
     ax: Axes | None = None,
     hip: bool = True,
     touchdown_height: bool = True,
+    legend: bool = True,
 ) -> Axes:
     """Draw the paths of a run in physical space (x, y): the paper's Figures 4, 5, 6 and 10.
 
@@ -53,6 +58,9 @@ def trajectory(
     touchdown's height, spanning the flight's hip path; the first touchdown, which no flight
     precedes, gets none.
 
+    The legend names the paths by their colours, the two line styles (stance and flight, in
+    grey) and the touchdown height; it is placed where it hides the least of the paths.
+
     Parameters
     ----------
     traj : Trajectory
@@ -63,12 +71,15 @@ def trajectory(
         Draw the hip's path too (only for d > 0: for d = 0 the hip is the centre of mass).
     touchdown_height : bool, default True
         Draw the touchdown height, dotted.
+    legend : bool, default True
+        Draw the legend.
 
     Returns
     -------
     Axes
         The axes drawn on. The lines carry gids: ``"com-stance"``, ``"com-flight"``,
-        ``"hip-stance"``, ``"hip-flight"`` and ``"touchdown-height"``.
+        ``"hip-stance"``, ``"hip-flight"`` and ``"touchdown-height"``. The legend's keys for
+        the two line styles are not lines of the axes.
 
     Examples
     --------
@@ -85,14 +96,24 @@ def trajectory(
     """
     s = traj.samples
     ax = _axes.axes(ax, figsize=_path_figsize(s))
-    _paths(ax, traj, s.x, s.y, "com", "centre of mass", linewidth=1.5)
+    keys = [_paths(ax, traj, s.x, s.y, "com", "centre of mass", linewidth=1.5)]
     if hip and s.d > 0.0:
-        _paths(ax, traj, s.hip_x, s.hip_y, "hip", "hip", linewidth=1.0)
+        keys.append(_paths(ax, traj, s.hip_x, s.hip_y, "hip", "hip", linewidth=1.0))
+    phases = set(np.unique(s.phase).tolist())
+    if Phase.STANCE in phases:
+        keys.append(Line2D([], [], color=_STYLE_KEY_COLOR, linestyle=STANCE_STYLE, label="stance"))
+    if Phase.FLIGHT in phases:
+        keys.append(Line2D([], [], color=_STYLE_KEY_COLOR, linestyle=FLIGHT_STYLE, label="flight"))
     if touchdown_height:
-        _touchdown_height(ax, traj)
+        drawn = _touchdown_height(ax, traj)
+        if drawn is not None:
+            keys.append(drawn)
     ax.set_aspect("equal")
     ax.set_xlabel("x (m)")
     ax.set_ylabel("y (m)")
+    found = [k for k in keys if k is not None]
+    if legend and found:
+        _axes.place_legend(ax, ax.legend(handles=found, fontsize="small"))
     return ax
 
 
@@ -100,8 +121,11 @@ def pitch(
     traj: Trajectory,
     *,
     axes: Sequence[Axes] | None = None,
+    legend: bool = True,
 ) -> tuple[Axes, Axes]:
     """Draw the pitch angle θ and rate θ̇ against time, stance shaded: Figure 5's right panels.
+
+    Each panel's legend names the shading.
 
     Parameters
     ----------
@@ -110,6 +134,8 @@ def pitch(
     axes : pair of Axes, optional
         The axes for θ and for θ̇; by default a new figure's, stacked and sharing the time
         axis.
+    legend : bool, default True
+        Draw the legends.
 
     Returns
     -------
@@ -146,13 +172,19 @@ def pitch(
     s = traj.samples
     top.plot(s.t, s.theta, gid="theta")
     bottom.plot(s.t, s.omega, gid="omega")
-    for start, end in _stance_intervals(traj):
+    for i, (start, end) in enumerate(_stance_intervals(traj)):
         for panel in (top, bottom):
             # Below the curves and light, so that the shading does not hide them.
-            panel.axvspan(start, end, color="0.9", zorder=0, linewidth=0, gid="stance")
+            panel.axvspan(
+                start, end, color="0.9", zorder=0, linewidth=0, gid="stance",
+                label="stance" if i == 0 else "_nolegend_",
+            )  # fmt: skip
     top.set_ylabel("θ (rad)")
     bottom.set_ylabel("θ̇ (rad/s)")
     bottom.set_xlabel("t (s)")
+    if legend and _stance_intervals(traj):
+        for panel in (top, bottom):
+            _axes.place_legend(panel, panel.legend(fontsize="small"))
     return top, bottom
 
 
@@ -225,7 +257,7 @@ def phase_portrait(
     ax.set_xlabel("ζ (m)")
     ax.set_ylabel("ζ̇ (m/s)")
     if label is not None:
-        ax.legend()
+        _axes.place_legend(ax, ax.legend())
     return ax
 
 
@@ -237,8 +269,12 @@ def _paths(
     name: str,
     label: str,
     linewidth: float,
-) -> None:
-    """Draw a point's path phase by phase, in the axes' next colour."""
+) -> Line2D | None:
+    """Draw a point's path phase by phase, in the axes' next colour; return its legend key.
+
+    The key is a solid line of the path's colour, not one of the axes' lines: the path's first
+    line may be a stance, whose style the key of the colour should not suggest.
+    """
     s = traj.samples
     color: Any = None
     for stride in range(_stride_count(s)):
@@ -257,6 +293,9 @@ def _paths(
                 gid=f"{name}-{phase.name.lower()}",
             )
             color = drawn.get_color()
+    if color is None:
+        return None
+    return Line2D([], [], color=color, linewidth=linewidth, linestyle=FLIGHT_STYLE, label=label)
 
 
 def _path_figsize(s: Samples) -> tuple[float, float]:
@@ -273,7 +312,7 @@ def _path_figsize(s: Samples) -> tuple[float, float]:
     return width, float(np.clip(width * rise / run + 1.5, 2.5, 8.0))
 
 
-def _touchdown_height(ax: Axes, traj: Trajectory) -> None:
+def _touchdown_height(ax: Axes, traj: Trajectory) -> Line2D | None:
     """The hip's touchdown height, dotted: one line, or one segment per flight if it moves."""
     events = traj.events
     first = events.hip_y[events.phase == Phase.STANCE][:1]
@@ -283,7 +322,7 @@ def _touchdown_height(ax: Axes, traj: Trajectory) -> None:
     later = np.array([f.hip_y[-1] for f in flights if len(f)], dtype=np.float64)
     heights = np.concatenate([first, later])
     if heights.size == 0:
-        return
+        return None
     style: dict[str, Any] = {
         "linestyle": TOUCHDOWN_STYLE,
         "color": "0.4",
@@ -294,8 +333,7 @@ def _touchdown_height(ax: Axes, traj: Trajectory) -> None:
     }
     scale = max(1.0, float(np.max(np.abs(heights))))
     if np.ptp(heights) <= _SAME_HEIGHT * scale:
-        ax.axhline(float(heights[0]), **style)
-        return
+        return ax.axhline(float(heights[0]), **style)
     xs: list[float] = []
     ys: list[float] = []
     for f in flights:
@@ -303,7 +341,8 @@ def _touchdown_height(ax: Axes, traj: Trajectory) -> None:
             # NaN breaks the line between segments, so that they are one artist.
             xs += [float(f.hip_x[0]), float(f.hip_x[-1]), np.nan]
             ys += [float(f.hip_y[-1])] * 2 + [np.nan]
-    ax.plot(xs, ys, **style)
+    (line,) = ax.plot(xs, ys, **style)
+    return line
 
 
 def _stride_count(s: Samples) -> int:
@@ -324,9 +363,7 @@ def _stance_intervals(traj: Trajectory) -> list[tuple[float, float]]:
 def _pair(axes: Sequence[Axes] | None) -> tuple[Axes, Axes]:
     """The two axes given, or a new figure's two stacked axes sharing the time axis."""
     if axes is None:
-        import matplotlib.pyplot as plt
-
-        fig = plt.figure()
+        fig = _axes.figure()
         top = fig.add_subplot(2, 1, 1)
         bottom = fig.add_subplot(2, 1, 2, sharex=top)
         top.tick_params(labelbottom=False)
