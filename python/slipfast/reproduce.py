@@ -118,6 +118,54 @@ def _air(c: float, beta: float, eta0: float) -> Hopper:
     return Hopper(AirSpring(c), m=1.0, eta0=eta0, beta=beta)
 
 
+def _figure_legend(
+    fig: Any,
+    axes: Iterable[Any],
+    rename: Callable[[str], str] | None = None,
+    extra: Sequence[tuple[Any, str]] = (),
+) -> None:
+    """One legend below the figure for panels that draw the same things.
+
+    The panels' own legends are removed; the figure's names every label they had, once, in
+    the order first met, then ``extra``'s (handle, label) pairs. ``rename`` maps a label to
+    the figure's (such as one without the speed that a panel's title gives), in the legend
+    and on the panels' artists alike.
+    """
+    handles: dict[str, Any] = {}
+    for ax in axes:
+        if rename is not None:
+            for artist in [*ax.lines, *ax.patches, *ax.collections]:
+                label = artist.get_label()
+                if label and not label.startswith("_"):
+                    artist.set_label(rename(label))
+        legend = ax.get_legend()
+        if legend is None:
+            continue
+        for handle, text in zip(legend.legend_handles, legend.get_texts(), strict=True):
+            label = text.get_text() if rename is None else rename(text.get_text())
+            handles.setdefault(label, handle)
+        legend.remove()
+    for handle, label in extra:
+        handles.setdefault(label, handle)
+    if handles:
+        # At most six entries a row, the rows filled evenly.
+        rows = math.ceil(len(handles) / 6)
+        fig.legend(
+            list(handles.values()), list(handles), loc="outside lower center",
+            ncols=math.ceil(len(handles) / rows), fontsize="small",
+        )  # fmt: skip
+
+
+def _cube_top(ax: Any) -> float:
+    """The height of a 3-D axes' projected box of limits, in its axes fractions."""
+    from mpl_toolkits.mplot3d import proj3d  # type: ignore[import-untyped]
+
+    x, y, z = np.meshgrid(ax.get_xlim3d(), ax.get_ylim3d(), ax.get_zlim3d())
+    px, py, _ = proj3d.proj_transform(x.ravel(), y.ravel(), z.ravel(), ax.get_proj())
+    corners = ax.transAxes.inverted().transform(ax.transData.transform(np.column_stack([px, py])))
+    return float(np.max(corners[:, 1]))
+
+
 def fig2(fig: Any, quick: bool) -> list[Comparison]:
     """Figure 2: stance phase portraits, integrable (gravity-free) against full."""
     from slipfast.plot import phase_portrait
@@ -151,6 +199,8 @@ def fig3(fig: Any, quick: bool) -> list[Comparison]:
         stumbles = bool(np.any(h.return_map(v, d).status == Status.STUMBLE))
         ours = "a" if top < low else "b" if top < high else "d" if stumbles else "c"
         out.append(claim("3", f"case at v̄ = {v}", f"({case})", f"({ours})", ours == case))
+    # The rows' titles give the speeds: one key for all of them.
+    _figure_legend(fig, axs.flat, rename=_without_speed)
     # The sweep approaches π − 2β + 2δ as 1/v̄², not as the printed 1/v̄ of (2.30).
     delta = 0.3
     gaps = [PI - 2 * h.beta + 2 * delta - h.sweep_angle(v, delta) for v in (100.0, 200.0)]
@@ -194,6 +244,8 @@ def fig4(fig: Any, quick: bool) -> list[Comparison]:
                              "exists", found if stable.size else "none",
                              bool(stable.size) and abs(speed / v - 1) < 2e-3, note,
                              slip))  # fmt: skip
+    # The eight panels draw the same four things: one key below them all.
+    _figure_legend(fig, axs.flat)
     return out
 
 
@@ -203,6 +255,8 @@ def fig5(fig: Any, quick: bool) -> list[Comparison]:
 
     grid = fig.add_gridspec(2, 2, width_ratios=[1.6, 1])
     out = []
+    panels: list[Any] = []
+    shading: list[tuple[Any, str]] = []
     for row, (panel, d, inertia, v, near) in enumerate([
         ("a", 0.015, 2.25e-2, 7.93, (0.147, -0.010, -0.087)),
         ("b", 0.15, 2.25e-4, 8.26, (0.124, -0.318, -3.048)),
@@ -222,13 +276,18 @@ def fig5(fig: Any, quick: bool) -> list[Comparison]:
         ax.set_title(f"({panel}) d = {d}, I = {inertia:g}, v̄ = {v}", fontsize=9)
         sub = grid[row, 1].subgridspec(2, 1, hspace=0.05)
         top = fig.add_subplot(sub[0])
-        pitch(run, axes=(top, fig.add_subplot(sub[1], sharex=top)))
+        pitch(run, axes=(top, fig.add_subplot(sub[1], sharex=top)), legend=False)
+        panels.append(ax)
+        stances = [p for p in top.patches if p.get_gid() == "stance"]
+        shading = [(stances[0], "stance (shaded, θ and θ̇)")] if stances else shading
         mods = np.abs(gaits.multipliers[i])
         out.append(claim(
             "5", f"({panel}) 1:1 gait (δ, θ, θ̇) = ({s[1]:.4f}, {s[2]:.4f}, {s[3]:.4f})",
             "exists", f"exists, max |μ| = {mods.max():.5g}", True,
             "the paper gives no stability; ours is on its energy level",
         ))  # fmt: skip
+    # One key for both rows; the pitch panels' shading is the stance too.
+    _figure_legend(fig, panels, extra=shading)
     return out
 
 
@@ -242,7 +301,24 @@ def _motion_and_maps(fig: Any, h: Hopper, speeds: Sequence[float], figure: str) 
         axs[row, 0].set_aspect("auto")
         axs[row, 0].set_title(f"({case}) v̄ = {v}, δ0 = 0.1", fontsize=9)
         return_map(h, v, ax=axs[row, 1])
-        axs[row, 1].legend().remove()
+    # The rows' titles give the speeds: one key for all of them.
+    _figure_legend(fig, axs.flat, rename=_without_speed)
+
+
+def _without_speed(label: str) -> str:
+    """A panel's label without the speed that the panel's title gives."""
+    for prefix, name in _SPEED_LABELS:
+        if label.startswith(prefix):
+            return name
+    return label
+
+
+# Labels of one speed's curves in slipfast.plot, and their names in a key shared by speeds.
+_SPEED_LABELS = (
+    ("P, ", "P, the return map"),
+    ("right, ", "right side of (2.26)"),
+    (r"$\bar v$ = ", "sweep angle Δψ"),
+)
 
 
 def fig6(fig: Any, quick: bool) -> list[Comparison]:
@@ -405,6 +481,7 @@ def fig12(fig: Any, quick: bool) -> list[Comparison]:
     res = h.lyapunov(v, n_max=2000 if quick else 10_000, progress=False)
     axs = fig.subplots(1, 2)
     lyapunov(res, ax=axs[0])
+    axs[0].set_title(f"(a) v̄ from {v[0]:g} to {v[-1]:g}", fontsize=9)
     fine = np.linspace(1.70, 1.7150, 151)
     near = h.lyapunov(fine, full=True, progress=False)
     lyapunov(near, ax=axs[1])
@@ -453,8 +530,18 @@ def _sheets(fig: Any, spring: Any, stiffness: tuple[float, float], quick: bool) 
     for ax, beta in zip(axs, [1.25, 1.0], strict=True):
         s = slipfast.sheet(spring, beta, stiffness, g, stance="gravity-free",
                            gap_samples=5 if quick else 21, progress=False)  # fmt: skip
-        sheet(s, ax=ax, kind="surface", legend=False)
-        ax.set_title(f"β = {beta}", fontsize=9)
+        sheet(s, ax=ax, kind="surface")
+    # Both panels' keys (the surface's colours, the branches' styles, the markers) as one.
+    _figure_legend(fig, axs)
+    # A 3-D axes' title sits at the top of its box, far above the projected cube: it is
+    # brought down to just above the cube, once the layout has settled the limits.
+    fig.draw_without_rendering()
+    for ax, beta, panel in zip(axs, [1.25, 1.0], "ab", strict=True):
+        top = _cube_top(ax) + 0.01
+        # A height given fixes the title there (none lets the axes move it back to its top);
+        # it is set again after, as a 3-D axes' set_title scales the height it is given.
+        ax.set_title(f"({panel}) β = {beta}", fontsize=10, y=top)
+        ax.title.set_y(top)
 
 
 def fig14(fig: Any, quick: bool) -> list[Comparison]:
