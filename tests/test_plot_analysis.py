@@ -613,6 +613,13 @@ def test_a_legend_that_would_hide_data_goes_outside_the_axes(sheet_14):
     ax = analysis.sheet(sheet_14, resolution=50)
     render(ax)
     assert ax.get_legend().get_window_extent().x0 >= ax.get_window_extent().x1
+    # The plot's own figure widens for it, by the legend's width: the axes keep theirs.
+    plain = analysis.sheet(sheet_14, resolution=50, legend=False)
+    render(plain)
+    legend = ax.get_legend().get_window_extent().width / ax.figure.dpi
+    widened = ax.figure.get_figwidth() - plain.figure.get_figwidth()
+    assert legend < widened < 1.5 * legend
+    assert ax.get_window_extent().width == pytest.approx(plain.get_window_extent().width, rel=0.05)
     bare = analysis.sheet(sheet_14, ax=plt.figure().add_subplot(), resolution=50)
     render(bare)
     assert bare.get_window_extent().contains(*bare.get_legend().get_window_extent().p0)

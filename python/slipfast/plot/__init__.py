@@ -2,9 +2,12 @@
 
 Importing this module imports matplotlib (``pip install 'slipfast[plot]'``); ``import slipfast``
 alone does not. Every function takes ``ax=None`` (a new figure's axes when None) and returns
-the Axes it drew on, so that pictures compose and can be restyled. The conventions are the
-paper's: stable branches solid and unstable dashed, the gap cross-hatched, stance dash-dotted
-and flight solid.
+the Axes it drew on, so that pictures compose and can be restyled. A new figure has
+constrained layout, so that a plain ``savefig`` cuts no label. A legend goes where it hides
+none of what the axes show, or else outside them on the right (a new figure widens for it);
+it is placed for the limits at the time of the call. The conventions are the paper's: stable
+branches solid and unstable dashed, the gap cross-hatched, stance dash-dotted and flight
+solid.
 
 - :mod:`~slipfast.plot.maps`: :func:`sweep_angle` and :func:`stumble_condition` (Figure 3),
   :func:`return_map` (Figures 6, 7, 10, 11);

@@ -166,20 +166,24 @@ def emptiest(
     return min(scores)[2]
 
 
-def place_legend(ax: Axes, legend: Legend, *, keep_clear: Sequence[Box] = ()) -> None:
+def place_legend(
+    ax: Axes, legend: Legend, *, keep_clear: Sequence[Box] = (), grow: bool = False
+) -> bool:
     """Put ``legend`` where it hides none of what ``ax`` shows, else outside on the right.
 
     Of the corners, the edge middles and the centre (in that order of preference), the legend
     takes the first place whose box covers none of :func:`data_points` and overlaps no box of
     ``keep_clear`` (an inset, which the points do not see). When every place hides something
     and the figure has a layout engine (which makes room for it), the legend goes outside the
-    axes, to the right; without one, at the place that hides the least. The places are
-    measured for the current limits and sizes.
+    axes, to the right, and with ``grow`` (for a figure the plot made itself) the figure widens
+    by the legend's width, so that the axes keep theirs; without a layout engine the legend
+    takes the place that hides the least. The places are measured for the current limits and
+    sizes. Returns whether the legend went outside.
     """
     size = legend.get_window_extent()
     frame = ax.bbox
     if not (frame.width > 0 and frame.height > 0):
-        return
+        return False
     # A tenth to spare: the layout may still shrink the axes.
     w, h = 1.1 * size.width / frame.width, 1.1 * size.height / frame.height
     pad = legend.borderaxespad * legend.prop.get_size_in_points() * ax.figure.dpi / 72.0
@@ -195,13 +199,16 @@ def place_legend(ax: Axes, legend: Legend, *, keep_clear: Sequence[Box] = ()) ->
     clear, count, best = min(scores)
     if not clear and count == 0:
         legend.set_loc(places[best][0])
-        return
+        return False
     figure = ax.get_figure()
     if figure is not None and figure.get_layout_engine() is not None:
-        legend.set_loc("upper left")
-        legend.set_bbox_to_anchor((1.0, 1.0), transform=ax.transAxes)
-        return
+        beside(ax, legend)
+        if grow:
+            root = ax.figure.figure
+            root.set_figwidth(root.get_figwidth() + (size.width + 2 * pad) / root.dpi)
+        return True
     legend.set_loc(places[best][0])
+    return False
 
 
 Place = Literal[
@@ -215,6 +222,13 @@ Place = Literal[
     "center right",
     "center",
 ]
+
+
+def beside(ax: Axes, legend: Legend) -> None:
+    """Put ``legend`` outside ``ax``, to the right of its top."""
+    legend.set_loc("upper left")
+    legend.set_bbox_to_anchor((1.0, 1.0), transform=ax.transAxes)
+
 
 # Where a legend may go inside the axes, in order of preference.
 _LEGEND_PLACES: tuple[Place, ...] = (
@@ -230,4 +244,14 @@ _LEGEND_PLACES: tuple[Place, ...] = (
 )
 
 
-__all__ = ["Box", "axes", "covered", "data_points", "emptiest", "figure", "overlap", "place_legend"]
+__all__ = [
+    "Box",
+    "axes",
+    "beside",
+    "covered",
+    "data_points",
+    "emptiest",
+    "figure",
+    "overlap",
+    "place_legend",
+]

@@ -75,8 +75,10 @@ _INSET_SIZE = (0.42, 0.4)
 _INSET_MARGIN = 0.02
 _RUG_CLEARANCE = 0.05
 
-# The lofted surface's colours by the stability of the gaits it joins, as ``_loft`` gives them.
+# The lofted surface's colours by the stability of the gaits it joins, as ``_loft`` gives them,
+# and its opacity.
 _SURFACE_KEYS = (("C0", "stable"), ("C3", "unstable"))
+_SURFACE_ALPHA = 0.35
 
 _SHEET_CLASSES = ("no period-1 gait", "unstable gaits only", "a stable gait")
 _SHEET_COLORS = ("white", "#f6cfc9", "#bcd8ec")
@@ -162,6 +164,7 @@ def bifurcation_diagram(
         if not (isinstance(basin, tuple) and len(basin) == 3 and isinstance(basin[0], Basins)):
             raise TypeError("basin must be a triple (Basins, v, delta0)")
         grid = _grid(basin[0], basin[1], basin[2], name="basin")
+    grow = ax is None
     ax = _axes.axes(ax)
     runs = [run for branch in diagram.branches for run in _runs(branch)]
     # Stable runs first, so that the legend lists "stable" first whichever way branches run.
@@ -213,7 +216,7 @@ def bifurcation_diagram(
     ax.set_xlabel(_LABELS.get(diagram.parameter, diagram.parameter))
     ax.set_ylabel("δ̄ (rad)")
     if legend:
-        _legend(ax)
+        _legend(ax, grow=grow)
     return ax
 
 
@@ -234,8 +237,8 @@ def lyapunov(
     hides the least of the curves: of six places along the top and the bottom of the axes,
     the one whose box (with the inset's tick labels) covers the fewest points of the lines
     drawn, sampled evenly along them, and never over the magnified range itself. The legend
-    then takes the emptiest corner that the inset leaves free. Both are placed for the limits
-    at the time of the call.
+    then goes where it hides neither the curves nor the inset, else beside the axes. Both are
+    placed for the limits at the time of the call.
 
     Parameters
     ----------
@@ -288,6 +291,7 @@ def lyapunov(
     window = None if inset is None else value_range("inset", inset)
     bounds = None if inset_bounds is None else _box("inset_bounds", inset_bounds)
     xs, ys, bad = _curves(speeds, exponent, status)
+    grow = ax is None
     ax = _axes.axes(ax)
     _exponents(ax, xs, ys, bad, label=True)
     ax.set_xlabel(_LABELS["v"])
@@ -295,7 +299,7 @@ def lyapunov(
     keyed = bool(bad.size) or ax.get_legend() is not None
     if window is None:
         if keyed:
-            _legend(ax)
+            _legend(ax, grow=grow)
         return ax
     seen = [
         y[(x >= window[0]) & (x <= window[1]) & np.isfinite(y)] for x, y in zip(xs, ys, strict=True)
@@ -332,7 +336,8 @@ def lyapunov(
     child = zoom(bounds)
     ax.indicate_inset_zoom(child, edgecolor="0.3")
     if keyed:
-        _legend(ax, keep_clear=clear or [_with_room(bounds, _label_room(ax, child))])
+        avoid = clear or [_with_room(bounds, _label_room(ax, child))]
+        _legend(ax, keep_clear=avoid, grow=grow)
     return ax
 
 
@@ -383,6 +388,7 @@ def orbit_diagram(
         raise TypeError(f"diagram must be an OrbitDiagram; got {type(diagram).__name__}")
     if not markersize > 0:
         raise InvalidParameterError(f"markersize must be positive; got {markersize!r}")
+    grow = ax is None
     ax = _axes.axes(ax)
     v, delta = diagram.scatter()
     ax.plot(
@@ -402,7 +408,7 @@ def orbit_diagram(
         _rug(ax, bad)
     if bad.size or ax.get_legend() is not None:
         # Rebuilt from the axes' labelled artists: a legend drawn before keeps its entries.
-        _legend(ax)
+        _legend(ax, grow=grow)
     ax.set_xlabel(_LABELS["v"])
     ax.set_ylabel("δ (rad)")
     return ax
@@ -564,6 +570,7 @@ def sheet(
     slices = [sheet.slices[i] for i in order]
     if kind == "surface":
         return _surface(sheet, g, slices, ax, legend)
+    grow = ax is None
     ax = _axes.axes(ax)
     lo, hi = slices[0].range
     edges = np.linspace(lo, hi, cells + 1)
@@ -600,18 +607,19 @@ def sheet(
     ax.set_xlabel(_LABELS.get(sheet.stiffness, sheet.stiffness))
     ax.set_ylabel("g̃")
     if legend:
-        _axes.place_legend(ax, ax.legend(handles=handles, fontsize="small"))
+        _axes.place_legend(ax, ax.legend(handles=handles, fontsize="small"), grow=grow)
     return ax
 
 
-def _legend(ax: Axes, keep_clear: Sequence[_axes.Box] = ()) -> None:
+def _legend(ax: Axes, keep_clear: Sequence[_axes.Box] = (), *, grow: bool = False) -> None:
     """A legend of the axes' labelled artists, if there are any (else matplotlib warns).
 
     It goes where it hides none of the data (and none of the boxes ``keep_clear``, such as an
-    inset), or else outside the axes on the right when the figure has a layout engine.
+    inset), or else outside the axes on the right when the figure has a layout engine; with
+    ``grow`` (a figure the plot made) the figure widens to make room.
     """
     if ax.get_legend_handles_labels()[0]:
-        _axes.place_legend(ax, ax.legend(), keep_clear=keep_clear)
+        _axes.place_legend(ax, ax.legend(), keep_clear=keep_clear, grow=grow)
 
 
 def _box(label: str, bounds: Sequence[float]) -> _axes.Box:
@@ -1043,13 +1051,17 @@ def _surface(
                 handles.setdefault("gap-edge", line)
     faces, colors = _loft(g, slices, scale)
     if faces:
-        surface = Poly3DCollection(faces, facecolors=colors, edgecolors="none", alpha=0.35)
+        surface = Poly3DCollection(
+            faces, facecolors=colors, edgecolors="none", alpha=_SURFACE_ALPHA
+        )
         surface.set_gid("surface")
         ax3.add_collection3d(surface)
         for color, name in _SURFACE_KEYS:
             if color in colors:
                 handles[f"surface-{name}"] = Patch(
-                    facecolor=to_rgba(color, 0.35), edgecolor="none", label=f"surface: {name}"
+                    facecolor=to_rgba(color, _SURFACE_ALPHA),
+                    edgecolor="none",
+                    label=f"surface: {name}",
                 )
     for kind, marker, face, name in _BIFURCATION_MARKERS:
         found = [

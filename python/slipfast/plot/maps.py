@@ -117,6 +117,7 @@ def sweep_angle(
     d = _deltas(hopper, delta, closed=True)
     colors = _colors(len(speeds), line_kw)
     sweeps = [np.asarray(hopper.sweep_angle(s, d), dtype=np.float64) for s in speeds]
+    grow = ax is None
     ax = axes(ax)
     for s, c, sweep in zip(speeds, colors, sweeps, strict=True):
         ax.plot(d, sweep, **{"color": c, "label": _speed_label(s), **line_kw})
@@ -136,7 +137,7 @@ def sweep_angle(
     ax.set_xlim(d[0], d[-1])
     ax.set_xlabel(r"touchdown angle $\delta_n$ (rad)")
     ax.set_ylabel(r"sweep angle $\Delta\psi$ (rad)")
-    place_legend(ax, ax.legend(fontsize="small"))
+    place_legend(ax, ax.legend(fontsize="small"), grow=grow)
     return ax
 
 
@@ -212,6 +213,7 @@ def stumble_condition(
     d = _deltas(hopper, delta, closed=True)
     colors = _colors(len(speeds), line_kw)
     sides = [_inequality_sides(hopper, s, d) for s in speeds]
+    grow = ax is None
     ax = axes(ax)
     for i, (s, c, (left, right)) in enumerate(zip(speeds, colors, sides, strict=True)):
         ax.plot(
@@ -230,7 +232,7 @@ def stumble_condition(
     ax.set_xlim(d[0], d[-1])
     ax.set_xlabel(r"touchdown angle $\delta_n$ (rad)")
     ax.set_ylabel("sides of (2.26)")
-    place_legend(ax, ax.legend(fontsize="small"))
+    place_legend(ax, ax.legend(fontsize="small"), grow=grow)
     return ax
 
 
@@ -324,6 +326,7 @@ def return_map(
     colors = _colors(len(speeds), line_kw)
     steps = [hopper.return_map(s, d, stance=stance) for s in speeds]
     gaits = [_fixed_points(hopper, s, stance) if show_fixed_points else None for s in speeds]
+    grow = ax is None
     ax = axes(ax)
     for i, (s, c, step) in enumerate(zip(speeds, colors, steps, strict=True)):
         ax.plot(d, step.delta, **{"color": c, "label": "P, " + _speed_label(s), **line_kw})
@@ -364,7 +367,7 @@ def return_map(
     ax.set_xlim(d[0], d[-1])
     ax.set_xlabel(r"$\delta_n$ (rad)")
     ax.set_ylabel(r"$\delta_{n+1}$ (rad)" + (r", $\delta_n^{LO}$" if show_stance_map else ""))
-    place_legend(ax, ax.legend(fontsize="small"))
+    place_legend(ax, ax.legend(fontsize="small"), grow=grow)
     return ax
 
 

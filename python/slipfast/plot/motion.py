@@ -95,6 +95,7 @@ def trajectory(
 
     """
     s = traj.samples
+    grow = ax is None
     ax = _axes.axes(ax, figsize=_path_figsize(s))
     keys = [_paths(ax, traj, s.x, s.y, "com", "centre of mass", linewidth=1.5)]
     if hip and s.d > 0.0:
@@ -113,7 +114,7 @@ def trajectory(
     ax.set_ylabel("y (m)")
     found = [k for k in keys if k is not None]
     if legend and found:
-        _axes.place_legend(ax, ax.legend(handles=found, fontsize="small"))
+        _axes.place_legend(ax, ax.legend(handles=found, fontsize="small"), grow=grow)
     return ax
 
 
@@ -168,6 +169,7 @@ def pitch(
             "pitch needs a run of a pitching hopper (d > 0); with d = 0 the pitch is not "
             "part of the model and the samples hold θ = θ̇ = 0"
         )
+    grow = axes is None
     top, bottom = _pair(axes)
     s = traj.samples
     top.plot(s.t, s.theta, gid="theta")
@@ -183,8 +185,13 @@ def pitch(
     bottom.set_ylabel("θ̇ (rad/s)")
     bottom.set_xlabel("t (s)")
     if legend and _stance_intervals(traj):
-        for panel in (top, bottom):
-            _axes.place_legend(panel, panel.legend(fontsize="small"))
+        # The panels share their width and their key: where one goes outside, both do, and
+        # the figure widens once.
+        upper = top.legend(fontsize="small")
+        if _axes.place_legend(top, upper, grow=grow):
+            _axes.beside(bottom, bottom.legend(fontsize="small"))
+        elif _axes.place_legend(bottom, bottom.legend(fontsize="small"), grow=grow):
+            _axes.beside(top, upper)
     return top, bottom
 
 
@@ -252,12 +259,13 @@ def phase_portrait(
         raise InvalidParameterError(
             f"stride must be a stance of the run, 0 to {count - 1}; got {stride}"
         )
+    grow = ax is None
     ax = _axes.axes(ax)
     ax.plot(stance.zeta, stance.zeta_dot, label=label, gid="phase-portrait", **line)
     ax.set_xlabel("ζ (m)")
     ax.set_ylabel("ζ̇ (m/s)")
     if label is not None:
-        _axes.place_legend(ax, ax.legend())
+        _axes.place_legend(ax, ax.legend(), grow=grow)
     return ax
 
 
