@@ -22,14 +22,20 @@ OUT = Path(__file__).parent / "images" / "bifurcation-diagrams.png"
 
 def main() -> None:
     """Both panels of Figure 8, saved as a PNG."""
-    fig, (a, b) = plt.subplots(1, 2, figsize=(11, 4.2), layout="constrained")
+    fig, (a, b) = plt.subplots(1, 2, figsize=(11, 4.6), layout="constrained")
     linear = slipfast.Hopper(slipfast.LinearSpring(50.0), eta0=1.5, beta=0.8)
-    bifurcation_diagram(linear.bifurcation_diagram((6.0, 20.0), progress=False), ax=a)
+    bifurcation_diagram(linear.bifurcation_diagram((6.0, 20.0), progress=False), ax=a, legend=False)
     a.set_title("(a) linear spring, k = 50, β = 0.8", fontsize=10)
-    # η0 = 1.25, not the caption's 1.5 (SPEC §4.1).
+    # η0 = 1.25, as in Figures 10 and 11: the caption's 1.5 gives no saddle node at 3.95.
     air = slipfast.Hopper(slipfast.AirSpring(23.0), eta0=1.25, beta=1.25)
-    bifurcation_diagram(air.bifurcation_diagram((2.0, 12.0), progress=False), ax=b)
+    bifurcation_diagram(air.bifurcation_diagram((2.0, 12.0), progress=False), ax=b, legend=False)
     b.set_title("(b) air spring, c = 23, β = 1.25", fontsize=10)
+    # Both panels draw the same things: one key below them, hiding neither.
+    keys: dict[str, object] = {}
+    for ax in (a, b):
+        for handle, label in zip(*ax.get_legend_handles_labels(), strict=True):
+            keys.setdefault(label, handle)
+    fig.legend(list(keys.values()), list(keys), loc="outside lower center", ncols=len(keys))
     fig.suptitle(
         "Figure 8 by slipfast: gaits, their stability, saddle nodes, doublings and the gap"
     )
