@@ -352,7 +352,7 @@ def fig7(fig: Any, quick: bool) -> list[Comparison]:
             corrected=bool(chaos.any()), slip="Chaos for the linear spring",
         ))  # fmt: skip
     # The low-speed gaps at δ < 0 have no liftoff energy; they are not failures of (2.26).
-    low = h.return_map(0.8, np.linspace(-0.3, -0.01, 50)).status
+    low = np.asarray(h.return_map(0.8, np.linspace(-0.3, -0.01, 50)).status)
     empty = int(np.count_nonzero(low == Status.NO_LIFTOFF_ENERGY))
     out.append(Comparison(
         "§2.1.5, §3.1", "gaps at δ < 0 below v̄_SN (v̄ = 0.8)", "(2.26) fails",
@@ -365,11 +365,11 @@ def fig7(fig: Any, quick: bool) -> list[Comparison]:
     psi = h.sweep_angle(8.0, d)
     energy = 2 * h.g * h.eta0 * (np.sin(h.beta) - np.sin(h.beta + psi))
     printed = np.sin(d + PI - psi - 2 * h.beta) ** 2 >= energy / (8.0**2 + energy)
-    stumble = h.return_map(8.0, d).status == Status.STUMBLE
+    stumble = np.asarray(h.return_map(8.0, d).status) == Status.STUMBLE
     missed = int(np.count_nonzero(stumble & printed))
     out.append(Comparison(
         "(2.26)", "every stumble at v̄ = 8 violates (2.26)", "yes",
-        f"no: {missed} of {int(stumble.sum())} stumbles satisfy it", None, missed == 0,
+        f"no: {missed} of {int(np.count_nonzero(stumble))} stumbles satisfy it", None, missed == 0,
         note="downward liftoffs from below the touchdown height stumble", corrected=missed > 0,
         slip="Downward liftoff below the touchdown height",
     ))  # fmt: skip
