@@ -2,8 +2,8 @@
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
-from typing import Any
+from dataclasses import dataclass, field, fields
+from typing import Any, cast
 
 import numpy as np
 import numpy.typing as npt
@@ -13,9 +13,78 @@ from slipfast.status import Status
 FloatOrArray = float | npt.NDArray[np.float64]
 StatusOrArray = Status | npt.NDArray[np.int8]
 
+_NAMES = np.array([s.name for s in Status])
 
-@dataclass(frozen=True)
-class StanceResult:
+
+def status_names(status: Any) -> str | npt.NDArray[np.str_]:
+    """The names of status codes: a ``str`` for one status, else an array of the same shape.
+
+    A code that is no :class:`Status` (only a hand-made result has one) is named by its number.
+    """
+    if not isinstance(status, np.ndarray):
+        try:
+            return Status(status).name
+        except ValueError:
+            return str(status)
+    codes = status.astype(np.int64, copy=False).reshape(-1)
+    known = (codes >= 0) & (codes < _NAMES.size)
+    names: npt.NDArray[np.str_] = _NAMES[np.where(known, codes, 0)]
+    if not np.all(known):
+        names[~known] = codes[~known].astype(str)
+    return names.reshape(status.shape)
+
+
+def status_repr(status: Any) -> str:
+    """A status for a ``repr``, by name.
+
+    Arrays past numpy's print threshold (1000 elements by default) get a count per name
+    instead, so that a huge batch's ``repr`` stays short.
+    """
+    if not isinstance(status, np.ndarray):
+        return repr(status)
+    if status.size <= np.get_printoptions()["threshold"]:
+        names = np.asarray(status_names(status))
+        return np.array2string(names, separator=", ", formatter={"all": str})
+    # One comparison per code: no copy of the array wider than its bool mask.
+    counts = [(int(np.count_nonzero(status == s)), s.name) for s in Status]
+    other = status.size - sum(n for n, _ in counts)
+    parts = [f"{n:,} {name}" for n, name in counts if n]
+    if other:
+        parts.append(f"{other:,} with other codes")
+    return f"<shape {status.shape}: {', '.join(parts)}>"
+
+
+class ReadableStatus:
+    """The statuses of a result by name: :attr:`status_names`, and a ``repr`` that uses them.
+
+    A mixin of the (frozen) result dataclasses that have a ``status`` field, declared with
+    ``repr=False`` so that its ``__repr__`` is kept; fields that are None are left out.
+    """
+
+    status: Any
+
+    @property
+    def status_names(self) -> str | npt.NDArray[np.str_]:
+        """The status by name: ``"OK"``, ``"STUMBLE"``, ...
+
+        A ``str`` for a scalar result, a numpy array of ``str`` of the status's shape for a
+        batch.
+        """
+        return status_names(self.status)
+
+    def __repr__(self) -> str:
+        parts = []
+        for f in fields(cast(Any, self)):
+            value = getattr(self, f.name)
+            if not f.repr or (value is None and f.default is None):
+                continue
+            text = status_repr(value) if f.name == "status" else repr(value)
+            parts.append(f"{f.name}={text}")
+        return f"{type(self).__name__}({', '.join(parts)})"
+
+
+@dataclass(frozen=True, repr=False)
+class StanceResult(ReadableStatus):
     """The liftoff state of a stance, the stance map P_st of (2.18).
 
     Attributes
@@ -50,8 +119,8 @@ class StanceResult:
         return _ok(self.status)
 
 
-@dataclass(frozen=True)
-class MapResult:
+@dataclass(frozen=True, repr=False)
+class MapResult(ReadableStatus):
     """One touchdown-to-touchdown step of the return map P (2.20).
 
     Attributes
@@ -175,8 +244,8 @@ class FixedPoints:
         return int(self.delta.size)
 
 
-@dataclass(frozen=True)
-class LyapunovResult:
+@dataclass(frozen=True, repr=False)
+class LyapunovResult(ReadableStatus):
     """Lyapunov exponents (3.1) of the one-dimensional map, one per starting point.
 
     Attributes
@@ -207,7 +276,7 @@ class LyapunovResult:
         return bool(out) if out.ndim == 0 else out
 
     def to_dataset(self) -> Any:
-        """The exponents as labelled data (see :mod:`slipfast.labelled`).
+        """The exponents as an ``xarray.Dataset`` (see :mod:`slipfast.labelled`; needs xarray).
 
         Dimensions ``v`` (and ``delta0`` for a grid of starts); variables ``exponent``,
         ``iterations``, ``status``; attributes: the hopper, the stance, ``n_max``, ``tol``.
@@ -224,8 +293,8 @@ class LyapunovResult:
         return finish(coords, data, self.attrs)
 
 
-@dataclass(frozen=True)
-class Basins:
+@dataclass(frozen=True, repr=False)
+class Basins(ReadableStatus):
     """Where each start (v̄, δ0) goes under the return map (Figure 13).
 
     Attributes
@@ -254,7 +323,7 @@ class Basins:
     attrs: dict[str, Any] = field(default_factory=dict, repr=False, compare=False)
 
     def to_dataset(self) -> Any:
-        """The basins as labelled data (see :mod:`slipfast.labelled`).
+        """The basins as an ``xarray.Dataset`` (see :mod:`slipfast.labelled`; needs xarray).
 
         Dimensions ``v`` and ``delta0`` for a grid of starts; variables ``period``,
         ``status``, ``strides``, ``delta`` (the settled orbit's smallest δ); attributes: the
