@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import math
-import sys
 
 import numpy as np
 import pytest
@@ -114,15 +113,3 @@ def test_a_sheet_has_its_points_and_boundaries(tmp_path):
     np.testing.assert_array_equal(ds["g_tilde"], [0.1, 0.5])
     assert ds.attrs["stiffness"] == "k_tilde" and ds.attrs["beta"] == 1.25
     roundtrip(ds, tmp_path)
-
-
-def test_without_xarray_the_dictionary_form_is_returned(monkeypatch):
-    ly = FIG7.lyapunov(np.array([3.8, 3.9]), n_max=50, progress=False)
-    with_xr = ly.to_dataset()
-    monkeypatch.setitem(sys.modules, "xarray", None)
-    form = ly.to_dataset()
-    assert isinstance(form, dict) and set(form) == {"coords", "data_vars", "attrs", "dims"}
-    assert form["dims"] == {"v": 2}
-    np.testing.assert_array_equal(form["data_vars"]["exponent"]["data"], ly.exponent)
-    monkeypatch.undo()
-    xr.testing.assert_identical(xr.Dataset.from_dict(form), with_xr)

@@ -1,14 +1,15 @@
-"""Sweeps as labelled data: xarray Datasets, or their plain dictionary form without xarray.
+"""Sweeps as labelled data: xarray Datasets.
 
 Each sweep result (:class:`~slipfast.LyapunovResult`, :class:`~slipfast.Basins`,
 :class:`~slipfast.OrbitDiagram`, :class:`~slipfast.BifurcationDiagram`,
-:class:`~slipfast.Sheet`) has ``to_dataset()``. It builds the dictionary of
-``xarray.Dataset.to_dict(data="array")`` (``coords``, ``data_vars``, ``attrs``, ``dims``): named
-dimensions such as ``v``, ``delta0``, ``k_tilde``, ``g_tilde``, and attributes with the hopper's
-parameters, the stance model and the integrator's tolerances. With xarray installed that
-dictionary becomes an ``xarray.Dataset`` (``Dataset.from_dict``); without, the dictionary is
-returned. The data types are those netCDF-3 holds (no bool, no unsigned integers), so that
-``Dataset.to_netcdf`` round-trips with any engine, SciPy's included.
+:class:`~slipfast.Sheet`) has ``to_dataset()``, which needs xarray (``pip install
+'slipfast[xarray]'``; without it, ``to_dataset()`` raises ``ModuleNotFoundError`` saying so). It
+builds the dictionary of ``xarray.Dataset.to_dict(data="array")`` (``coords``, ``data_vars``,
+``attrs``, ``dims``): named dimensions such as ``v``, ``delta0``, ``k_tilde``, ``g_tilde``, and
+attributes with the hopper's parameters, the stance model and the integrator's tolerances, and
+makes it an ``xarray.Dataset`` (``Dataset.from_dict``). The data types are those netCDF-3 holds
+(no bool, no unsigned integers), so that ``Dataset.to_netcdf`` round-trips with any engine,
+SciPy's included.
 """
 
 from __future__ import annotations
@@ -119,14 +120,24 @@ def grid(
 def finish(
     coords: dict[str, Variable], data_vars: dict[str, Variable], attrs: Mapping[str, Any]
 ) -> Any:
-    """The Dataset of the dictionary form, or the dictionary itself without xarray."""
+    """The Dataset of the dictionary form.
+
+    Raises
+    ------
+    ModuleNotFoundError
+        Without xarray: one line saying how to install it.
+
+    """
+    try:
+        import xarray
+    except ImportError:
+        # A bare ImportError from deep inside would not say which extra to install.
+        raise ModuleNotFoundError(
+            "to_dataset needs xarray: pip install 'slipfast[xarray]'", name="xarray"
+        ) from None
     dims: dict[str, int] = {}
     for v in (*coords.values(), *data_vars.values()):
         for name, size in zip(v["dims"], np.shape(v["data"]), strict=True):
             dims[name] = size
     form = {"coords": coords, "data_vars": data_vars, "attrs": dict(attrs), "dims": dims}
-    try:
-        import xarray
-    except ImportError:
-        return form
     return xarray.Dataset.from_dict(form)
