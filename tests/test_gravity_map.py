@@ -77,7 +77,9 @@ def test_failures_have_their_statuses():
     assert fig4(k=5.0).return_map(3.0, 0.3, stance="gravity").status == Status.FALL
     steep = slipfast.Hopper(slipfast.LinearSpring(100.0), eta0=1.5, beta=1.4)
     assert steep.return_map(1.0, 1.35, stance="gravity").status == Status.REVERSAL
-    assert fig4().return_map(8.0, 1.2, stance="gravity").status == Status.TOUCHDOWN_OUT_OF_RANGE
+    assert fig4().return_map([8.0], 1.2, stance="gravity").status[0] == (
+        Status.TOUCHDOWN_OUT_OF_RANGE
+    )
     assert fig4().return_map(8.0, math.nan, stance="gravity").status == Status.NAN_INPUT
     # Stumbles: Figure 3(d)'s hopper (k = 100, η0 = 1.5, β = 1.25, v = 6) has a gap with
     # gravity in stance too.
@@ -129,6 +131,10 @@ def test_scalar_and_batch_paths_agree():
     deltas = [0.1, 0.3, 0.9, 1.3]
     batch = hopper.return_map(8.0, deltas, stance="gravity")
     for i, d in enumerate(deltas):
+        if batch.status[i] == Status.TOUCHDOWN_OUT_OF_RANGE:
+            with pytest.raises(slipfast.InvalidParameterError, match="delta must lie in"):
+                hopper.return_map(8.0, d, stance="gravity")
+            continue
         one = hopper.return_map(8.0, d, stance="gravity")
         assert int(one.status) == batch.status[i]
         for name in ["v", "delta", "v_lo", "delta_lo", "sweep"]:

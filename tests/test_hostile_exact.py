@@ -265,8 +265,8 @@ def touchdown_end(h, v, theta, omega, upper):
     inside = 0.0 if not upper else 0.5 * h.beta
     outside = h.beta + 0.5 if upper else -math.pi / 2
 
-    def enters(d):
-        return h.return_map(v, d, theta, omega).status != Status.TOUCHDOWN_OUT_OF_RANGE
+    def enters(d):  # a batch of one: a scalar call out of the range raises
+        return h.return_map(v, [d], theta, omega).status[0] != Status.TOUCHDOWN_OUT_OF_RANGE
 
     assert enters(inside) and not enters(outside)
     while True:

@@ -103,6 +103,9 @@ def test_batch_jacobians_equal_the_scalar_ones():
     batch = hopper.return_map(8.0, deltas, stance="gravity", derivative=True)
     assert batch.jacobian is not None and batch.jacobian.shape == (3, 2, 2)
     for i, d in enumerate(deltas):
+        if batch.status[i] == Status.TOUCHDOWN_OUT_OF_RANGE:  # a scalar call raises there
+            assert np.all(np.isnan(batch.jacobian[i]))
+            continue
         one = hopper.return_map(8.0, float(d), stance="gravity", derivative=True)
         if one.status == Status.OK:
             np.testing.assert_array_equal(one.jacobian, batch.jacobian[i])

@@ -237,6 +237,11 @@ def test_undefined_points_do_not_disturb_the_rest_of_a_batch():
     deltas = np.array([0.3, 1.3, np.nan, 0.9, -0.6, 0.5, 0.62])
     batch = hopper.return_map(6.0, deltas, derivative=True)
     for i, d in enumerate(deltas):
+        if batch.status[i] == Status.TOUCHDOWN_OUT_OF_RANGE:
+            # A point alone is a scalar call: it raises where the batch marks the point.
+            with pytest.raises(slipfast.InvalidParameterError, match="delta must lie in"):
+                hopper.return_map(6.0, float(d), derivative=True)
+            continue
         one = hopper.return_map(6.0, float(d), derivative=True)
         assert int(one.status) == batch.status[i]
         for name in ["v", "delta", "v_lo", "delta_lo", "sweep", "ddelta", "dsweep"]:

@@ -3,14 +3,19 @@
 from __future__ import annotations
 
 import math
+import re
 import sys
 
 import numpy as np
 import pytest
 
 import slipfast
+from slipfast import InvalidParameterError, Status
 
+FIG3 = slipfast.Hopper(slipfast.LinearSpring(100.0), eta0=1.5, beta=1.25)
 FIG7 = slipfast.Hopper(slipfast.LinearSpring(10.0), eta0=1.5, beta=math.pi / 4)
+# Figure 5(a)'s pitching body.
+FIG5A = slipfast.Hopper(slipfast.LinearSpring(100.0), eta0=1.5, beta=1.0, d=0.15, inertia=2.25e-4)
 
 # ---------------------------------------------------------------- to_dataset without xarray
 
@@ -42,3 +47,112 @@ def test_to_dataset_without_xarray_says_how_to_install_it(name, monkeypatch):
     text = str(info.value)
     assert text == "to_dataset needs xarray: pip install 'slipfast[xarray]'"
     assert info.value.name == "xarray" and info.value.__suppress_context__
+
+
+# ----------------------------------------------------------------- angles outside the range
+
+OPEN = "delta must lie in (β − π/2, β) = (-0.320796, 1.25) rad; got "
+CLOSED = "delta must lie in [β − π/2, β] = [-0.320796, 1.25] rad; got "
+SCALAR_CALLS = [
+    (lambda: FIG3.return_map(5.0, 20.0), OPEN + "20"),
+    (lambda: FIG3.return_map(5.0, 20.0, derivative=True), OPEN + "20"),
+    (lambda: FIG3.return_map(5.0, 20.0, stance="gravity"), OPEN + "20"),
+    (lambda: FIG3.return_map(5.0, 20.0, stance="gravity", derivative=True), OPEN + "20"),
+    (lambda: FIG3.stance_map(5.0, 20.0), OPEN + "20"),
+    (lambda: FIG3.stance_map(5.0, 20.0, stance="gravity"), OPEN + "20"),
+    (lambda: FIG3.simulate(5.0, 20.0), OPEN + "20"),
+    (lambda: FIG3.simulate(5.0, 20.0, stance="gravity"), OPEN + "20"),
+    # Scalar means every input 0-d: numpy numbers and 0-d arrays too.
+    (lambda: FIG3.return_map(np.float64(5.0), np.float64(20.0)), OPEN + "20"),
+    (lambda: FIG3.return_map(np.array(5.0), np.array(20.0), stance="gravity"), OPEN + "20"),
+    (lambda: FIG3.return_map(5, -1), OPEN + "-1"),
+    # The sweep's range is closed (Δψ is 0 at both ends), and a batch refuses it too.
+    (lambda: FIG3.sweep_angle(5.0, 20.0), CLOSED + "20"),
+    (lambda: FIG3.sweep_angle([5.0, 5.0], [0.3, 20.0]), CLOSED + "20"),
+    (lambda: FIG3.turning_point(5.0, -1.0), CLOSED + "-1"),
+    (lambda: FIG3.turning_point(np.array([5.0]), -1.0), CLOSED + "-1"),
+]
+
+
+@pytest.mark.parametrize(("call", "message"), SCALAR_CALLS)
+def test_a_scalar_call_outside_the_touchdown_range_states_the_range(call, message):
+    with pytest.raises(InvalidParameterError) as info:
+        call()
+    assert str(info.value) == message
+
+
+def test_a_bad_speed_keeps_its_message():
+    with pytest.raises(InvalidParameterError, match=r"^v must be"):
+        FIG3.sweep_angle(-5.0, 0.3)
+    with pytest.raises(InvalidParameterError, match=r"^v must be"):
+        FIG3.return_map(-5.0, 20.0)
+
+
+def test_the_ends_of_the_range_are_outside_it():
+    lo, hi = FIG3.touchdown_range
+    for end in (lo, hi):
+        with pytest.raises(InvalidParameterError, match="delta must lie in"):
+            FIG3.return_map(5.0, end)
+        assert FIG3.sweep_angle(5.0, end) == 0.0  # the closed range of the sweep
+
+
+def test_a_batch_marks_the_point_and_computes_the_rest():
+    for stance in ("gravity-free", "gravity"):
+        res = FIG3.return_map(5.0, [0.9, 20.0], stance=stance)
+        assert res.status.tolist() == [Status.OK, Status.TOUCHDOWN_OUT_OF_RANGE]
+        assert math.isnan(res.delta[1])
+        assert res.delta[0] == FIG3.return_map(5.0, 0.9, stance=stance).delta
+    one = FIG3.return_map([5.0], 20.0)  # shape (1,) is a batch
+    assert one.status.tolist() == [Status.TOUCHDOWN_OUT_OF_RANGE]
+    nan = FIG3.return_map(5.0, math.nan)  # NaN keeps its status in a scalar call
+    assert nan.status is Status.NAN_INPUT
+
+
+def test_a_run_that_later_lands_outside_the_range_ends_with_the_status():
+    # β = 0.5: the first step lands at δ ≈ 1.30 > β, where no stance begins.
+    run = slipfast.Hopper(slipfast.LinearSpring(100.0), eta0=1.5, beta=0.5).simulate(
+        2.0, -1.0, strides=3
+    )
+    assert run.status is Status.TOUCHDOWN_OUT_OF_RANGE and run.strides == 1
+    assert run.touchdown_delta[1] > 0.5
+
+
+INTERVAL = re.compile(r"\((-?[\d.]+(?:e-?\d+)?), (-?[\d.]+(?:e-?\d+)?)\)")
+
+
+@pytest.mark.parametrize("protocol", ["inertial", "body"])
+@pytest.mark.parametrize(
+    ("v", "theta", "omega"),
+    [(7.93, 0.0, 0.0), (3.0, 0.05, -0.5), (2.0, 0.3, 20.0), (1.0, -0.4, -30.0)],
+)
+def test_a_pitching_hopper_states_the_range_at_its_touchdown_state(protocol, v, theta, omega):
+    h = FIG5A.replace(protocol=protocol)
+    with pytest.raises(InvalidParameterError) as info:
+        h.return_map(v, 3.0, theta, omega)
+    text = str(info.value)
+    assert text.startswith("delta must lie in (") and text.endswith("; got 3")
+    assert f"at v = {v:g}, theta = {theta:g}, omega = {omega:g}" in text
+    pieces = [(float(a), float(b)) for a, b in INTERVAL.findall(text.split(" rad ")[0])]
+    assert pieces
+    # The stated ends (6 digits) are the core's: just inside a stance begins, just outside not.
+    e = 1e-5
+    for a, b in pieces:
+        inside = np.array([a + e, 0.5 * (a + b), b - e])
+        outside = np.array([a - e, b + e])
+        n_in, n_out = inside.size, outside.size
+        got_in = h.stance_map(np.full(n_in, v), inside, theta, omega).status
+        got_out = h.stance_map(np.full(n_out, v), outside, theta, omega).status
+        assert (got_in != Status.TOUCHDOWN_OUT_OF_RANGE).all(), (a, b, got_in)
+        assert (got_out == Status.TOUCHDOWN_OUT_OF_RANGE).all(), (a, b, got_out)
+
+
+def test_a_pitching_run_refuses_its_first_touchdown_the_same_way():
+    with pytest.raises(InvalidParameterError, match=r"delta must lie in \(-0.570796, 0.94"):
+        FIG5A.simulate(7.93, 1.2)
+
+
+def test_a_body_pitched_past_beta_is_told_the_leg_points_up():
+    body = FIG5A.replace(protocol="body")
+    with pytest.raises(InvalidParameterError, match=r"theta = 1.2 places the leg at β − θ = -0.2"):
+        body.return_map(7.93, 0.147, 1.2, 0.0)
+    assert body.return_map(7.93, 0.147, [1.2], 0.0).status[0] == Status.TOUCHDOWN_OUT_OF_RANGE

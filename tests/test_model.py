@@ -54,9 +54,9 @@ def hopper(**kw):
         (lambda: hopper().return_map(-2.0, 0.3), "v", "> 0"),
         (lambda: hopper().return_map(math.inf, 0.3), "v", "finite"),
         (lambda: hopper().return_map(5.0, math.inf), "delta", "finite"),
-        (lambda: hopper().sweep_angle(5.0, 1.3), "delta", "[beta - pi/2, beta]"),
+        (lambda: hopper().sweep_angle(5.0, 1.3), "delta", "[β − π/2, β] = [-0.320796, 1.25]"),
         (lambda: hopper().sweep_angle(0.0, 0.3), "v", "> 0"),
-        (lambda: hopper().turning_point(5.0, -1.0), "delta", "[beta - pi/2, beta]"),
+        (lambda: hopper().turning_point(5.0, -1.0), "delta", "[β − π/2, β] = [-0.320796, 1.25]"),
         (lambda: hopper().return_map(5.0, 0.3, n_threads=0), "n_threads", "positive"),
         (lambda: hopper().sweep_angle(5.0, 0.3, n_threads=-2), "n_threads", "positive"),
         (
@@ -141,8 +141,12 @@ def test_scalars_in_give_scalars_out():
 def test_the_scalar_fast_path_agrees_with_arrays_bit_for_bit():
     h = hopper()
     for v, d in [(5.0, 0.3), (6, 0.4), (5.0, 1.3), (5.0, math.nan), (1.75, 1.2), (0.8, -0.2)]:
-        one = h.return_map(v, d, derivative=True)
         arr = h.return_map(np.array([v], dtype=float), np.array([d]), derivative=True)
+        if arr.status[0] == Status.TOUCHDOWN_OUT_OF_RANGE:
+            with pytest.raises(InvalidParameterError, match="delta must lie in"):
+                h.return_map(v, d, derivative=True)
+            continue
+        one = h.return_map(v, d, derivative=True)
         assert int(one.status) == arr.status[0]
         for name in ["v", "delta", "v_lo", "delta_lo", "sweep", "ddelta", "dsweep"]:
             a, b = getattr(one, name), getattr(arr, name)[0]
@@ -237,7 +241,9 @@ def test_no_state_makes_the_map_panic_or_return_nan_without_status(
     try:
         res = h.return_map(v, delta, derivative=True)
     except InvalidParameterError:
-        assert (not math.isnan(v) and not _usable_speed(v, m)) or math.isinf(delta)
+        # A scalar call also raises where the touchdown enters no stance.
+        outside = not math.isnan(delta) and not beta - math.pi / 2 < delta < beta
+        assert (not math.isnan(v) and not _usable_speed(v, m)) or math.isinf(delta) or outside
         return
     if res.status == Status.OK:
         assert math.isfinite(res.delta) and res.v == v

@@ -44,12 +44,12 @@ def test_nan_in_a_batch_is_a_status_and_leaves_the_rest():
 
 def test_every_failure_has_its_status():
     h = body()
-    assert h.return_map(7.93, 1.2).status == Status.TOUCHDOWN_OUT_OF_RANGE
+    assert h.return_map([7.93], 1.2).status[0] == Status.TOUCHDOWN_OUT_OF_RANGE
     assert body(k=5.0).return_map(3.0, 0.3).status == Status.FALL
     assert body(beta=1.4).return_map(1.0, 1.35).status == Status.REVERSAL
     assert body(k=60.0, beta=1.1).return_map(6.0, 0.2).status == Status.STUMBLE
     # The body protocol with the body pitched past β: the leg points up, no touchdown.
-    assert body(protocol="body").return_map(7.93, 0.147, 1.2, 0.0).status == (
+    assert body(protocol="body").return_map(7.93, 0.147, [1.2], 0.0).status[0] == (
         Status.TOUCHDOWN_OUT_OF_RANGE
     )
 

@@ -69,9 +69,16 @@ def _margin(ref, params):
 def test_pitching_map_matches_scipy_dop853(case):
     params, state = case
     hopper = _hopper(*params)
-    ours = hopper.return_map(*state, **OURS)
     ref = scipy_pitch.return_map(*params, *state)
     assume(ref["status"] != NUMERICAL_FAILURE)
+    try:
+        ours = hopper.return_map(*state, **OURS)
+    except slipfast.InvalidParameterError:
+        # A scalar call whose touchdown enters no stance raises (a batch marks the point).
+        assert ref["status"] == Status.TOUCHDOWN_OUT_OF_RANGE
+        assert hopper.return_map(*([x] for x in state), **OURS).status[0] == ref["status"]
+        event("status TOUCHDOWN_OUT_OF_RANGE")
+        return
     event(f"status {Status(int(ours.status)).name}")
     if int(ours.status) != ref["status"]:
         # Only at a threshold: liftoff moving almost vertically, or a flight that grazes the

@@ -2,8 +2,10 @@
 
 from __future__ import annotations
 
+import contextlib
 import dataclasses
 import math
+from collections.abc import Iterator
 from typing import Any, Literal, TypeGuard, cast, overload
 
 import numpy as np
@@ -335,7 +337,13 @@ class Hopper:
 
     @property
     def touchdown_range(self) -> tuple[float, float]:
-        """The open interval (β − π/2, β) of touchdown angles δ in which a stance is entered."""
+        """The open interval (β − π/2, β) of touchdown angles δ in which a stance is entered.
+
+        That is the range for d = 0, in either stance model. A pitching body (d > 0) enters a
+        stance where the hip moves towards the foot and the centre of mass swings forward about
+        it, a range that also depends on v, θ and θ̇ (the error of a scalar map call outside it
+        states it); this one is its limit as d → 0.
+        """
         return (self.beta - math.pi / 2, self.beta)
 
     # ---------------------------------------------------------------- gravity-free stance
@@ -381,7 +389,8 @@ class Hopper:
             Touchdown speed, finite and > 0; a NaN speed gives NaN for that point.
         delta : float or array_like
             Touchdown angle below the horizontal, in the closed range [β − π/2, β]; at both
-            ends Δψ is its limit 0; NaN gives NaN. Broadcasts against ``v``.
+            ends Δψ is its limit 0; NaN gives NaN. Broadcasts against ``v``. An angle outside
+            the range raises, in a scalar call (``v`` and ``delta`` 0-d) as in a batch.
         derivative : bool, default False
             Also return the exact ∂Δψ/∂δ (forward-mode dual numbers through the turning-point
             solve and the quadrature).
@@ -398,23 +407,25 @@ class Hopper:
         Raises
         ------
         InvalidParameterError
-            If a speed is not finite and positive or an angle is outside [β − π/2, β], or the
-            inputs broadcast to more than 2^31 points.
+            If a speed is not finite and positive or an angle is outside [β − π/2, β] (the
+            message states the range's values), or the inputs broadcast to more than 2^31
+            points.
 
         """
         derivative = flag("derivative", derivative)
         if _is_scalar(v) and _is_scalar(delta):
             thread_count(n_threads)
             progress_flag(progress)
-            x, dx = self._core.sweep_angle_scalar(
-                real_parameter("v", v), real_parameter("delta", delta), derivative
-            )
+            vs, ds = real_parameter("v", v), real_parameter("delta", delta)
+            with self._closed_range(ds):
+                x, dx = self._core.sweep_angle_scalar(vs, ds, derivative)
             return (x, dx) if derivative else x
         progress_flag(progress)
         shape, scalar, (vf, df) = broadcast_points(v=v, delta=delta)
-        values, derivs = self._core.sweep_angle(
-            vf, df, derivative, thread_count(n_threads), progress_callback(progress, vf.size)
-        )
+        with self._closed_range(df):
+            values, derivs = self._core.sweep_angle(
+                vf, df, derivative, thread_count(n_threads), progress_callback(progress, vf.size)
+            )
         out = _shape(values, shape, scalar)
         if derivs is not None:
             return out, _shape(derivs, shape, scalar)
@@ -436,15 +447,36 @@ class Hopper:
         if _is_scalar(v) and _is_scalar(delta):
             thread_count(n_threads)
             progress_flag(progress)
-            return self._core.turning_point_scalar(
-                real_parameter("v", v), real_parameter("delta", delta)
-            )
+            vs, ds = real_parameter("v", v), real_parameter("delta", delta)
+            with self._closed_range(ds):
+                return self._core.turning_point_scalar(vs, ds)
         progress_flag(progress)
         shape, scalar, (vf, df) = broadcast_points(v=v, delta=delta)
-        values = self._core.turning_point(
-            vf, df, thread_count(n_threads), progress_callback(progress, vf.size)
-        )
+        with self._closed_range(df):
+            values = self._core.turning_point(
+                vf, df, thread_count(n_threads), progress_callback(progress, vf.size)
+            )
         return _shape(values, shape, scalar)
+
+    @contextlib.contextmanager
+    def _closed_range(self, delta: float | npt.NDArray[np.float64]) -> Iterator[None]:
+        """Restate the core's refusal of an angle outside [β − π/2, β] with the range's values.
+
+        Where an angle is outside the range (NaN is not: it gives NaN) the error names it with
+        the range; any other error of the core (a bad speed) stands.
+        """
+        try:
+            yield
+        except InvalidParameterError:
+            d = np.asarray(delta, dtype=np.float64)
+            lo, hi = self.touchdown_range
+            outside = ~np.isnan(d) & ~((d >= lo) & (d <= hi))
+            if not np.any(outside):
+                raise
+            bad = float(d[outside].flat[0])
+            raise InvalidParameterError(
+                f"delta must lie in [β − π/2, β] = [{show(lo)}, {show(hi)}] rad; got {show(bad)}"
+            ) from None
 
     @property
     def pitching(self) -> bool:
@@ -469,7 +501,11 @@ class Hopper:
     ) -> StanceResult:
         """The stance map: touchdown (v, δ) to liftoff (v_LO, δ_LO), (2.18) or (2.6).
 
-        Arguments as for :meth:`return_map`.
+        Arguments, defaults and errors as for :meth:`return_map`: the integrator of
+        ``stance="gravity"`` is by default ``method="dop853"`` (Dormand–Prince 8(5,3)) with
+        ``rtol=1e-10``, ``atol=1e-12``, ``max_steps=100000``. A scalar call (every state input
+        0-d) whose touchdown enters no stance raises ``InvalidParameterError`` stating the
+        touchdown range; a batch marks the point ``Status.TOUCHDOWN_OUT_OF_RANGE``.
         """
         r = self._evaluate(
             "stance",
@@ -502,15 +538,24 @@ class Hopper:
     ) -> MapResult:
         """The touchdown-to-touchdown return map P.
 
+        A call is *scalar* when every state input (``v``, ``delta``, and ``theta``, ``omega``
+        when given) is 0-d: a Python or numpy number or a 0-d array. It returns scalars, and
+        raises ``InvalidParameterError`` stating the range when its touchdown enters no stance.
+        Any input with a dimension (even of length 1) makes a *batch*, where such a point is
+        NaN with ``Status.TOUCHDOWN_OUT_OF_RANGE`` and the rest is computed.
+
         Parameters
         ----------
         v : float or array_like
             Touchdown speed of the centre of mass, finite and > 0 (NaN gives
             ``Status.NAN_INPUT``).
         delta : float or array_like
-            Touchdown angle δ below the horizontal, finite (NaN gives ``Status.NAN_INPUT``;
-            outside (β − π/2, β), ``Status.TOUCHDOWN_OUT_OF_RANGE``). Broadcasts against ``v``;
-            at most 2^31 points per call (an empty batch gives empty results).
+            Touchdown angle δ below the horizontal, finite (NaN gives ``Status.NAN_INPUT``). A
+            stance is entered for δ in the touchdown range, (β − π/2, β) for d = 0 (see
+            :attr:`touchdown_range`); for a pitching hopper the range, where the leg is
+            compressed and the body swings forward over the foot, also depends on v, θ and θ̇.
+            Broadcasts against ``v``; at most 2^31 points per call (an empty batch gives empty
+            results).
         theta, omega : float or array_like, optional
             Pitch angle θ (counter-clockwise) and pitch rate θ̇ at touchdown, for a pitching
             hopper (d > 0) only; default 0. Broadcast against ``v``.
@@ -551,7 +596,8 @@ class Hopper:
         Raises
         ------
         InvalidParameterError
-            For a speed that is not finite and positive, an infinite angle, an unknown
+            For a speed that is not finite and positive, an infinite angle, a scalar call's
+            angle outside the touchdown range (the message states the range), an unknown
             ``stance``, bad tolerances, the gravity-free stance for d > 0, ``theta`` or
             ``omega`` for d = 0, or inputs that broadcast to more than 2^31 points.
         IntegrationError
@@ -1567,7 +1613,9 @@ class Hopper:
         Parameters
         ----------
         v, delta : float
-            Touchdown speed (finite, > 0) and angle below the horizontal (finite).
+            Touchdown speed (finite, > 0) and angle below the horizontal (finite), in the
+            touchdown range (see :meth:`return_map`): a first touchdown that enters no stance
+            raises, while a later one ends the run with ``Status.TOUCHDOWN_OUT_OF_RANGE``.
         theta, omega : float, optional
             Touchdown pitch angle and rate, for a pitching hopper (d > 0); default 0.
         strides : int, default 1
@@ -1592,8 +1640,8 @@ class Hopper:
         Raises
         ------
         InvalidParameterError
-            For bad inputs, ``theta``/``omega`` with d = 0, or the gravity-free stance with
-            d > 0.
+            For bad inputs, a first touchdown outside the touchdown range (the message states
+            the range), ``theta``/``omega`` with d = 0, or the gravity-free stance with d > 0.
 
         Examples
         --------
@@ -1623,7 +1671,48 @@ class Hopper:
             points,
             *_integrator(rtol, atol, max_steps, method),
         )
-        return trajectory_from_core(raw, self.d)
+        run = trajectory_from_core(raw, self.d)
+        if run.status is Status.TOUCHDOWN_OUT_OF_RANGE and len(run.events) == 0:
+            # The first touchdown entered no stance: the arguments, not the run, are at fault.
+            raise self._out_of_range(v, delta, theta, omega)
+        return run
+
+    def _out_of_range(
+        self, v: Any, delta: Any, theta: Any = None, omega: Any = None
+    ) -> InvalidParameterError:
+        """The error of a scalar call whose touchdown (v, δ, θ, θ̇) enters no stance.
+
+        It states the range of δ that would: (β − π/2, β) for d = 0, and for a pitching body
+        the angles at which the hip moves towards the foot and the centre of mass swings
+        forward about it, at this v, θ and θ̇ (see :func:`_pitch_touchdown_intervals`).
+        """
+        got = show(float(delta))
+        if not self.pitching:
+            lo, hi = self.touchdown_range
+            return InvalidParameterError(
+                f"delta must lie in (β − π/2, β) = ({show(lo)}, {show(hi)}) rad; got {got}"
+            )
+        th = 0.0 if theta is None else float(theta)
+        om = 0.0 if omega is None else float(omega)
+        at = f"at v = {show(float(v))}, theta = {show(th)}, omega = {show(om)}"
+        leg = self.beta - th if self.protocol == "body" else self.beta
+        if not math.sin(leg) > 0.0:
+            return InvalidParameterError(
+                f"theta = {show(th)} places the leg at β − θ = {show(leg)} rad from the ground "
+                "(the body protocol), pointing up from the hip: no touchdown angle starts a "
+                "stance; sin(β − θ) must be > 0"
+            )
+        pieces = _pitch_touchdown_intervals(self.eta0, self.d, leg, float(v), th, om)
+        if not pieces:
+            return InvalidParameterError(
+                f"no touchdown angle delta starts a stance {at}: the hip moves away from the "
+                "foot or the body swings backwards about it; got delta = " + got
+            )
+        ranges = " or ".join(f"({show(a)}, {show(b)})" for a, b in pieces)
+        return InvalidParameterError(
+            f"delta must lie in {ranges} rad {at}, where the leg is compressed and the body "
+            f"swings forward over the foot; got {got}"
+        )
 
     def _stance(self, stance: str | None) -> Stance:
         """The stance model asked for, or the hopper's default.
@@ -1646,7 +1735,27 @@ class Hopper:
         n_threads: int | None,
         progress: bool | None,
     ) -> dict[str, Any]:
-        """Run one of the core's maps; scalars for scalar inputs, arrays otherwise."""
+        """Run one of the core's maps; scalars for scalar inputs, arrays otherwise.
+
+        A scalar call whose touchdown enters no stance raises (a batch marks the point).
+        """
+        out = self._evaluate_any(stage, state, stance, derivative, tolerances, n_threads, progress)
+        if out["status"] is Status.TOUCHDOWN_OUT_OF_RANGE:  # a Status, not an array: scalar
+            v, delta, theta, omega = state
+            raise self._out_of_range(v, delta, theta, omega)
+        return out
+
+    def _evaluate_any(
+        self,
+        stage: str,
+        state: tuple[ArrayLike, ArrayLike, ArrayLike | None, ArrayLike | None],
+        stance: str | None,
+        derivative: bool,
+        tolerances: tuple[float, float, int, str],
+        n_threads: int | None,
+        progress: bool | None,
+    ) -> dict[str, Any]:
+        """:meth:`_evaluate` without the scalar call's check of the touchdown range."""
         stance = self._stance(stance)
         threads = thread_count(n_threads)
         derivative = flag("derivative", derivative)
@@ -1758,6 +1867,42 @@ class Hopper:
             dl = raw["dliftoff"].reshape((*shape, 3, dim))
             out.update(jacobian=j, ddelta=j[..., 1, 1], dsweep=dl[..., 2, 1])
         return out
+
+
+def _pitch_touchdown_intervals(
+    eta0: float, d: float, leg: float, v: float, theta: float, omega: float
+) -> list[tuple[float, float]]:
+    """The touchdown angles δ in (leg − π, leg + π) at which a pitching body enters a stance.
+
+    The leg is placed at ``leg`` from the ground (β, or β − θ for the body protocol), the hip
+    at η0 (−cos leg, sin leg) from the foot and the centre of mass d below the hip along the
+    body. A stance starts where the hip moves towards the foot, v cos(leg − δ) > d θ̇
+    cos(leg + θ), and the centre of mass swings forward about it, η0 sin(leg − δ) >
+    d cos(θ + δ). In u = leg − δ the first is an arc about u = 0 and the second the half
+    circle (α, α + π) with tan α = d cos(leg + θ) / (η0 − d sin(leg + θ)); for d = 0 their
+    intersection is δ ∈ (β − π/2, β). The core decides each touchdown; this only states the
+    range in messages.
+    """
+    ratio = d * omega * math.cos(leg + theta) / v
+    if ratio >= 1.0:
+        return []
+    half = math.pi if ratio < -1.0 else math.acos(ratio)
+    alpha = math.atan2(d * math.cos(leg + theta), eta0 - d * math.sin(leg + theta))
+    # The half circle within (−π, π]: one piece, or two where it wraps past π.
+    if alpha <= 0.0:
+        swings = [(alpha, alpha + math.pi)]
+    else:
+        swings = [(alpha, math.pi), (-math.pi, alpha - math.pi)]
+    pieces = []
+    for lo, hi in swings:
+        a, b = max(lo, -half), min(hi, half)
+        if a < b:
+            pieces.append((leg - b, leg - a))
+    pieces.sort()
+    # Pieces at both ends of the window are one interval across δ = leg ± π.
+    if len(pieces) == 2 and pieces[0][0] == leg - math.pi and pieces[1][1] == leg + math.pi:
+        pieces = [(pieces[1][0] - 2.0 * math.pi, pieces[0][1])]
+    return pieces
 
 
 def _scale(length: float, ratio: float, numerator: float, mass: float, over: float = 1.0) -> float:
