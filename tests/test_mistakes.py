@@ -11,6 +11,7 @@ import pytest
 
 import slipfast
 from slipfast import InvalidParameterError, Status
+from slipfast.cli import main as cli
 
 FIG3 = slipfast.Hopper(slipfast.LinearSpring(100.0), eta0=1.5, beta=1.25)
 FIG7 = slipfast.Hopper(slipfast.LinearSpring(10.0), eta0=1.5, beta=math.pi / 4)
@@ -156,3 +157,88 @@ def test_a_body_pitched_past_beta_is_told_the_leg_points_up():
     with pytest.raises(InvalidParameterError, match=r"theta = 1.2 places the leg at β − θ = -0.2"):
         body.return_map(7.93, 0.147, 1.2, 0.0)
     assert body.return_map(7.93, 0.147, [1.2], 0.0).status[0] == Status.TOUCHDOWN_OUT_OF_RANGE
+
+
+# ------------------------------------------------------------------ unknown parameter names
+
+LINEAR_NAMES = "'v', 'beta', 'eta0', 'm', 'g', 'k'"
+
+
+@pytest.mark.parametrize(
+    "call",
+    [
+        # Every other argument is wrong too: the name is reported first.
+        lambda h: h.branch(0.3, 8.0, (10.0, 6.0), parameter="bogus", stance="nope"),
+        lambda h: h.branch(0.3, 8.0, (6.0, 10.0), parameter="bogus", v=-1.0, max_points=0),
+        lambda h: h.bifurcation_diagram((10.0, 6.0), parameter="bogus", stance="nope"),
+        lambda h: h.bifurcation_diagram((6.0, 10.0), parameter="bogus", seeds=0),
+        lambda h: h.branch(0.3, 8.0, (6.0, 10.0), parameter="c", v=9.0),  # an air spring's
+    ],
+)
+def test_an_unknown_parameter_is_reported_first_with_the_valid_names(call):
+    with pytest.raises(InvalidParameterError) as info:
+        call(FIG3)
+    assert str(info.value).startswith(f"parameter must be one of {LINEAR_NAMES} ")
+
+
+def test_the_valid_names_are_the_hoppers():
+    air = slipfast.Hopper(slipfast.AirSpring(0.05), eta0=1.5, beta=1.25)
+    with pytest.raises(InvalidParameterError, match=r"'g', 'c' for this hopper \(AirSpring\)"):
+        air.branch(0.3, 8.0, (6.0, 10.0), parameter="k", v=9.0)
+    # A pitching hopper also continues in the energy; its diagram is refused after the name.
+    with pytest.raises(InvalidParameterError, match="one of 'v', 'energy', 'beta'"):
+        FIG5A.bifurcation_diagram((1.0, 2.0), parameter="q")
+    with pytest.raises(InvalidParameterError, match="not available"):
+        FIG5A.bifurcation_diagram((1.0, 2.0), parameter="energy")
+    with pytest.raises(InvalidParameterError, match="energy' is for a pitching hopper"):
+        FIG3.bifurcation_diagram((1.0, 2.0), parameter="energy", stance="nope")
+    # A formula's own parameters are names to follow a branch in.
+    law = slipfast.CustomSpring("k/2*(eta0 - eta)^2", k=50.0)
+    custom = slipfast.Hopper(law, eta0=1.5, beta=0.8)
+    delta = custom.fixed_points(9.0).delta[0]
+    b = custom.branch(delta, 50.0, (45.0, 55.0), parameter="k", v=9.0)
+    assert b.parameter == "k" and len(b.p) > 2
+    with pytest.raises(InvalidParameterError, match=r"'g', 'k' for this hopper \(CustomSpring\)"):
+        custom.branch(delta, 50.0, (45.0, 55.0), parameter="a", v=9.0)
+
+
+def test_the_command_line_reports_the_unknown_name_first(capsys):
+    code = cli(["bifurcation", "--range", "4", "1", "--parameter", "q"])
+    assert code == 2
+    err = capsys.readouterr().err
+    assert f"parameter must be one of {LINEAR_NAMES}" in err and "range" not in err
+
+
+# ------------------------------------------------------------------- d > 0 without inertia
+
+REQUIRED = "inertia is required when d > 0"
+
+
+def test_a_pitching_hopper_without_inertia_is_told_it_is_required(capsys):
+    calls = [
+        lambda: slipfast.Hopper(slipfast.LinearSpring(100.0), eta0=1.5, beta=1.0, d=0.15),
+        lambda: FIG3.replace(d=0.15),
+    ]
+    for call in calls:
+        with pytest.raises(InvalidParameterError) as info:
+            call()
+        assert str(info.value).startswith(REQUIRED) and "nan" not in str(info.value).lower()
+    with pytest.raises(InvalidParameterError) as info:
+        slipfast.Hopper.from_groups(k_tilde=2.0, g_tilde=0.2, beta=1.25, d_tilde=0.1)
+    assert str(info.value).startswith("inertia_tilde is required when d_tilde > 0")
+    assert cli(["map", "--d", "0.1", "--delta", "0.3"]) == 2
+    assert REQUIRED in capsys.readouterr().err
+
+
+def test_the_other_parameters_are_still_checked_first():
+    law = slipfast.LinearSpring(100.0)
+    for bad, name in [(dict(m=-1.0), "m"), (dict(beta=2.0), "beta"), (dict(g=-1.0), "g")]:
+        kw = {"eta0": 1.5, "beta": 1.0, "d": 0.15, **bad}
+        with pytest.raises(InvalidParameterError, match=f"^{name} must be"):
+            slipfast.Hopper(law, **kw)
+    with pytest.raises(InvalidParameterError, match=r"^protocol must be"):
+        slipfast.Hopper(law, eta0=1.5, beta=1.0, d=0.15, protocol="sideways")
+    with pytest.raises(InvalidParameterError, match=r"^d must be"):
+        slipfast.Hopper(law, eta0=1.5, beta=1.0, d=math.inf)
+    with pytest.raises(InvalidParameterError, match=r"^inertia must be finite and > 0; got nan"):
+        slipfast.Hopper(law, eta0=1.5, beta=1.0, d=0.15, inertia=math.nan)

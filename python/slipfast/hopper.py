@@ -189,6 +189,15 @@ class Hopper:
             "d": real_parameter("d", d),
         }
         inertia_f = None if inertia is None else real_parameter("inertia", inertia)
+        d_f = values["d"]
+        if inertia_f is None and math.isfinite(d_f) and d_f > 0.0:
+            # The other parameters first, as the core orders its checks (d = 0 needs no I).
+            m_, eta0_, beta_, g_ = (values[k] for k in ("m", "eta0", "beta", "g"))
+            _ext.Hopper(spring._core, m_, eta0_, beta_, g_, 0.0, None, protocol)
+            raise InvalidParameterError(
+                "inertia is required when d > 0: give the body's moment of inertia about its "
+                f"centre of mass (finite and > 0); got d = {show(d_f)} and no inertia"
+            )
         core = _ext.Hopper(
             spring._core,
             values["m"],
@@ -317,14 +326,14 @@ class Hopper:
             c = real_parameter("c_tilde", c_tilde)
             spring = AirSpringLLS(c) if air_lls else AirSpring(c)
         inertia = None if inertia_tilde is None else real_parameter("inertia_tilde", inertia_tilde)
-        return unit_hopper(
-            spring,
-            g=real_parameter("g_tilde", g_tilde),
-            beta=beta,
-            d=real_parameter("d_tilde", d_tilde),
-            inertia=inertia,
-            protocol=protocol,
-        )
+        g, d = real_parameter("g_tilde", g_tilde), real_parameter("d_tilde", d_tilde)
+        if inertia is None and math.isfinite(d) and d > 0.0:
+            unit_hopper(spring, g=g, beta=beta, protocol=protocol)  # the other groups first
+            raise InvalidParameterError(
+                "inertia_tilde is required when d_tilde > 0: give Ĩ = I/(m η0²) (finite and "
+                f"> 0); got d_tilde = {show(d)} and no inertia_tilde"
+            )
+        return unit_hopper(spring, g=g, beta=beta, d=d, inertia=inertia, protocol=protocol)
 
     def groups(self, v0: float) -> Groups:
         """The nondimensional groups (k̃ or c̃, g̃, β, Ĩ, d̃, γ) at characteristic speed ``v0``.
@@ -1374,7 +1383,9 @@ class Hopper:
             The parameter's range (p_min, p_max); a range of speeds obeys the rule for ``v``.
         parameter : str, default "v"
             ``"v"`` (the speed), ``"beta"``, ``"eta0"``, ``"m"``, ``"g"``, or the spring law's
-            constant (``"k"``, ``"c"``); for a pitching hopper also ``"energy"``.
+            constant (``"k"``, ``"c"``, a ``CustomSpring``'s parameters); for a pitching
+            hopper also ``"energy"``. Any other name is refused before the other arguments are
+            checked, with the names this hopper takes.
         v : float, optional
             The speed, required unless ``parameter`` is ``"v"`` or ``"energy"``: finite and > 0
             with m v² in [1e-300, 1e300] (over the whole range of ``"m"``).
@@ -1407,6 +1418,7 @@ class Hopper:
         ('touchdown-range', 10.606602)
 
         """
+        self._parameter_name(parameter)
         stance = self._stance(stance)
         lo_hi = value_range("range", range)
         name, v_at = self._continuation_parameter(parameter, v, lo_hi)
@@ -1433,10 +1445,6 @@ class Hopper:
                 *_integrator(rtol, atol, max_steps, method),
             )
             return pitching_branch_from_core(name, pitch_raw)
-        if name == "energy":
-            raise InvalidParameterError(
-                "parameter='energy' is for a pitching hopper; a point mass's energy is its speed"
-            )
         raw = self._core.branch(
             name,
             v_at,
@@ -1510,6 +1518,7 @@ class Hopper:
         (1, [8.139])
 
         """
+        self._parameter_name(parameter)
         stance = self._stance(stance)
         if self.pitching:
             raise InvalidParameterError(
@@ -1542,6 +1551,33 @@ class Hopper:
         if name != "v":
             attrs["v"] = float(v_at)
         return dataclasses.replace(diagram_from_core(name, lo_hi, raw), attrs=attrs)
+
+    def _parameter_names(self) -> tuple[str, ...]:
+        """The names a branch of this hopper's gaits can be followed in (``parameter=``)."""
+        law = self.spring
+        constants: tuple[str, ...] = ()
+        if isinstance(law, LinearSpring):
+            constants = ("k",)
+        elif isinstance(law, AirSpring | AirSpringLLS):
+            constants = ("c",)
+        elif isinstance(law, CustomSpring):
+            constants = tuple(law.parameters)
+        return ("v", *(("energy",) if self.pitching else ()), "beta", "eta0", "m", "g", *constants)
+
+    def _parameter_name(self, parameter: Any) -> str:
+        """``parameter``, checked before anything else: a misspelt name is the likeliest slip."""
+        name = text("parameter", parameter)
+        if name == "energy" and not self.pitching:
+            raise InvalidParameterError(
+                "parameter='energy' is for a pitching hopper; a point mass's energy is its speed"
+            )
+        names = self._parameter_names()
+        if name not in names:
+            raise InvalidParameterError(
+                f"parameter must be one of {', '.join(repr(n) for n in names)} for this hopper "
+                f"({type(self.spring).__name__}); got {show(name)}"
+            )
+        return name
 
     def _continuation_parameter(
         self, parameter: Any, v: Any, lo_hi: tuple[float, float]
