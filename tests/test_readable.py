@@ -1,4 +1,4 @@
-"""What a new user reads: statuses by name, each status explained."""
+"""What a new user reads: statuses by name, each status explained, the integrator's default."""
 
 from __future__ import annotations
 
@@ -138,3 +138,35 @@ def test_sphinx_autodoc_shows_each_members_description(tmp_path):
         entries = re.findall(entry, text, re.M | re.S)
         # The text builder writes ``literals`` in double quotes.
         assert entries and _flat(entries[-1]) == member.__doc__.replace("``", '"'), member
+
+
+# ------------------------------------------------------------ the integrator's default method
+
+
+def _methods_with_a_method_argument():
+    out = []
+    for name, member in vars(slipfast.Hopper).items():
+        if callable(member) and not name.startswith("_"):
+            if "method" in inspect.signature(member).parameters:
+                out.append(name)
+    return out
+
+
+def test_every_method_says_dop853_is_the_default():
+    names = _methods_with_a_method_argument()
+    assert {"return_map", "stance_map", "simulate", "basins", "branch"} <= set(names)
+    for name in names:
+        member = getattr(slipfast.Hopper, name)
+        assert inspect.signature(member).parameters["method"].default == "dop853", name
+        if name == "fixed_points":
+            continue  # its docstring is being rewritten for d > 0 elsewhere
+        doc = " ".join(inspect.getdoc(member).split())
+        said = re.search(r"default[^.;]{0,80}\"dop853\"|\"dop853\"[^.;]{0,40}default", doc)
+        assert said and "Dormand–Prince 8(5,3)" in doc, name
+
+
+def test_help_of_the_return_map_names_dop853_as_the_default_integrator():
+    doc = " ".join(pydoc.render_doc(slipfast.Hopper.return_map, renderer=pydoc.plaintext).split())
+    assert 'by default Dormand–Prince 8(5,3), "dop853"' in doc
+    # 5(4) is the alternative only, not what "gravity" integrates with.
+    assert "Dormand–Prince 5(4) with event location" not in doc

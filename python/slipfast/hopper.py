@@ -572,8 +572,9 @@ class Hopper:
             The stance model; default "gravity-free" for d = 0 and "gravity" for a pitching
             hopper (the only model there). "gravity-free" is the mixed approximation of section
             2.1, the map (2.20): gravity in the flight and the liftoff speed, not in the sweep.
-            "gravity" integrates the stance, (2.6) for d = 0 and (2.4) for d > 0, by adaptive
-            Dormand–Prince 5(4) with event location; the flight (2.5) is closed-form.
+            "gravity" integrates the stance, (2.6) for d = 0 and (2.4) for d > 0, by an adaptive
+            Runge–Kutta method with event location (``method``: by default Dormand–Prince
+            8(5,3), "dop853"); the flight (2.5) is closed-form.
         derivative : bool, default False
             Also return exact derivatives: dδ_{n+1}/dδ_n and ∂Δψ/∂δ_n, and for
             ``stance="gravity"`` the whole Jacobian of the map (variational equations with
@@ -941,7 +942,9 @@ class Hopper:
             Stride bound (1 to 2^32 − 1), longest period looked for (1 to 64), settling
             tolerance on δ.
         stance, rtol, atol, max_steps, method, n_threads, progress
-            As for :meth:`return_map`.
+            As for :meth:`return_map`: the integrator of ``stance="gravity"`` is by default
+            ``method="dop853"`` (Dormand–Prince 8(5,3)) with ``rtol=1e-10``, ``atol=1e-12``,
+            ``max_steps=100000``.
 
         Returns
         -------
@@ -994,8 +997,9 @@ class Hopper:
 
         λ_K = (1/K) Σ ln |dP₂/dδ(δ_i)| along the orbit of ``delta0``, with the exact derivative;
         the sum stops at the first K with |λ_K − λ_{K−1}| < ``tol`` (K < ``n_max``), or runs all
-        ``n_max`` iterations with ``full=True`` (SPEC §5: the rule can stop early by
-        coincidence, so K is returned with every exponent). Orbits are computed in parallel.
+        ``n_max`` iterations with ``full=True`` (the rule can stop early by coincidence, with
+        |λ_K − λ_{K−1}| small at a K of a few hundred while the exponent is far from converged,
+        so K is returned with every exponent). Orbits are computed in parallel.
 
         Parameters
         ----------
@@ -1009,7 +1013,9 @@ class Hopper:
         full : bool, default False
             Run all ``n_max`` iterations.
         stance, rtol, atol, max_steps, method, n_threads, progress
-            As for :meth:`return_map`.
+            As for :meth:`return_map`: the integrator of ``stance="gravity"`` is by default
+            ``method="dop853"`` (Dormand–Prince 8(5,3)) with ``rtol=1e-10``, ``atol=1e-12``,
+            ``max_steps=100000``.
 
         Returns
         -------
@@ -1083,7 +1089,9 @@ class Hopper:
             Strides discarded (0 to 10^12), then kept (1 to 10^8, with
             ``len(v) * keep`` at most 10^8: split longer sweeps into several calls).
         stance, rtol, atol, max_steps, method, n_threads, progress
-            As for :meth:`return_map`.
+            As for :meth:`return_map`: the integrator of ``stance="gravity"`` is by default
+            ``method="dop853"`` (Dormand–Prince 8(5,3)) with ``rtol=1e-10``, ``atol=1e-12``,
+            ``max_steps=100000``.
 
         Returns
         -------
@@ -1160,9 +1168,12 @@ class Hopper:
             None when ``energy`` is given.
         period : int
             The least period n, in [1, 64].
-        energy, stance, grid, guess, rtol, atol, max_steps, method, n_threads, progress
+        energy, stance, grid, guess, n_threads, progress
             As for :meth:`fixed_points`; for d = 0 the search grid has ``grid * period`` points,
             at most 10^7.
+        rtol, atol, max_steps, method : default 1e-10, 1e-12, 100000, "dop853"
+            Integrator settings for ``stance="gravity"``, as for :meth:`return_map`; the
+            default method is Dormand–Prince 8(5,3).
 
         Returns
         -------
@@ -1264,8 +1275,9 @@ class Hopper:
             Geometric steps of the scan, 1 to 10^6.
         grid : int, optional
             The fixed-point search grid, as for :meth:`fixed_points`.
-        rtol, atol, max_steps, method
-            Integrator settings for ``stance="gravity"``, as for :meth:`return_map`.
+        rtol, atol, max_steps, method : default 1e-10, 1e-12, 100000, "dop853"
+            Integrator settings for ``stance="gravity"``, as for :meth:`return_map`; the
+            default method is Dormand–Prince 8(5,3).
 
         Returns
         -------
@@ -1308,10 +1320,11 @@ class Hopper:
         gap is the "second critical speed" of section 2.1.5, and the stumbles of slower hoppers
         (below v̄_SN, where no gait exists; with gravity in stance they cover much of the touchdown
         range) are not it. The default v_max is 20 times :meth:`natural_speed`. Points where the
-        liftoff energy is insufficient (``Status.NO_LIFTOFF_ENERGY``, SPEC §4.7) are not part of the
-        gap.
+        liftoff energy is insufficient (``Status.NO_LIFTOFF_ENERGY``: the paper's "gaps" below
+        v̄_SN at δ < 0, see docs/paper-notes.md) are not part of the gap.
 
-        Arguments as for :meth:`saddle_node_speed`.
+        Arguments as for :meth:`saddle_node_speed` (the integrator of ``stance="gravity"`` is by
+        default ``method="dop853"``, Dormand–Prince 8(5,3)).
 
         Returns
         -------
@@ -1396,8 +1409,9 @@ class Hopper:
             (p − p_min)/(p_max − p_min).
         max_points : int, default 20000
             The most points on the branch, 2 to 10^7.
-        rtol, atol, max_steps, method
-            Integrator settings for ``stance="gravity"``, as for :meth:`return_map`.
+        rtol, atol, max_steps, method : default 1e-10, 1e-12, 100000, "dop853"
+            Integrator settings for ``stance="gravity"``, as for :meth:`return_map`; the
+            default method is Dormand–Prince 8(5,3).
 
         Returns
         -------
@@ -1500,8 +1514,10 @@ class Hopper:
         grid : int, optional
             The fixed-point search grid, as for :meth:`fixed_points`.
         rtol, atol, max_steps, method, n_threads, progress
-            As for :meth:`return_map`; the progress bar counts seed searches, branches and
-            gap slices.
+            As for :meth:`return_map`: the integrator of ``stance="gravity"`` is by default
+            ``method="dop853"`` (Dormand–Prince 8(5,3)) with ``rtol=1e-10``, ``atol=1e-12``,
+            ``max_steps=100000``; the progress bar counts seed searches, branches and gap
+            slices.
 
         Returns
         -------
@@ -1664,8 +1680,9 @@ class Hopper:
         points : int, default 100
             Samples per phase (2 to 10^7), evenly spaced in time, ends included;
             ``strides * points`` is at most 10^7 (the run holds twice that many samples).
-        rtol, atol, max_steps, method
-            Integrator settings, as for :meth:`return_map`.
+        rtol, atol, max_steps, method : default 1e-10, 1e-12, 100000, "dop853"
+            Integrator settings, as for :meth:`return_map`; the default method is
+            Dormand–Prince 8(5,3).
 
         Returns
         -------
