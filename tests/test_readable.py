@@ -51,6 +51,9 @@ def test_every_batch_result_with_a_status_names_it():
         "MapResult": FIG3.return_map(6.0, MIXED),
         "LyapunovResult": FIG7.lyapunov(np.array([3.8, 3.9, 7.0]), n_max=50, progress=False),
         "Basins": FIG7.basins(3.8, np.array([0.1, 0.5, 1.2]), n_max=50, progress=False),
+        "OrbitDiagram": FIG7.orbit_diagram(
+            np.array([3.8, 3.9, 3.99]), transient=10, keep=3, progress=False
+        ),
     }
     for name, res in results.items():
         assert type(res).__name__ == name

@@ -12,6 +12,7 @@ from typing import Any, Literal
 import numpy as np
 import numpy.typing as npt
 
+from slipfast.results import ReadableStatus
 from slipfast.status import Status
 
 Array = npt.NDArray[np.float64]
@@ -172,8 +173,8 @@ class BifurcationDiagram:
         return finish({}, diagram_variables(self), {**diagram_attrs(self), **self.attrs})
 
 
-@dataclass(frozen=True)
-class OrbitDiagram:
+@dataclass(frozen=True, repr=False)
+class OrbitDiagram(ReadableStatus):
     """The attractor of δ ↦ P(v̄, δ) sampled speed by speed, after a transient.
 
     Attributes

@@ -163,7 +163,7 @@ def stumble_condition(
     the left side (dotted) is sin² δ_LO of (2.16), the right side (solid) the share of the
     liftoff's kinetic energy that the climb back to the touchdown height takes. The right
     side is negative where the body lifts off above the touchdown height, and is not drawn
-    where the liftoff energy is insufficient (``Status.NO_LIFTOFF_ENERGY``, SPEC §4.7). The
+    where the liftoff energy is insufficient (``Status.NO_LIFTOFF_ENERGY``, paper notes). The
     gap, where :meth:`~slipfast.Hopper.return_map` stumbles, is shaded; it also holds the
     downward liftoffs from below the touchdown height, which (2.26) misses because it
     compares squares (see :func:`sweep_angle`).
@@ -438,7 +438,7 @@ def _stumbles(hopper: Hopper, v: float, delta: Array, sweep: Array) -> npt.NDArr
 
     As the library's map decides it: a liftoff below the touchdown height stumbles when it
     moves downwards, or upwards with an apex below the touchdown height ((2.26) in the
-    stable form of SPEC §3: sin²θ + (1 − S) cos²θ < 0, θ = δ_LO).
+    stable form sin²θ + (1 − S) cos²θ < 0, θ = δ_LO).
     """
     beta = hopper.beta
     half = 0.5 * sweep
