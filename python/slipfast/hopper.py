@@ -101,6 +101,8 @@ DEFAULT_MAX_STEPS = 100_000
 """Default step bound of the stance integration."""
 Method = Literal["dop853", "dopri5"]
 DEFAULT_METHOD: Method = "dop853"
+UNITS = ("SI", "nondimensional")
+"""How a hopper's numbers are read (``Hopper(units=...)``)."""
 """Default integrator of the stance: Dormand–Prince 8(5,3)."""
 
 
@@ -129,6 +131,11 @@ class Hopper:
     protocol : {"inertial", "body"}, default "inertial"
         Leg placement when d > 0 (section 2): touchdown at hip height η0 sin β ("inertial") or
         η0 sin(β − θ) ("body").
+    units : {"SI", "nondimensional"}, default "SI"
+        How the numbers are read: SI units, or the nondimensional system of section 4 (lengths
+        in η0, speeds in a characteristic speed v0, times in t0 = η0/v0), which
+        :meth:`from_groups` builds. It changes no result, only the axis labels of
+        :mod:`slipfast.plot` and the ``units`` attribute of labelled results.
 
     Raises
     ------
@@ -147,7 +154,7 @@ class Hopper:
 
     """
 
-    __slots__ = ("_core", "beta", "d", "eta0", "g", "inertia", "m", "protocol", "spring")
+    __slots__ = ("_core", "beta", "d", "eta0", "g", "inertia", "m", "protocol", "spring", "units")
 
     _core: _ext.Hopper
     spring: Spring
@@ -158,6 +165,7 @@ class Hopper:
     d: float
     inertia: float | None
     protocol: str
+    units: str
 
     def __init__(
         self,
@@ -170,6 +178,7 @@ class Hopper:
         d: float = 0.0,
         inertia: float | None = None,
         protocol: str = "inertial",
+        units: str = "SI",
     ) -> None:
         if not isinstance(
             spring, LinearSpring | AirSpring | AirSpringLLS | CustomSpring | CallableSpring
@@ -181,6 +190,7 @@ class Hopper:
         if getattr(spring, "_core", None) is None:
             raise TypeError(f"spring {type(spring).__name__} was not built by its constructor")
         protocol = text("protocol", protocol)
+        units = option("units", text("units", units), UNITS)
         values = {
             "m": real_parameter("m", m),
             "eta0": real_parameter("eta0", eta0),
@@ -214,6 +224,7 @@ class Hopper:
             set_(self, name, value)
         set_(self, "inertia", inertia_f)
         set_(self, "protocol", protocol)
+        set_(self, "units", units)
         set_(self, "_core", core)
 
     def __setattr__(self, name: str, value: Any) -> None:
@@ -232,6 +243,7 @@ class Hopper:
             self.d,
             self.inertia,
             self.protocol,
+            self.units,
         )
 
     def _kwargs(self) -> dict[str, Any]:
@@ -243,6 +255,7 @@ class Hopper:
             "d": self.d,
             "inertia": self.inertia,
             "protocol": self.protocol,
+            "units": self.units,
         }
 
     def __eq__(self, other: object) -> bool:
@@ -262,6 +275,8 @@ class Hopper:
             parts.append(f"inertia={self.inertia!r}")
         if self.protocol != "inertial":
             parts.append(f"protocol={self.protocol!r}")
+        if self.units != "SI":
+            parts.append(f"units={self.units!r}")
         return f"Hopper({', '.join(parts)})"
 
     def __reduce__(self) -> tuple[Any, ...]:
@@ -302,7 +317,8 @@ class Hopper:
 
         Give ``k_tilde`` = k̃ (linear spring, (4.2)) or ``c_tilde`` = c̃ (air spring, (4.5);
         with ``air_lls=True`` the air spring of ref. [17]). The result has m = 1, η0 = 1,
-        g = g̃, I = Ĩ, d = d̃: its maps at touchdown speed 1 are the nondimensional maps, and
+        g = g̃, I = Ĩ, d = d̃ and ``units="nondimensional"``: its maps at touchdown speed 1 are
+        the nondimensional maps, and
         for a dimensional hopper ``h`` at speed v, ``h.groups(v).hopper()`` maps (1, δ) to
         (v_{n+1}/v, δ_{n+1}) (and θ̇ in units of v/η0).
 
@@ -1724,7 +1740,7 @@ class Hopper:
             points,
             *_integrator(rtol, atol, max_steps, method),
         )
-        run = trajectory_from_core(raw, self.d)
+        run = trajectory_from_core(raw, self.d, self.units)
         if run.status is Status.TOUCHDOWN_OUT_OF_RANGE and len(run.events) == 0:
             # The first touchdown entered no stance: the arguments, not the run, are at fault.
             raise self._out_of_range(v, delta, theta, omega)

@@ -160,10 +160,17 @@ def unit_hopper(
     inertia: float | None = None,
     protocol: str = "inertial",
 ) -> Hopper:
-    """The nondimensional hopper: m = 1, η0 = 1, the spring's constant and g the groups."""
+    """The nondimensional hopper: m = 1, η0 = 1, the spring's constant and g the groups.
+
+    It says so (``units="nondimensional"``), so that pictures label their axes x/η0, t/t0,
+    v̄/v0, ... instead of metres and seconds.
+    """
     from slipfast.hopper import Hopper
 
-    return Hopper(spring, m=1.0, eta0=1.0, beta=beta, g=g, d=d, inertia=inertia, protocol=protocol)
+    return Hopper(
+        spring, m=1.0, eta0=1.0, beta=beta, g=g, d=d, inertia=inertia, protocol=protocol,
+        units="nondimensional",
+    )  # fmt: skip
 
 
 __all__ = ["Groups", "groups_of", "unit_hopper"]

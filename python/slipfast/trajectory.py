@@ -125,6 +125,9 @@ class Trajectory:
         ``Status.OK`` when every stride was completed; otherwise why the run stopped (the
         samples then run up to the failure: the fall, or the hip reaching the ground after a
         stumble).
+    units : {"SI", "nondimensional"}
+        The hopper's units (see :class:`~slipfast.Hopper`): SI, or lengths in η0 and times in
+        t0 = η0/v0.
 
     """
 
@@ -135,6 +138,7 @@ class Trajectory:
     touchdown_theta: Array
     touchdown_omega: Array
     status: Status
+    units: str = "SI"
 
     @property
     def strides(self) -> int:
@@ -152,7 +156,7 @@ class Trajectory:
         return s.select((s.stride == stride) & (s.phase == Phase.FLIGHT))
 
 
-def from_core(raw: dict[str, Any], d: float) -> Trajectory:
+def from_core(raw: dict[str, Any], d: float, units: str = "SI") -> Trajectory:
     """Build a :class:`Trajectory` from the extension's dict."""
 
     def samples(cols: dict[str, Any]) -> Samples:
@@ -167,6 +171,7 @@ def from_core(raw: dict[str, Any], d: float) -> Trajectory:
         touchdown_theta=tds["theta"],
         touchdown_omega=tds["omega"],
         status=Status(raw["status"]),
+        units=units,
     )
 
 

@@ -7,7 +7,8 @@ constrained layout, so that a plain ``savefig`` cuts no label. A legend goes whe
 none of what the axes show, or else outside them on the right (a new figure widens for it);
 it is placed for the limits at the time of the call. The conventions are the paper's: stable
 branches solid and unstable dashed, the gap cross-hatched, stance dash-dotted and flight
-solid.
+solid. Axes are labelled in the hopper's units: SI, or for a nondimensional hopper
+(``Hopper.from_groups``) lengths in η0, speeds in v0 and times in t0 = η0/v0.
 
 - :mod:`~slipfast.plot.maps`: :func:`sweep_angle` and :func:`stumble_condition` (Figure 3),
   :func:`return_map` (Figures 6, 7, 10, 11);

@@ -25,6 +25,7 @@ from slipfast._validate import float_array, positive_int, value_range
 from slipfast.bifurcation import BifurcationDiagram, Branch, OrbitDiagram
 from slipfast.exceptions import InvalidParameterError
 from slipfast.plot import _axes
+from slipfast.plot._labels import axis_label, units_of
 from slipfast.results import Basins, LyapunovResult
 from slipfast.sheets import Sheet
 from slipfast.status import Status
@@ -42,18 +43,6 @@ SADDLE_NODE_MARKER = "o"
 PERIOD_DOUBLING_MARKER = "^"
 """Marker of period doublings (the triangles of Figures 14 and 15)."""
 
-_LABELS = {
-    "v": "v̄ (m/s)",
-    "energy": "E (J)",
-    "beta": "β (rad)",
-    "k": "k (N/m)",
-    "c": "c (N m³)",
-    "g": "g (m/s²)",
-    "eta0": "η0 (m)",
-    "m": "m (kg)",
-    "k_tilde": "k̃",
-    "c_tilde": "c̃",
-}
 
 # Fixed colours for the ways an orbit leaves the map's domain, so that a class keeps its
 # colour from one picture to the next.
@@ -213,7 +202,7 @@ def bifurcation_diagram(
             )
     if grid is not None:
         _basin_boundary(ax, *grid)
-    ax.set_xlabel(_LABELS.get(diagram.parameter, diagram.parameter))
+    ax.set_xlabel(axis_label(diagram.parameter, units_of(diagram)))
     ax.set_ylabel("δ̄ (rad)")
     if legend:
         _legend(ax, grow=grow)
@@ -294,7 +283,7 @@ def lyapunov(
     grow = ax is None
     ax = _axes.axes(ax)
     _exponents(ax, xs, ys, bad, label=True)
-    ax.set_xlabel(_LABELS["v"])
+    ax.set_xlabel(axis_label("v", units_of(result)))
     ax.set_ylabel("λ")
     keyed = bool(bad.size) or ax.get_legend() is not None
     if window is None:
@@ -409,7 +398,7 @@ def orbit_diagram(
     if bad.size or ax.get_legend() is not None:
         # Rebuilt from the axes' labelled artists: a legend drawn before keeps its entries.
         _legend(ax, grow=grow)
-    ax.set_xlabel(_LABELS["v"])
+    ax.set_xlabel(axis_label("v", units_of(diagram)))
     ax.set_ylabel("δ (rad)")
     return ax
 
@@ -483,7 +472,7 @@ def basins(
         bar = figure.colorbar(mesh, ax=ax)
         bar.set_ticks([float(i) for i in range(len(names))], labels=names)
         bar.minorticks_off()
-    ax.set_xlabel(_LABELS["v"])
+    ax.set_xlabel(axis_label("v", units_of(basins)))
     ax.set_ylabel("δ0 (rad)")
     return ax
 
@@ -604,7 +593,7 @@ def sheet(
         (line,) = ax.plot(x, y, markersize=4, label=_BOUNDARY_NAMES[name], gid=name, **style)
         handles.append(line)
     ax.set_xlim(lo, hi)
-    ax.set_xlabel(_LABELS.get(sheet.stiffness, sheet.stiffness))
+    ax.set_xlabel(axis_label(sheet.stiffness))
     ax.set_ylabel("g̃")
     if legend:
         _axes.place_legend(ax, ax.legend(handles=handles, fontsize="small"), grow=grow)
@@ -1077,7 +1066,7 @@ def _surface(
                 markeredgecolor="black", markersize=6, gid=kind, label=name,
             )  # fmt: skip
             handles[kind] = mark
-    ax3.set_xlabel(_LABELS.get(sheet.stiffness, sheet.stiffness))
+    ax3.set_xlabel(axis_label(sheet.stiffness))
     ax3.set_ylabel("g̃")
     ax3.set_zlabel("δ̄ (rad)")
     if legend and handles:

@@ -17,6 +17,7 @@ from matplotlib.lines import Line2D
 
 from slipfast.exceptions import InvalidParameterError
 from slipfast.plot import _axes
+from slipfast.plot._labels import axis_label
 from slipfast.trajectory import Phase, Samples, Trajectory
 
 STANCE_STYLE: Final = "-."
@@ -110,8 +111,8 @@ def trajectory(
         if drawn is not None:
             keys.append(drawn)
     ax.set_aspect("equal")
-    ax.set_xlabel("x (m)")
-    ax.set_ylabel("y (m)")
+    ax.set_xlabel(axis_label("x", traj.units))
+    ax.set_ylabel(axis_label("y", traj.units))
     found = [k for k in keys if k is not None]
     if legend and found:
         _axes.place_legend(ax, ax.legend(handles=found, fontsize="small"), grow=grow)
@@ -182,8 +183,8 @@ def pitch(
                 label="stance" if i == 0 else "_nolegend_",
             )  # fmt: skip
     top.set_ylabel("θ (rad)")
-    bottom.set_ylabel("θ̇ (rad/s)")
-    bottom.set_xlabel("t (s)")
+    bottom.set_ylabel(axis_label("omega", traj.units))
+    bottom.set_xlabel(axis_label("t", traj.units))
     if legend and _stance_intervals(traj):
         # The panels share their width and their key: where one goes outside, both do, and
         # the figure widens once.
@@ -262,8 +263,8 @@ def phase_portrait(
     grow = ax is None
     ax = _axes.axes(ax)
     ax.plot(stance.zeta, stance.zeta_dot, label=label, gid="phase-portrait", **line)
-    ax.set_xlabel("ζ (m)")
-    ax.set_ylabel("ζ̇ (m/s)")
+    ax.set_xlabel(axis_label("zeta", traj.units))
+    ax.set_ylabel(axis_label("zeta_dot", traj.units))
     if label is not None:
         _axes.place_legend(ax, ax.legend(), grow=grow)
     return ax
