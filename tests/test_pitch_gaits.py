@@ -8,6 +8,7 @@ eigenvalues of the reference's finite-difference Jacobian are slipfast's four ei
 
 from __future__ import annotations
 
+import functools
 import math
 
 import numpy as np
@@ -130,6 +131,12 @@ def test_figure_5b_inertial_gait_is_unstable_and_figure_5a_is_weakly_so():
     j = find(b, FIGURE_5_GAIT["b", "inertial"])
     assert np.sum(np.abs(b.multipliers[j]) > 1.0) == 2
     assert not b.stable[j]
+
+
+@functools.cache
+def figure_5b_body_gaits() -> slipfast.PitchingFixedPoints:
+    """Figure 5(b)'s gaits with the body protocol, the default search (a few seconds)."""
+    return figure5("b", "body").fixed_points(8.26, progress=False)
 
 
 # Figure 5(b) with the body protocol: a symmetric gait with a multiplier of ~550, whose Newton
@@ -431,3 +438,118 @@ def test_pitching_branch_arguments_are_checked():
     point = slipfast.Hopper(slipfast.LinearSpring(100.0), eta0=1.5, beta=1.25)
     with pytest.raises(InvalidParameterError, match="energy"):
         point.branch(0.3, 50.0, (40.0, 60.0), parameter="energy")
+
+
+def clustered_delta(beta: float, n: int, i: int) -> float:
+    """The scan's i-th of n touchdown angles, clustered towards both ends of (0, β)."""
+    u = i / (n + 1)
+    return beta * u * u * (3 - 2 * u)
+
+
+@pytest.mark.parametrize("scan, nodes", [(None, (32, 32)), (24, (24, 24)), ((20, 12), (20, 12))])
+def test_the_window_is_the_grid_the_scan_searched(scan, nodes):
+    """The window reports the grid the scan ran on: the nodes given (32 by default), the δ of
+    its first and last node, one turn per flight either way, the multiplier bound 10⁵ and six
+    halvings."""
+    h = figure5("a", "inertial")
+    given = {} if scan is None else {"scan": scan}
+    w = h.fixed_points(7.93, progress=False, **given).window
+    assert isinstance(w, slipfast.SymmetricWindow)
+    n = nodes[0]
+    assert w.nodes == nodes
+    assert w.delta == (clustered_delta(h.beta, n, 1), clustered_delta(h.beta, n, n))
+    assert (w.turns_per_flight, w.max_multiplier, w.halvings) == (1.0, 1e5, 6)
+
+
+def test_without_the_scan_there_is_no_window_and_nothing_is_certified():
+    h = figure5("a", "inertial")
+    gaits = h.fixed_points(7.93, scan=0, progress=False)
+    assert gaits.window is None
+    assert len(gaits) > 0
+    assert np.all(gaits.source == "multi-start") and not np.any(gaits.certified)
+    # Figure 5(a)'s gait is symmetric, but without the scan it is the multi-start's.
+    i = find(gaits, FIGURE_5_GAIT["a", "inertial"])
+    assert reference_symmetry_defect(h, gaits.states[i]) < 1e-7
+
+
+def test_the_symmetric_gaits_of_the_window_are_certified_and_the_rest_are_not():
+    """Figure 5(a), inertial: each gait is certified exactly when it came from the scan and is a
+    symmetric gait inside the window (apex pitch 0 or π, δ in range, |s| ≤ π, multipliers
+    within the bound), and every such gait the multi-start finds, the scan finds too. The
+    certified gaits' stances are their own mirror images in the reference. The symmetric gaits
+    with more than a turn per flight lie outside the window: only the multi-start finds
+    them, and they are not certified."""
+    h = figure5("a", "inertial")
+    gaits = h.fixed_points(7.93, progress=False)
+    w = gaits.window
+    outside = 0
+    for k, state in enumerate(gaits.states):
+        apex, s = apex_pitch(h, state)
+        symmetric = min(abs(apex), math.pi - abs(apex)) < 1e-6
+        inside = (
+            symmetric
+            and abs(s) <= math.pi * w.turns_per_flight
+            and w.delta[0] <= state[1] <= w.delta[1]
+            and np.max(np.abs(gaits.multipliers[k])) <= w.max_multiplier
+        )
+        if inside:
+            assert gaits.source[k] == "symmetric scan", state
+        assert gaits.certified[k] == inside, (state, gaits.source[k])
+        if gaits.certified[k]:
+            assert reference_symmetry_defect(h, state) < 1e-7, state
+        if symmetric and abs(s) > math.pi and gaits.source[k] == "multi-start":
+            assert reference_symmetry_defect(h, state) < 1e-7, state
+            outside += 1
+    assert outside >= 3 and np.sum(gaits.certified) >= 10
+    # Figure 5(a)'s gait: the multi-start finds it too (scan=0, above); it counts as the scan's.
+    i = find(gaits, FIGURE_5_GAIT["a", "inertial"])
+    assert gaits.source[i] == "symmetric scan" and gaits.certified[i]
+
+
+def test_asymmetric_gaits_come_from_the_multistart_and_are_not_certified():
+    """Figure 5(b), body protocol: besides the scan's symmetric gaits the multi-start finds
+    asymmetric ones, whose apex pitch is neither 0 nor π and whose stance in the reference is
+    not its own mirror image. None is certified."""
+    h = figure5("b", "body")
+    gaits = figure_5b_body_gaits()
+    asymmetric = []
+    for k, state in enumerate(gaits.states):
+        apex, _ = apex_pitch(h, state)
+        if min(abs(apex), math.pi - abs(apex)) > 0.1:
+            asymmetric.append(k)
+            assert not gaits.certified[k]
+    from_multistart = [k for k in asymmetric if gaits.source[k] == "multi-start"]
+    assert from_multistart
+    for k in from_multistart:
+        assert reference_symmetry_defect(h, gaits.states[k]) > 1e-3
+    # The gait only the scan brackets (see above) is certified.
+    j = find(gaits, FIGURE_5B_BODY_GAIT)
+    assert gaits.source[j] == "symmetric scan" and gaits.certified[j]
+
+
+def test_a_coarse_grid_says_where_it_is_unresolved():
+    """Figure 5(b)'s stiff pitch on a base grid of 4 nodes per axis: cells stay unresolved
+    after the last halving, and the grid certifies fewer gaits than the default one, which
+    resolves every cell where a gait may lie."""
+    h = figure5("b", "body")
+    fine = figure_5b_body_gaits()
+    coarse = h.fixed_points(8.26, scan=4, grid=1, progress=False)
+    assert fine.window.unresolved == 0 and coarse.window.unresolved > 0
+    certified = fine.states[fine.certified]
+    found = coarse.states[coarse.certified]
+    assert 0 < len(found) < len(certified)
+    for state in found:
+        assert np.min(np.max(np.abs(certified - state), axis=1)) < 1e-8
+
+
+def test_the_repr_states_the_window():
+    h = figure5("a", "inertial")
+    gaits = h.fixed_points(7.93, scan=(20, 12), progress=False)
+    w = gaits.window
+    lo, hi = (f"{x:.6g}" for x in w.delta)
+    assert repr(w) == (
+        f"SymmetricWindow(δ in [{lo}, {hi}], at most 1 turn per flight either way, "
+        "multipliers |μ| ≤ 100000; base grid 20 × 12 halved up to 6 times, 0 cells unresolved)"
+    )
+    assert f"window={w!r}" in repr(gaits)
+    assert "window=None" in repr(h.fixed_points(7.93, scan=0, progress=False))

@@ -32,6 +32,7 @@ from slipfast.pitching import (
     PitchingBranchEnd,
     PitchingFixedPoints,
     PitchingOrbit,
+    SymmetricWindow,
 )
 from slipfast.results import (
     Basins,
@@ -85,6 +86,7 @@ __all__ = [
     "Spring",
     "StanceResult",
     "Status",
+    "SymmetricWindow",
     "Trajectory",
     "__version__",
     "sheet",

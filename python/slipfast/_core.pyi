@@ -171,8 +171,21 @@ class Hopper:
         method: str,
         n_threads: int | None = None,
         progress: Callable[[int, str], Callable[[int], object] | None] | None = None,
-    ) -> list[
-        tuple[list[list[float]], int, float, list[tuple[float, float]], list[tuple[float, float]]]
+    ) -> tuple[
+        list[
+            tuple[
+                tuple[
+                    list[list[float]],
+                    int,
+                    float,
+                    list[tuple[float, float]],
+                    list[tuple[float, float]],
+                ],
+                str,
+                bool,
+            ]
+        ],
+        tuple[tuple[float, float], float, float, tuple[int, int], int, int] | None,
     ]: ...
     def touchdown_energy(self, v: float, theta: float, omega: float) -> float: ...
     def touchdown_speed(self, energy: float, theta: float, omega: float) -> float | None: ...

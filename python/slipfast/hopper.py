@@ -610,18 +610,26 @@ class Hopper:
 
         For a pitching body (d > 0, section 2.3, Figure 5) they are the fixed points of the
         four-dimensional map (v, δ, θ, θ̇), solved on the energy level (where v is a function
-        of θ and θ̇) by a damped Newton iteration with the map's exact Jacobian.
+        of θ and θ̇) by a damped Newton iteration with the map's exact Jacobian. Infinitely
+        many gaits accumulate at grazing touchdowns (δ → 0, with ever faster spin) and at ever
+        more turns per stride, so no finite search finds them all. The promise is this: every
+        symmetric gait within the declared window is bracketed on an adaptively resolved grid;
+        asymmetric gaits come from a multi-start and are not certified. The result says which
+        found each gait (``source``), which are the window's symmetric gaits (``certified``),
+        and what the window was (``window``: the δ range, the turns per flight, the multiplier
+        bound, the grid, and the cells it left unresolved, where a gait may be missed).
 
         - Symmetric gaits (Figure 5's "symmetric 1:1 motions": θ ∈ {0, π} at the apex and as
           the centre of mass passes over the foot, where also ẏ = 0) are bracketed. A touchdown
           after a symmetric apex is fixed by δ and the pitch s turned since the apex; the two
-          residuals at the passage over the foot are scanned over δ ∈ (0, β) × s ∈ [−π, π] (a
-          turn per flight either way) on a ``scan`` grid whose cells are halved, up to six
-          times, where the residuals curve, oscillate (a stiff pitch) or fold (close pairs of
-          gaits, as near a saddle node) within them; each cell where both change sign is
-          refined and solved. Figure 5's four cases give the same symmetric gaits from base
-          grids of 24 to 48 nodes, but for gaits with multipliers above 10⁵, at the limit of
-          the integration's accuracy.
+          residuals at the passage over the foot are scanned over δ from the grid's first to
+          its last node in (0, β) and s ∈ [−π, π] (a turn per flight either way) on a ``scan``
+          grid whose cells are halved, up to six times, where the residuals curve, oscillate
+          (a stiff pitch) or fold (close pairs of gaits, as near a saddle node) within them;
+          each cell where both change sign is refined and solved. The multiplier bound is
+          10⁵: Figure 5's four cases give the same symmetric gaits from base grids of 24 to 48
+          nodes but for gaits with larger multipliers, which vary on scales finer than the
+          halvings reach (also with a tighter ``rtol``).
         - Asymmetric gaits are searched from the point-mass gaits at that speed combined with
           ``grid`` pitch rates θ̇ and the pitch angle θ = θ̇ t_flight / 2, a few touchdown
           angles at rest, and ``guess``: a multi-start search, not a bracketing (pass a
@@ -629,8 +637,6 @@ class Hopper:
 
         The search keeps to d |θ̇| < v, where the hip moves with the fall rather than with the
         spin. θ is an angle: a gait may turn the body by whole turns per stride (``turns``).
-        Infinitely many gaits accumulate at grazing touchdowns (δ → 0, with ever faster spin)
-        and at ever more turns per stride; no finite search finds them all.
 
         Parameters
         ----------
@@ -652,7 +658,8 @@ class Hopper:
         scan : int or (int, int), optional
             d > 0 only: nodes of the symmetric gaits' base grid in δ and in s (one number for
             both; default 32), each in [4, 4096], before its cells are halved where the
-            residuals need it; 0 turns the scan off.
+            residuals need it; 0 turns the scan off (then nothing is certified and ``window``
+            is None).
         rtol, atol, max_steps, method
             Integrator settings for ``stance="gravity"``, as for :meth:`return_map`.
         n_threads : int, optional
@@ -668,7 +675,8 @@ class Hopper:
             d = 0: ``delta``, ``multiplier`` and ``stable`` arrays (empty below the saddle
             node). d > 0: the gaits' touchdown states, energies, the four eigenvalues of the
             map's Jacobian (one is 1, from energy conservation) and the three multipliers on
-            the energy level that decide ``stable``.
+            the energy level that decide ``stable``, each gait's ``source`` ("symmetric scan"
+            or "multi-start") and ``certified`` flag, and the scan's ``window``.
 
         Examples
         --------
@@ -806,8 +814,8 @@ class Hopper:
         method: Any,
         n_threads: Any,
         progress: bool | None,
-    ) -> list[Any]:
-        """The core's pitching orbits on the level of ``v`` or ``energy``."""
+    ) -> tuple[list[Any], Any]:
+        """The core's pitching gaits on the level of ``v`` or ``energy`` and the scan's window."""
         if stance != "gravity":
             raise InvalidParameterError(
                 "a pitching hopper (d > 0) has only the integrated stance: use stance='gravity'"
@@ -840,19 +848,18 @@ class Hopper:
             w = row_weight if unit == "row" else weight
             return progress_callback(progress, total, weight=w, unit=unit)
 
-        return list(
-            self._core.pitch_orbits(
-                level,
-                float(value),
-                period,
-                rates,
-                guesses,
-                scan,
-                *_integrator(rtol, atol, max_steps, method),
-                threads,
-                bar,
-            )
+        gaits, window = self._core.pitch_orbits(
+            level,
+            float(value),
+            period,
+            rates,
+            guesses,
+            scan,
+            *_integrator(rtol, atol, max_steps, method),
+            threads,
+            bar,
         )
+        return list(gaits), window
 
     def basins(
         self,
@@ -1142,7 +1149,7 @@ class Hopper:
                 n_threads,
                 progress,
             )
-            return orbits_from_core(raw)
+            return orbits_from_core([orbit for orbit, _, _ in raw[0]])
         if guess is not None:
             raise InvalidParameterError("guess is for a pitching hopper (d > 0) only")
         search_grid = _search_grid(stance, grid)

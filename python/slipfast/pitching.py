@@ -53,9 +53,68 @@ class PitchingOrbit:
         return bool(np.all(np.abs(self.multipliers) < 1.0))
 
 
+@dataclass(frozen=True, repr=False)
+class SymmetricWindow:
+    """The window a symmetric scan searched, and is certified over.
+
+    Every symmetric gait within the window is bracketed on an adaptively resolved grid. A gait
+    is symmetric (section 2.3's "symmetric 1:1 motions") when the body's pitch is 0 or π at the
+    flight's apex and as the centre of mass passes over the foot, where also ẏ = 0: flight and
+    stance are then each their own mirror image in time. A touchdown after such an apex is
+    fixed by δ and the pitch s turned since the apex (half the flight's turning); the scan
+    covers both apex pitches and, on an energy level, both touchdown speeds of each (δ, s), in
+    the search's domain d |θ̇| < v.
+
+    Attributes
+    ----------
+    delta : (float, float)
+        The touchdown angles searched: the grid's first and last δ, inside (0, β). Below the
+        first, gaits accumulate at grazing touchdown and none is promised.
+    turns_per_flight : float
+        Whole turns of the body per flight searched, either way: |s| ≤ π · turns_per_flight.
+    max_multiplier : float
+        The multiplier bound: gaits whose multipliers on the energy level all have modulus at
+        most this. Larger multipliers vary on scales finer than the halvings reach, so such
+        gaits may be missed (they are reported when found, not certified).
+    nodes : (int, int)
+        The base grid's nodes in δ and in s (the ``scan`` argument).
+    halvings : int
+        How often a cell is halved at most where the residuals curve, oscillate or fold on it.
+    unresolved : int
+        Cells where a gait may lie that were still unresolved after the last halving (a fold
+        or a curvature finer than the finest cell, or a jump where the stance changes type):
+        the promise does not reach into them, and a gait there may be missed. 0: the grid
+        was resolved wherever a gait may lie.
+
+    """
+
+    delta: tuple[float, float]
+    turns_per_flight: float
+    max_multiplier: float
+    nodes: tuple[int, int]
+    halvings: int
+    unresolved: int
+
+    def __repr__(self) -> str:
+        def plural(n: float, word: str) -> str:
+            return f"{n:g} {word}{'' if n == 1 else 's'}"
+
+        return (
+            f"SymmetricWindow(δ in [{self.delta[0]:.6g}, {self.delta[1]:.6g}], at most "
+            f"{plural(self.turns_per_flight, 'turn')} per flight either way, multipliers "
+            f"|μ| ≤ {self.max_multiplier:g}; base grid {self.nodes[0]} × {self.nodes[1]} "
+            f"halved up to {self.halvings} times, {plural(self.unresolved, 'cell')} unresolved)"
+        )
+
+
 @dataclass(frozen=True)
 class PitchingFixedPoints:
     """The period-1 gaits of a pitching body found on one level (speed or energy).
+
+    Every symmetric gait within the declared window (``window``: δ range, turns per flight, a
+    multiplier bound) is bracketed on an adaptively resolved grid; asymmetric gaits come from
+    a multi-start and are not certified. ``source`` says which found each gait and
+    ``certified`` which are the window's symmetric gaits.
 
     Attributes
     ----------
@@ -70,6 +129,17 @@ class PitchingFixedPoints:
         Eigenvalues of the map's exact Jacobian at each gait, in decreasing modulus; one is 1.
     multipliers : ndarray of complex, shape (n, 3)
         Eigenvalues of the map on the gait's energy level: the other three.
+    source : ndarray of str
+        ``"symmetric scan"`` for a gait reached from the scan's brackets (whether or not the
+        multi-start reached it too), ``"multi-start"`` for one reached only from the
+        multi-start's starts (point-mass gaits with pitch rates, touchdowns at rest, ``guess``).
+    certified : ndarray of bool
+        From the scan and a symmetric gait inside ``window`` (apex pitch 0 or π, δ, turns per
+        flight and multipliers within its bounds): the window's symmetric gaits, of which
+        none is missed but in its unresolved cells.
+    window : SymmetricWindow or None
+        What the symmetric scan searched; None when it was off (``scan=0``): nothing is
+        certified then.
 
     """
 
@@ -81,6 +151,9 @@ class PitchingFixedPoints:
     energy: npt.NDArray[np.float64]
     eigenvalues: npt.NDArray[np.complex128]
     multipliers: npt.NDArray[np.complex128]
+    source: npt.NDArray[np.str_]
+    certified: npt.NDArray[np.bool_]
+    window: SymmetricWindow | None
 
     @property
     def stable(self) -> npt.NDArray[np.bool_]:
@@ -125,9 +198,25 @@ def orbits_from_core(raw: Sequence[Any]) -> list[PitchingOrbit]:
     ]
 
 
-def fixed_points_from_core(raw: Sequence[Any]) -> PitchingFixedPoints:
-    """Period-1 gaits from the core's orbit tuples."""
-    orbits = orbits_from_core(raw)
+def window_from_core(raw: Any) -> SymmetricWindow | None:
+    """The scan's window from the core's tuple (None without a scan)."""
+    if raw is None:
+        return None
+    (lo, hi), turns, bound, (n_delta, n_s), halvings, unresolved = raw
+    return SymmetricWindow(
+        (float(lo), float(hi)),
+        float(turns),
+        float(bound),
+        (int(n_delta), int(n_s)),
+        int(halvings),
+        int(unresolved),
+    )
+
+
+def fixed_points_from_core(raw: Any) -> PitchingFixedPoints:
+    """Period-1 gaits from the core's ((orbit, source, certified) tuples, window)."""
+    gaits, window = raw
+    orbits = orbits_from_core([g[0] for g in gaits])
     states = np.array([o.points[0] for o in orbits], dtype=np.float64).reshape(-1, 4)
     return PitchingFixedPoints(
         v=states[:, 0].copy(),
@@ -138,6 +227,9 @@ def fixed_points_from_core(raw: Sequence[Any]) -> PitchingFixedPoints:
         energy=np.array([o.energy for o in orbits], dtype=np.float64),
         eigenvalues=np.array([o.eigenvalues for o in orbits], dtype=np.complex128).reshape(-1, 4),
         multipliers=np.array([o.multipliers for o in orbits], dtype=np.complex128).reshape(-1, 3),
+        source=np.array([g[1] for g in gaits], dtype="U14"),
+        certified=np.array([g[2] for g in gaits], dtype=np.bool_),
+        window=window_from_core(window),
     )
 
 

@@ -17,12 +17,13 @@
 //!
 //! The iteration starts from the symmetric gaits bracketed by [`crate::pitch_symmetric`]'s scan
 //! (period 1: every gait symmetric under the stance's and flight's reversibility, within the
-//! scan's window and resolution), from the point-mass gaits (d = 0, the same spring, mass, leg
+//! scan's [`Window`]), from the point-mass gaits (d = 0, the same spring, mass, leg
 //! and g) of every period dividing n, combined with pitch rates on a grid and the pitch angle a
 //! time-symmetric stride would have at that rate (θ_TD = θ̇ t_flight / 2: the body turns through
 //! θ = 0 at the apex), from a few touchdown angles at rest, and from the caller's guesses.
 //! Asymmetric gaits, and gaits of period n > 1, far from all of these can be missed: for them
-//! the search is a multi-start, not a bracketing.
+//! the search is a multi-start, not a bracketing. [`pitch_gaits`] says of each gait which it
+//! came from ([`Source`]) and whether the scan's window certifies it ([`Gait::certified`]).
 //!
 //! The search's domain is d |θ̇| < v at every touchdown: the hip's speed from pitching stays
 //! below the centre of mass's. Beyond it the hip's height in flight is driven by the spin, not
@@ -36,7 +37,7 @@ use crate::fixed_points::{self, Model};
 use crate::gravity::{self, StanceOptions};
 use crate::hopper::{Hopper, Params, Protocol};
 use crate::pitch::{self, Touchdown};
-use crate::pitch_symmetric::{Scan, symmetric_starts};
+use crate::pitch_symmetric::{Scan, Scanned, Window, symmetric_starts};
 use crate::spring::Spring;
 use crate::status::Status;
 use nalgebra::{Complex, Matrix3, Matrix4, Matrix4x3, RowVector3, Vector3};
@@ -103,6 +104,46 @@ impl PitchOrbit {
     pub fn stable(&self) -> bool {
         self.multipliers.iter().all(|m| m.norm() < 1.0)
     }
+}
+
+/// Which starts of the search reached a gait.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Source {
+    /// A start of the symmetric scan (other starts may reach it too).
+    Scan,
+    /// Only the multi-start's: point-mass gaits with pitch rates, touchdowns at rest, guesses.
+    MultiStart,
+}
+
+impl Source {
+    /// Its name in the Python API.
+    pub fn name(self) -> &'static str {
+        match self {
+            Source::Scan => "symmetric scan",
+            Source::MultiStart => "multi-start",
+        }
+    }
+}
+
+/// A periodic gait and how it was found.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Gait {
+    /// The gait.
+    pub orbit: PitchOrbit,
+    /// Which starts reached it.
+    pub source: Source,
+    /// Reached by the scan and inside its window ([`Window::contains`]): a symmetric gait of
+    /// the window, where none is missed.
+    pub certified: bool,
+}
+
+/// The gaits of a search and the window of its symmetric scan (`None` without one).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Gaits {
+    /// Ordered by their first point's (δ, θ, θ̇).
+    pub gaits: Vec<Gait>,
+    /// What the scan searched.
+    pub window: Option<Window>,
 }
 
 /// The height of the centre of mass at a touchdown with pitch θ, and its derivative in θ.
@@ -481,15 +522,54 @@ pub fn pitch_orbits<S: Spring + Clone>(
     search: &Search,
     exec: &Executor,
 ) -> Result<Vec<PitchOrbit>, Error> {
-    let mut all = match search.scan {
+    let found = pitch_gaits(hopper, level, period, opts, search, exec)?;
+    Ok(found.gaits.into_iter().map(|g| g.orbit).collect())
+}
+
+/// The orbits of [`pitch_orbits`], each with the starts that reached it and whether the scan's
+/// window certifies it, and that window.
+pub fn pitch_gaits<S: Spring + Clone>(
+    hopper: &Hopper<S>,
+    level: Level,
+    period: usize,
+    opts: &StanceOptions,
+    search: &Search,
+    exec: &Executor,
+) -> Result<Gaits, Error> {
+    let (mut all, window) = match search.scan {
         Some(scan) if period == 1 => {
             check(hopper, level, period, &search.guesses)?;
-            symmetric_starts(hopper, level, opts, &scan, &exec.quiet())?
+            let Scanned { starts, window } =
+                symmetric_starts(hopper, level, opts, &scan, &exec.quiet())?;
+            (starts, Some(window))
         }
-        _ => Vec::new(),
+        _ => (Vec::new(), None),
     };
+    let scanned = all.len();
     all.extend(starts(hopper, level, period, opts, search, &exec.quiet())?);
-    pitch_orbits_from(hopper, level, period, opts, &all, exec)
+    let found = sourced_orbits_from(hopper, level, period, opts, &all, scanned, exec)?;
+    Ok(certify(hopper, window, found))
+}
+
+/// The gaits of `found` with their certificates from the scan's `window`.
+pub fn certify<S: Spring>(
+    hopper: &Hopper<S>,
+    window: Option<Window>,
+    found: Vec<(PitchOrbit, Source)>,
+) -> Gaits {
+    let gaits = found
+        .into_iter()
+        .map(|(orbit, source)| {
+            let certified = source == Source::Scan
+                && window.is_some_and(|w| w.contains(hopper.params(), &orbit));
+            Gait {
+                orbit,
+                source,
+                certified,
+            }
+        })
+        .collect();
+    Gaits { gaits, window }
 }
 
 /// Every orbit of least period `period` reached from `starts` (δ, θ, θ̇) on `level`, each once,
@@ -504,6 +584,21 @@ pub fn pitch_orbits_from<S: Spring>(
     starts: &[[f64; 3]],
     exec: &Executor,
 ) -> Result<Vec<PitchOrbit>, Error> {
+    let found = sourced_orbits_from(hopper, level, period, opts, starts, 0, exec)?;
+    Ok(found.into_iter().map(|(o, _)| o).collect())
+}
+
+/// The orbits of [`pitch_orbits_from`], each with its [`Source`]: the first `scanned` starts
+/// are the symmetric scan's, and an orbit one of them reaches is the scan's.
+pub fn sourced_orbits_from<S: Spring>(
+    hopper: &Hopper<S>,
+    level: Level,
+    period: usize,
+    opts: &StanceOptions,
+    starts: &[[f64; 3]],
+    scanned: usize,
+    exec: &Executor,
+) -> Result<Vec<(PitchOrbit, Source)>, Error> {
     check(hopper, level, period, starts)?;
     let mut solved: Vec<Option<PitchOrbit>> = Vec::with_capacity(starts.len());
     let one = |s: &[f64; 3]| {
@@ -521,20 +616,32 @@ pub fn pitch_orbits_from<S: Spring>(
         solved.extend(exec.map(chunk, &one)?);
         exec.record(k * CHUNK + chunk.len());
     }
-    let mut orbits: Vec<PitchOrbit> = Vec::new();
-    for o in solved.into_iter().flatten() {
-        let lower = (1..period).any(|k| same_state(&o.points[k], &o.points[0]));
-        let seen = orbits.iter().any(|q| {
+    let mut orbits: Vec<(PitchOrbit, Source)> = Vec::new();
+    for (k, solution) in solved.into_iter().enumerate() {
+        let Some(o) = solution else {
+            continue;
+        };
+        let source = if k < scanned {
+            Source::Scan
+        } else {
+            Source::MultiStart
+        };
+        if (1..period).any(|j| same_state(&o.points[j], &o.points[0])) {
+            continue;
+        }
+        // The scan's starts come first: a gait the scan reaches is the scan's, whatever else
+        // reaches it.
+        let seen = orbits.iter().any(|(q, _)| {
             q.points
                 .iter()
                 .zip(&o.points)
                 .all(|(a, b)| same_state(a, b))
         });
-        if !lower && !seen {
-            orbits.push(o);
+        if !seen {
+            orbits.push((o, source));
         }
     }
-    orbits.sort_by(|a, b| {
+    orbits.sort_by(|(a, _), (b, _)| {
         let (x, y) = (&a.points[0], &b.points[0]);
         x.delta
             .total_cmp(&y.delta)
@@ -645,6 +752,26 @@ mod tests {
                 assert!((a - b).norm() < 1e-9);
             }
         }
+    }
+
+    #[test]
+    fn a_gait_reached_from_the_scan_is_the_scans() {
+        let opts = StanceOptions::default();
+        let h = figure5(0.015, 2.25e-2, Protocol::Inertial);
+        let level = Level::Speed(7.93);
+        let start = [0.147, -0.0103, -0.0871];
+        let exec = Executor::default();
+        let sources = |starts: &[[f64; 3]], scanned| {
+            sourced_orbits_from(&h, level, 1, &opts, starts, scanned, &exec)
+                .unwrap()
+                .into_iter()
+                .map(|(_, s)| s)
+                .collect::<Vec<_>>()
+        };
+        assert_eq!(sources(&[start], 1), [Source::Scan]);
+        assert_eq!(sources(&[start], 0), [Source::MultiStart]);
+        // Reached by both: the scan's.
+        assert_eq!(sources(&[start, start], 1), [Source::Scan]);
     }
 
     #[test]

@@ -26,11 +26,18 @@
 //! (δ, s) and handed on as a start of the gait search, whose Newton iteration on the full map
 //! decides.
 //!
-//! Figure 5's four hoppers give the same symmetric gaits in the window from base grids of 24
-//! to 48 nodes per axis, but for gaits with multipliers above 10⁵ (where the integration's
-//! error of 1e-10 is amplified past the residuals' resolution). A stiff pitch (Figure 5(b):
-//! m d² / I = 100) makes θ at the passage oscillate in s on a scale of 0.1 rad: the halving
-//! resolves it. Near δ = 0 gaits accumulate, with ever faster spin; no grid finds them all.
+//! The scan is certified over its [`Window`]: every symmetric gait with δ between the grid's
+//! first and last node, at most [`TURNS_PER_FLIGHT`] turns per flight (|s| ≤ π) and multipliers
+//! of modulus at most [`MAX_MULTIPLIER`] is bracketed on the adaptively resolved grid, but
+//! where cells stay unresolved after [`MAX_DEPTH`] halvings ([`Window::unresolved`] counts
+//! them). Figure 5's four hoppers give the same symmetric gaits in the window from base grids
+//! of 24 to 48 nodes per axis; gaits with larger multipliers vary on scales the halvings do not
+//! reach (Figure 5(b) with the inertial protocol: a pair with multipliers 4.4·10⁵ and 4.6·10⁵
+//! at δ ≈ 0.104, 8·10⁻⁴ apart, of which a base grid of 32 finds one, also at rtol = 1e-12: the
+//! grid's resolution, not the integration's). A stiff pitch (Figure 5(b): m d² / I = 100) makes
+//! θ at the passage oscillate in s on a scale of 0.1 rad: the halving resolves it. Near δ = 0
+//! gaits accumulate, with ever faster spin; no grid finds them all, and the window stops at the
+//! grid's first node.
 
 use crate::batch::Executor;
 use crate::error::Error;
@@ -40,7 +47,7 @@ use crate::hopper::{Hopper, Params};
 use crate::hybrid::{StanceSystem, integrate};
 use crate::ode::State;
 use crate::pitch::{self, RigidBody, Touchdown};
-use crate::pitch_gaits::{Level, same_start, touchdown_height};
+use crate::pitch_gaits::{Level, PitchOrbit, same_start, touchdown_height, wrap};
 use crate::spring::Spring;
 use std::f64::consts::PI;
 
@@ -64,6 +71,70 @@ impl Default for Scan {
 
 /// Grid nodes per axis of the default scan.
 pub const DEFAULT_NODES: usize = 32;
+
+/// Whole turns of the body per flight, each way, that the scan is certified over: the pitch s
+/// turned from the apex to the touchdown (half the flight's) within ±π.
+pub const TURNS_PER_FLIGHT: f64 = 1.0;
+
+/// The largest multiplier modulus the scan is certified over (see the module's documentation).
+pub const MAX_MULTIPLIER: f64 = 1e5;
+
+/// How far a touchdown's apex pitch may be from 0 or π for its gait to count as symmetric: the
+/// gaits are solved to the integration's error (~1e-9 rad, 1e-10 to 1e-12 for Figure 5's), and
+/// an asymmetric gait this close to the symmetric set is met only next to a bifurcation that
+/// breaks the symmetry.
+const SYMMETRIC: f64 = 1e-6;
+
+/// What the symmetric scan searched: every symmetric period-1 gait inside it is bracketed,
+/// but where the grid stayed unresolved.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Window {
+    /// Touchdown angles δ from the grid's first node to its last.
+    pub delta: [f64; 2],
+    /// Whole turns of the body per flight, each way ([`TURNS_PER_FLIGHT`]).
+    pub turns_per_flight: f64,
+    /// The largest multiplier modulus ([`MAX_MULTIPLIER`]).
+    pub max_multiplier: f64,
+    /// The base grid's nodes in δ and in s.
+    pub nodes: [usize; 2],
+    /// Halvings of a cell at most ([`MAX_DEPTH`]).
+    pub halvings: usize,
+    /// Cells where both residuals may vanish that were still unresolved after the last halving
+    /// (a fold or a curvature finer than the finest cell, or the pitch spanning too many
+    /// multiples of π): a symmetric gait there may be missed.
+    pub unresolved: usize,
+}
+
+impl Window {
+    /// Whether `orbit` is a symmetric period-1 gait inside the window: a symmetric apex
+    /// (θ − s ∈ {0, π}, s = θ̇ v sin δ / g the pitch turned in the fall from it), δ, s and the
+    /// multipliers within the window's bounds.
+    pub fn contains(&self, p: &Params, orbit: &PitchOrbit) -> bool {
+        let [td] = orbit.points.as_slice() else {
+            return false;
+        };
+        let largest = orbit
+            .multipliers
+            .iter()
+            .map(|m| m.norm())
+            .fold(0.0, f64::max);
+        let s = td.omega * td.v * td.delta.sin() / p.g;
+        let apex = wrap(td.theta - s).abs();
+        apex.min(PI - apex) < SYMMETRIC
+            && s.abs() <= PI * self.turns_per_flight
+            && (self.delta[0]..=self.delta[1]).contains(&td.delta)
+            && largest <= self.max_multiplier
+    }
+}
+
+/// The scan's starts and the window they were searched in.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Scanned {
+    /// Starting points (δ, θ, θ̇) of the symmetric gaits, in a fixed order.
+    pub starts: Vec<[f64; 3]>,
+    /// What was searched.
+    pub window: Window,
+}
 
 /// One sheet of touchdowns after a symmetric apex: the apex pitch (0 or π) and, on an energy
 /// level, the root of the quadratic in v² (+1 the fast root, −1 the slow one).
@@ -178,8 +249,8 @@ fn residual<S: Spring>(
 /// Nodes of the pitch turned past each end of [−π, π].
 const PAD: i64 = 2;
 
-/// The grid's nodes: δ clustered towards both ends of (0, β), s uniform over [−π, π] and
-/// [`PAD`] nodes beyond.
+/// The grid's nodes: δ clustered towards both ends of (0, β), s uniform over [−π, π] (the
+/// window's [`TURNS_PER_FLIGHT`]) and [`PAD`] nodes beyond.
 fn nodes(p: &Params, scan: &Scan) -> (Vec<f64>, Vec<f64>) {
     let n = scan.deltas;
     let deltas = (1..=n)
@@ -188,8 +259,9 @@ fn nodes(p: &Params, scan: &Scan) -> (Vec<f64>, Vec<f64>) {
     // Two cells past each end: a gait at the window's edge is then inside a cell, not on the
     // grid's boundary (the body protocol's somersaults cluster at s = ±π).
     let m = scan.turns as i64;
+    let half = PI * TURNS_PER_FLIGHT;
     let turns = (-PAD..m + PAD)
-        .map(|j| -PI + 2.0 * PI * j as f64 / (m - 1) as f64)
+        .map(|j| -half + 2.0 * half * j as f64 / (m - 1) as f64)
         .collect();
     (deltas, turns)
 }
@@ -223,19 +295,19 @@ const MAX_LEVELS: usize = 64;
 /// Newton steps of a cell's refinement.
 const REFINE_ITERATIONS: usize = 20;
 
-/// Starting points (δ, θ, θ̇) of the symmetric period-1 gaits on `level`, in a fixed order: the
-/// grid's cells are halved until the residuals are resolved (see [`resolved`]), and every
-/// resolved cell where both residuals change sign is refined in (δ, s) (see the module's
-/// documentation). The grid's rows, then its cells, are evaluated in parallel, in chunks, after
-/// each of which the work done (of [`scan_rows`]) is recorded in `exec`. The result does not
-/// depend on the thread count.
+/// Starting points (δ, θ, θ̇) of the symmetric period-1 gaits on `level`, in a fixed order, and
+/// the window searched: the grid's cells are halved until the residuals are resolved (see
+/// [`resolved`]), and every resolved cell where both residuals change sign is refined in (δ, s)
+/// (see the module's documentation). The grid's rows, then its cells, are evaluated in
+/// parallel, in chunks, after each of which the work done (of [`scan_rows`]) is recorded in
+/// `exec`. The result does not depend on the thread count.
 pub fn symmetric_starts<S: Spring>(
     hopper: &Hopper<S>,
     level: Level,
     opts: &StanceOptions,
     scan: &Scan,
     exec: &Executor,
-) -> Result<Vec<[f64; 3]>, Error> {
+) -> Result<Scanned, Error> {
     check_scan(scan)?;
     let p = *hopper.params();
     let (deltas, turns) = nodes(&p, scan);
@@ -282,20 +354,27 @@ pub fn symmetric_starts<S: Spring>(
         let mut leaves = Vec::new();
         resolve(&f, cell, corners, 0, &mut leaves);
         let mut found = Vec::new();
-        for (leaf, values) in leaves {
-            bracket_levels(&f, leaf, values, &mut found);
+        let mut unresolved = 0;
+        for leaf in leaves {
+            let levels = bracket_levels(&f, leaf.cell, leaf.values, &mut found);
+            unresolved += usize::from(!(leaf.resolved && levels));
         }
-        found
+        let starts = found
             .into_iter()
             .filter_map(|(converged, delta, s)| {
                 let td = touchdown(&p, level, sheet, delta, s)?;
                 Some((converged, [td.delta, td.theta, td.omega]))
             })
-            .collect::<Vec<_>>()
+            .collect::<Vec<_>>();
+        (starts, unresolved)
     };
+    let mut unresolved = 0;
     for (k, chunk) in cells.chunks(REFINE_CHUNK).enumerate() {
         let done = (k * REFINE_CHUNK + chunk.len()) * rows.len() / total_cells;
-        refined.extend(exec.map(chunk, &refine_cell)?.into_iter().flatten());
+        for (starts, n) in exec.map(chunk, &refine_cell)? {
+            refined.extend(starts);
+            unresolved += n;
+        }
         exec.record(rows.len() + done);
     }
     if cells.is_empty() {
@@ -309,7 +388,18 @@ pub fn symmetric_starts<S: Spring>(
             out.push(x);
         }
     }
-    Ok(out)
+    let window = Window {
+        delta: [deltas[0], deltas[deltas.len() - 1]],
+        turns_per_flight: TURNS_PER_FLIGHT,
+        max_multiplier: MAX_MULTIPLIER,
+        nodes: [scan.deltas, scan.turns],
+        halvings: MAX_DEPTH,
+        unresolved,
+    };
+    Ok(Scanned {
+        starts: out,
+        window,
+    })
 }
 
 /// A grid node: the residuals and their forward-difference derivatives, `dr[k][i]` = ∂rᵢ/∂xₖ
@@ -390,7 +480,7 @@ fn may_vanish(cell: [f64; 4], c: [Node; 4]) -> bool {
 /// The trapezoid rule's allowed defect, in units of the cell's derivative span.
 const CONSISTENCY: f64 = 0.2;
 /// Halvings of a cell whose residuals are not resolved on it.
-const MAX_DEPTH: usize = 6;
+pub const MAX_DEPTH: usize = 6;
 /// Halvings of a cell with corners off the map's domain (the passage over the foot not
 /// reached, or d |θ̇| ≥ v): enough to bring the grid to the domain's edge.
 const EDGE_DEPTH: usize = 2;
@@ -415,35 +505,45 @@ fn quarters<T: Copy>(
     ]
 }
 
+/// A leaf of a cell's quadtree.
+struct Leaf {
+    cell: [f64; 4],
+    /// The residuals at its corners.
+    values: [[f64; 2]; 4],
+    /// Whether they are resolved on it, or it is only [`MAX_DEPTH`] deep.
+    resolved: bool,
+}
+
 /// The leaves of a cell's quadtree: the cell itself when its residuals are resolved on it (or it
 /// is [`MAX_DEPTH`] deep), else the leaves of its quarters. Only leaves with four defined corners
-/// are kept, with their residuals.
+/// are kept.
 fn resolve(
     f: &dyn Fn(f64, f64) -> Option<[f64; 2]>,
     cell: [f64; 4],
     corners: [Option<Node>; 4],
     depth: usize,
-    out: &mut Vec<([f64; 4], [[f64; 2]; 4])>,
+    out: &mut Vec<Leaf>,
 ) {
     let defined = corners.iter().filter(|c| c.is_some()).count();
     let full = match corners {
         [Some(a), Some(b), Some(c), Some(d)] => Some([a, b, c, d]),
         _ => None,
     };
-    if let Some(c) = full
-        && !may_vanish(cell, c)
-    {
-        return;
-    }
-    let leaf = match full {
-        Some(c) => depth >= MAX_DEPTH || resolved(cell, c),
-        None => depth >= EDGE_DEPTH || defined == 0,
-    };
-    if leaf {
-        if let Some(c) = full {
-            out.push((cell, c.map(|n| n.r)));
+    match full {
+        Some(c) if !may_vanish(cell, c) => return,
+        Some(c) => {
+            let ok = resolved(cell, c);
+            if ok || depth >= MAX_DEPTH {
+                out.push(Leaf {
+                    cell,
+                    values: c.map(|n| n.r),
+                    resolved: ok,
+                });
+                return;
+            }
         }
-        return;
+        None if depth >= EDGE_DEPTH || defined == 0 => return,
+        None => {}
     }
     for (quarter, values) in quarters(cell, corners, |d, s| node(f, d, s)) {
         resolve(f, quarter, values, depth + 1, out);
@@ -452,19 +552,20 @@ fn resolve(
 
 /// The starts of a leaf cell: for each multiple kπ between its corners' pitches (θ at the
 /// passage is in πℤ at a symmetric gait), when both θ − kπ and ẏ / v change sign among the
-/// corners, the refined crossing (see [`cell_starts`]).
+/// corners, the refined crossing (see [`cell_starts`]). False when the cell is skipped: its
+/// pitches span more than [`MAX_LEVELS`] multiples of π.
 fn bracket_levels(
     f: &dyn Fn(f64, f64) -> Option<[f64; 2]>,
     cell: [f64; 4],
     corners: [[f64; 2]; 4],
     out: &mut Vec<(bool, f64, f64)>,
-) {
+) -> bool {
     let theta = corners.map(|c| c[0]);
     let lo = theta.iter().fold(f64::INFINITY, |m, &t| m.min(t));
     let hi = theta.iter().fold(f64::NEG_INFINITY, |m, &t| m.max(t));
     if hi - lo > MAX_LEVELS as f64 * PI {
         // The pitch is not resolved at all here: a cell would bracket every level.
-        return;
+        return false;
     }
     for level in (lo / PI).ceil() as i64..=(hi / PI).floor() as i64 {
         let pitch = level as f64 * PI;
@@ -474,6 +575,7 @@ fn bracket_levels(
             cell_starts(&g, cell, shifted, SUBDIVISIONS, out);
         }
     }
+    true
 }
 
 /// The residuals at a cell's corners (δ0 s0, δ1 s0, δ0 s1, δ1 s1), the pitch's from one level,
@@ -657,14 +759,79 @@ mod tests {
             turns: 16,
         };
         let exec = Executor::default();
-        let starts = symmetric_starts(&h, level, &opts, &scan, &exec).unwrap();
+        let Scanned { starts, window } = symmetric_starts(&h, level, &opts, &scan, &exec).unwrap();
         assert_eq!(exec.control().done(), scan_rows(level, &scan));
+        // The window is the grid's: its first and last δ, the base nodes given.
+        let beta = h.params().beta;
+        let first = clustered(0.0, beta, 1.0 / 17.0);
+        assert_eq!(window.delta, [first, clustered(0.0, beta, 16.0 / 17.0)]);
+        assert_eq!(window.nodes, [16, 16]);
         // The refined start is the gait to the integration's accuracy.
         let nearest = starts
             .iter()
             .map(|s| (0..3).map(|k| (s[k] - x[k]).abs()).fold(0.0, f64::max))
             .fold(f64::INFINITY, f64::min);
         assert!(nearest < 1e-7, "{nearest} {starts:?}");
+    }
+
+    #[test]
+    fn the_window_holds_the_symmetric_gaits_within_its_bounds_only() {
+        let h = figure5a(Protocol::Inertial);
+        let p = *h.params();
+        let opts = StanceOptions::default();
+        let start = Vector3::new(0.147, -0.0103, -0.0871);
+        let level = Level::Speed(7.93);
+        let (_, e) = solve(&h, level, 1, start, &opts, &Control::new()).unwrap();
+        let gait = crate::pitch_gaits::orbit(&h, e);
+        let td = gait.points[0];
+        let window = Window {
+            delta: [0.1, 0.2],
+            turns_per_flight: TURNS_PER_FLIGHT,
+            max_multiplier: MAX_MULTIPLIER,
+            nodes: [16, 16],
+            halvings: MAX_DEPTH,
+            unresolved: 0,
+        };
+        let with = |td: Touchdown| PitchOrbit {
+            points: vec![td],
+            ..gait.clone()
+        };
+        assert!(window.contains(&p, &gait));
+        // The other apex pitch is symmetric too.
+        let flipped = Touchdown {
+            theta: wrap(td.theta + PI),
+            ..td
+        };
+        assert!(window.contains(&p, &with(flipped)));
+        // Off the symmetric set, off the δ range, beyond the multiplier bound.
+        let tilted = Touchdown {
+            theta: td.theta + 1e-3,
+            ..td
+        };
+        assert!(!window.contains(&p, &with(tilted)));
+        let narrow = Window {
+            delta: [0.15, 0.2],
+            ..window
+        };
+        assert!(!narrow.contains(&p, &gait));
+        let steep = PitchOrbit {
+            multipliers: gait.multipliers.map(|m| m * (2.0 * MAX_MULTIPLIER)),
+            ..gait.clone()
+        };
+        assert!(!window.contains(&p, &steep));
+        // A symmetric apex with more than a turn per flight (s = 4 > π).
+        let s = 4.0;
+        let spinning = Touchdown {
+            theta: wrap(s),
+            omega: s * p.g / (td.v * td.delta.sin()),
+            ..td
+        };
+        assert!(!window.contains(&p, &with(spinning)));
+        let wide = Window {
+            turns_per_flight: 2.0,
+            ..window
+        };
+        assert!(wide.contains(&p, &with(spinning)));
     }
 
     #[test]

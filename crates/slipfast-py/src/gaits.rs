@@ -2,7 +2,8 @@
 //! values.
 
 use slip_core::pitch_branches::{PitchBranch, PitchBranchPoint, PitchKind};
-use slip_core::pitch_gaits::PitchOrbit;
+use slip_core::pitch_gaits::{Gaits, PitchOrbit};
+use slip_core::pitch_symmetric::Window;
 
 /// A gait as (touchdown states (v, δ, θ, θ̇) per stride, turns, energy, eigenvalues (re, im),
 /// multipliers (re, im)).
@@ -18,6 +19,34 @@ pub fn orbit_tuple(o: &PitchOrbit) -> OrbitTuple {
         o.energy,
         o.eigenvalues.iter().map(|z| (z.re, z.im)).collect(),
         o.multipliers.iter().map(|z| (z.re, z.im)).collect(),
+    )
+}
+
+/// The symmetric scan's window as ((δ_lo, δ_hi), turns per flight, multiplier bound,
+/// (nodes in δ, in s), halvings, unresolved cells).
+pub type WindowTuple = ((f64, f64), f64, f64, (usize, usize), usize, usize);
+
+/// A search's gaits as (orbit, source, certified) and its scan's window.
+pub type GaitsTuple = (Vec<(OrbitTuple, &'static str, bool)>, Option<WindowTuple>);
+
+fn window_tuple(w: &Window) -> WindowTuple {
+    (
+        (w.delta[0], w.delta[1]),
+        w.turns_per_flight,
+        w.max_multiplier,
+        (w.nodes[0], w.nodes[1]),
+        w.halvings,
+        w.unresolved,
+    )
+}
+
+pub fn gaits_tuple(g: &Gaits) -> GaitsTuple {
+    (
+        g.gaits
+            .iter()
+            .map(|x| (orbit_tuple(&x.orbit), x.source.name(), x.certified))
+            .collect(),
+        g.window.as_ref().map(window_tuple),
     )
 }
 

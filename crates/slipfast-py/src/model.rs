@@ -3,7 +3,7 @@
 use crate::branches::{BranchTuple, DiagramTuple, branch_tuple, diagram_tuple};
 use crate::callable::{PyPotential, scoped};
 use crate::errors::{IntegrationError, to_py};
-use crate::gaits::{OrbitTuple, PitchBranchTuple, orbit_tuple, pitch_branch_tuple};
+use crate::gaits::{GaitsTuple, PitchBranchTuple, gaits_tuple, pitch_branch_tuple};
 use crate::run::{Work, run_here, run_watched, unpanicked};
 use numpy::{Element, PyArray1, PyReadonlyArray1};
 use pyo3::prelude::*;
@@ -667,9 +667,11 @@ impl PyHopper {
     }
 
     /// The pitching body's orbits of least period `period` on a level (`level` "v" or
-    /// "energy", at `value`), searched from `rates` pitch rates per point-mass orbit and the
-    /// `guesses` (δ, θ, θ̇); see `slip_core::pitch_gaits`. `progress(total)` returns the
-    /// callback that is then called with the number of starts done (or None).
+    /// "energy", at `value`), searched from `rates` pitch rates per point-mass orbit, the
+    /// `guesses` (δ, θ, θ̇) and, for period 1, the symmetric `scan`; see
+    /// `slip_core::pitch_gaits`. Each orbit comes with its source and certificate, and the
+    /// scan's window with them. `progress(total)` returns the callback that is then called
+    /// with the number of starts done (or None).
     #[pyo3(signature = (level, value, period, rates, guesses, scan, rtol, atol, max_steps, method, n_threads=None, progress=None))]
     #[allow(clippy::too_many_arguments)]
     fn pitch_orbits(
@@ -687,7 +689,7 @@ impl PyHopper {
         method: &str,
         n_threads: Option<usize>,
         progress: Option<Bound<'_, PyAny>>,
-    ) -> PyResult<Vec<OrbitTuple>> {
+    ) -> PyResult<GaitsTuple> {
         let level = match level {
             "v" => Level::Speed(value),
             "energy" => Level::Energy(value),
@@ -720,6 +722,8 @@ impl PyHopper {
                 None => None,
             })
         };
+        let mut window = None;
+        let mut scanned = 0;
         if let Some(scan) = scan.filter(|_| period == 1) {
             let callback = bar(pitch_symmetric::scan_rows(level, &scan), "row")?;
             let mut symmetric = run_watched(
@@ -728,17 +732,20 @@ impl PyHopper {
                 callback.as_ref(),
                 |exec| for_law!(self.hopper, h => pitch_symmetric::symmetric_starts(h, level, &opts, &scan, exec)),
             )?;
-            symmetric.append(&mut starts);
-            starts = symmetric;
+            window = Some(symmetric.window);
+            scanned = symmetric.starts.len();
+            symmetric.starts.append(&mut starts);
+            starts = symmetric.starts;
         }
         let callback = bar(starts.len(), "start")?;
         let found = run_watched(
             py,
             self.work(n_threads)?,
             callback.as_ref(),
-            |exec| for_law!(self.hopper, h => pitch_gaits::pitch_orbits_from(h, level, period, &opts, &starts, exec)),
+            |exec| for_law!(self.hopper, h => pitch_gaits::sourced_orbits_from(h, level, period, &opts, &starts, scanned, exec)),
         )?;
-        Ok(found.iter().map(orbit_tuple).collect())
+        let gaits = for_law!(self.hopper, h => pitch_gaits::certify(h, window, found));
+        Ok(gaits_tuple(&gaits))
     }
 
     /// The total mechanical energy at a touchdown (v, θ, θ̇), the potential from the ground.
