@@ -324,9 +324,22 @@ def test_a_speed_without_a_gait_is_a_row_in_every_format(capsys):
     code, out, _ = run(capsys, "fixed-points", "--beta", "1", "--d", "0.015", "--inertia",
                        "0.0225", "--v", "1", "--format", "csv")  # fmt: skip
     assert code == 0 and out.splitlines() == [
-        "v,gaits,delta,theta,omega,max_abs_multiplier,stable",
-        "1.0,0,,,,,",
+        "v,gaits,delta,theta,omega,max_abs_multiplier,stable,found_by",
+        "1.0,0,,,,,,",
     ]
+
+
+def test_pitching_gaits_say_which_search_found_them(capsys):
+    # Figure 5(a): its gait is symmetric, bracketed by the scan; the rest come as they come.
+    code, out, _ = run(capsys, "fixed-points", "--beta", "1", "--d", "0.015", "--inertia",
+                       "0.0225", "--v", "7.93", "--format", "json")  # fmt: skip
+    rows = json.loads(out)
+    assert code == 0 and {r["found_by"] for r in rows} <= {"symmetric scan", "multi-start"}
+    h = FIG3.replace(beta=1.0, d=0.015, inertia=0.0225)
+    gaits = h.fixed_points(7.93, progress=False)
+    assert [r["found_by"] for r in rows] == list(gaits.source)
+    i = int(np.abs(gaits.states[:, 1:] - [0.147, -0.010, -0.087]).max(axis=1).argmin())
+    assert rows[i]["found_by"] == "symmetric scan"
 
 
 READABLE = re.compile(

@@ -161,8 +161,6 @@ def test_every_method_says_dop853_is_the_default():
     for name in names:
         member = getattr(slipfast.Hopper, name)
         assert inspect.signature(member).parameters["method"].default == "dop853", name
-        if name == "fixed_points":
-            continue  # its docstring is being rewritten for d > 0 elsewhere
         doc = " ".join(inspect.getdoc(member).split())
         said = re.search(r"default[^.;]{0,80}\"dop853\"|\"dop853\"[^.;]{0,40}default", doc)
         assert said and "Dormand–Prince 8(5,3)" in doc, name

@@ -419,10 +419,12 @@ def _opt(a: Any, i: int) -> float | None:
 def cmd_fixed_points(h: Hopper, args: argparse.Namespace) -> Table:
     """Fixed-point rows: v, the gaits' count, δ̄, the multiplier(s), stable.
 
-    A speed without a gait is one row with count 0 and the gait's columns None.
+    A speed without a gait is one row with count 0 and the gait's columns None. A pitching
+    hopper's gaits say which search found them (``found_by``): "symmetric scan" (within its
+    declared window every symmetric gait is bracketed) or "multi-start" (not certified).
     """
     rows: list[list[Any]] = []
-    width = 5 if h.pitching else 3  # the gait's columns after v and the count
+    width = 6 if h.pitching else 3  # the gait's columns after v and the count
     for v in _speeds(args):
         found = h.fixed_points(float(v), stance=args.stance, progress=False)
         n = len(found.delta)
@@ -433,13 +435,14 @@ def cmd_fixed_points(h: Hopper, args: argparse.Namespace) -> Table:
                 rows.append(
                     [float(v), n, float(found.delta[i]), float(found.theta[i]),
                      float(found.omega[i]), float(np.abs(found.multipliers[i]).max()),
-                     bool(found.stable[i])]
+                     bool(found.stable[i]), str(found.source[i])]
                 )  # fmt: skip
         else:
             for d, mu, st in zip(found.delta, found.multiplier, found.stable, strict=True):
                 rows.append([float(v), n, float(d), float(mu), bool(st)])
     if h.pitching:
-        return ["v", "gaits", "delta", "theta", "omega", "max_abs_multiplier", "stable"], rows
+        columns = ["v", "gaits", "delta", "theta", "omega", "max_abs_multiplier", "stable"]
+        return [*columns, "found_by"], rows
     return ["v", "gaits", "delta", "multiplier", "stable"], rows
 
 
@@ -657,7 +660,9 @@ def parser() -> argparse.ArgumentParser:
         "Δψ(v̄, δ̄) = π − 2β.\n\n"
         "columns: v (m/s), gaits (how many at v: 0 leaves the others empty), delta (δ̄, rad),\n"
         "multiplier (λ₂ of (2.24)), stable (|λ| < 1); for d > 0 theta (rad), omega (rad/s)\n"
-        "and max_abs_multiplier of the pitching map instead of multiplier.",
+        "and max_abs_multiplier of the pitching map instead of multiplier, and found_by:\n"
+        "'symmetric scan' (certified: within the scan's window no symmetric gait is missed)\n"
+        "or 'multi-start' (not certified).",
         epilog=_examples(
             "slipfast fixed-points --v 4 5 6          # no gait at 4 m/s: below the saddle node",
             "slipfast fixed-points --v-range 4.3 6 5 --format json",

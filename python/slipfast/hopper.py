@@ -733,7 +733,8 @@ class Hopper:
             residuals need it; 0 turns the scan off (then nothing is certified and ``window``
             is None).
         rtol, atol, max_steps, method
-            Integrator settings for ``stance="gravity"``, as for :meth:`return_map`.
+            Integrator settings for ``stance="gravity"`` and d > 0, as for :meth:`return_map`;
+            the method is by default Dormand–Prince 8(5,3), "dop853".
         n_threads : int, optional
             d > 0: threads the starts are solved on, 1 to 1024 (default: all cores); the result
             does not depend on it.
