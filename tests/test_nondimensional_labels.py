@@ -36,6 +36,22 @@ def test_the_groups_make_a_hopper_that_says_it_is_nondimensional():
     assert same.return_map(1.0, 0.3).sweep == UNIT.return_map(1.0, 0.3).sweep
 
 
+def test_a_crafted_pickle_state_may_give_the_units_and_they_are_checked():
+    base = {"spring": UNIT.spring, "m": 1.0, "eta0": 1.0, "beta": 1.25, "g": 0.3, "d": 0.0,
+            "inertia": None, "protocol": "inertial"}  # fmt: skip
+    for units in ("SI", "nondimensional"):
+        h = slipfast.Hopper.__new__(slipfast.Hopper)
+        h.__setstate__({**base, "units": units})
+        assert h.units == units
+    h = slipfast.Hopper.__new__(slipfast.Hopper)
+    h.__setstate__(base)  # a state from before units existed reads as SI
+    assert h.units == "SI"
+    with pytest.raises(slipfast.InvalidParameterError, match="units must be one of"):
+        slipfast.Hopper.__new__(slipfast.Hopper).__setstate__({**base, "units": "cgs"})
+    with pytest.raises(pickle.UnpicklingError, match="optionally units"):
+        slipfast.Hopper.__new__(slipfast.Hopper).__setstate__({**base, "colour": "red"})
+
+
 def test_units_are_checked():
     with pytest.raises(slipfast.InvalidParameterError, match="units must be one of"):
         slipfast.Hopper(slipfast.LinearSpring(1.0), eta0=1.0, beta=1.0, units="cgs")

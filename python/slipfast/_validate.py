@@ -317,18 +317,24 @@ def broadcast_points(
     return shape, scalar, flat
 
 
-def pickled_state(cls: type, state: Any, fields: tuple[str, ...]) -> dict[str, Any]:
+def pickled_state(
+    cls: type, state: Any, fields: tuple[str, ...], optional: tuple[str, ...] = ()
+) -> dict[str, Any]:
     """The fields of a pickled ``state`` of ``cls`` (a dict, or slots' ``(None, dict)``).
 
     slipfast's objects pickle through their constructors (``__reduce__``), with no state; a
     state comes only from a crafted pickle. Its fields are returned for the constructor to
-    check, and anything else raises ``pickle.UnpicklingError``.
+    check, and anything else raises ``pickle.UnpicklingError``. ``optional`` fields (added in
+    later versions, with the constructor's defaults) may be missing.
     """
     if isinstance(state, tuple) and len(state) == 2 and state[0] is None:
         state = state[1]
-    if not isinstance(state, Mapping) or set(state) != set(fields):
+    if not (
+        isinstance(state, Mapping) and set(fields) <= set(state) <= set(fields) | set(optional)
+    ):
+        extra = f" (and optionally {', '.join(optional)})" if optional else ""
         raise pickle.UnpicklingError(
-            f"a pickled {cls.__name__} must hold exactly the fields {', '.join(fields)}; "
+            f"a pickled {cls.__name__} must hold exactly the fields {', '.join(fields)}{extra}; "
             f"got {show(state)}"
         )
     return dict(state)

@@ -285,7 +285,8 @@ class Hopper:
     def __setstate__(self, state: Any) -> None:
         # Only a crafted pickle has a state (``__reduce__`` rebuilds through the constructor):
         # it is checked as the constructor's arguments.
-        fields = pickled_state(Hopper, state, tuple(s for s in self.__slots__ if s != "_core"))
+        required = tuple(s for s in self.__slots__ if s not in ("_core", "units"))
+        fields = pickled_state(Hopper, state, required, optional=("units",))
         built = Hopper(fields.pop("spring"), **fields)
         for name in self.__slots__:
             object.__setattr__(self, name, getattr(built, name))
