@@ -1817,23 +1817,6 @@ class Hopper:
 
         A scalar call whose touchdown enters no stance raises (a batch marks the point).
         """
-        out = self._evaluate_any(stage, state, stance, derivative, tolerances, n_threads, progress)
-        if out["status"] is Status.TOUCHDOWN_OUT_OF_RANGE:  # a Status, not an array: scalar
-            v, delta, theta, omega = state
-            raise self._out_of_range(v, delta, theta, omega)
-        return out
-
-    def _evaluate_any(
-        self,
-        stage: str,
-        state: tuple[ArrayLike, ArrayLike, ArrayLike | None, ArrayLike | None],
-        stance: str | None,
-        derivative: bool,
-        tolerances: tuple[float, float, int, str],
-        n_threads: int | None,
-        progress: bool | None,
-    ) -> dict[str, Any]:
-        """:meth:`_evaluate` without the scalar call's check of the touchdown range."""
         stance = self._stance(stance)
         threads = thread_count(n_threads)
         derivative = flag("derivative", derivative)
@@ -1845,12 +1828,27 @@ class Hopper:
                 "this hopper has d = 0"
             )
         if stance == "gravity":
-            return self._exact(stage, state, derivative, tolerances, threads, progress)
-        if self.pitching:
+            out = self._exact(stage, state, derivative, tolerances, threads, progress)
+        elif self.pitching:
             raise InvalidParameterError(
                 "the gravity-free map of section 2.1 needs d = 0 (the hip at the centre of "
                 "mass); use stance='gravity' for a pitching hopper"
             )
+        else:
+            out = self._gravity_free(stage, v, delta, derivative, threads, progress)
+        if out["status"] is Status.TOUCHDOWN_OUT_OF_RANGE:  # a Status, not an array: scalar
+            raise self._out_of_range(v, delta, theta, omega)
+        return out
+
+    def _gravity_free(
+        self,
+        stage: str,
+        v: ArrayLike,
+        delta: ArrayLike,
+        derivative: bool,
+        threads: int | None,
+        progress: bool | None,
+    ) -> dict[str, Any]:
         names = ("status", "v", "delta", "v_lo", "delta_lo", "sweep")
         if _is_scalar(v) and _is_scalar(delta):
             values8 = self._core.gravity_free_scalar(

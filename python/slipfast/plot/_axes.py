@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 from collections.abc import Sequence
-from typing import Any, Literal
+from typing import Any, Literal, get_args
 
 import numpy as np
 import numpy.typing as npt
@@ -230,18 +230,8 @@ def beside(ax: Axes, legend: Legend) -> None:
     legend.set_bbox_to_anchor((1.0, 1.0), transform=ax.transAxes)
 
 
-# Where a legend may go inside the axes, in order of preference.
-_LEGEND_PLACES: tuple[Place, ...] = (
-    "upper right",
-    "upper left",
-    "lower left",
-    "lower right",
-    "upper center",
-    "lower center",
-    "center left",
-    "center right",
-    "center",
-)
+# Where a legend may go inside the axes, in order of preference (the order of ``Place``).
+_LEGEND_PLACES: tuple[Place, ...] = get_args(Place)
 
 
 __all__ = [
