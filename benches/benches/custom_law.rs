@@ -4,8 +4,9 @@
 //! process, one after the other; benches/README.md gives the ratios.
 
 use criterion::{Criterion, criterion_group, criterion_main};
-use slip_core::gravity::{self, StanceOptions};
+use slip_core::gravity;
 use slip_core::hopper::Protocol;
+use slip_core::hybrid::StanceOptions;
 use slip_core::ode::{Method, Tolerances};
 use slip_core::pitch::{self, Touchdown};
 use slip_core::{

@@ -4,8 +4,9 @@
 //! and without the Jacobian.
 
 use criterion::{Criterion, criterion_group, criterion_main};
-use slip_core::gravity::{self, StanceOptions};
+use slip_core::gravity;
 use slip_core::hopper::Protocol;
+use slip_core::hybrid::StanceOptions;
 use slip_core::ode::{Method, Tolerances};
 use slip_core::pitch::{self, Touchdown};
 use slip_core::{Hopper, LinearSpring, Params};

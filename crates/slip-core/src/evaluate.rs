@@ -5,9 +5,9 @@
 
 use crate::batch::Executor;
 use crate::error::Error;
-use crate::gravity::StanceOptions;
 use crate::gravity_free::{Step, return_map, stance_map};
 use crate::hopper::Hopper;
+use crate::hybrid::StanceOptions;
 use crate::scalar::Scalar;
 use crate::spring::Spring;
 use crate::status::Status;

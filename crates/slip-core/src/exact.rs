@@ -4,8 +4,9 @@
 use crate::batch::Executor;
 use crate::error::Error;
 use crate::evaluate::{Stage, check_angles, check_speeds, check_stance_options};
-use crate::gravity::{self, StanceOptions};
+use crate::gravity;
 use crate::hopper::Hopper;
+use crate::hybrid::StanceOptions;
 use crate::ode::OdeError;
 use crate::pitch::{self, Touchdown};
 use crate::spring::Spring;

@@ -11,9 +11,10 @@
 
 use crate::batch::Executor;
 use crate::error::Error;
-use crate::gravity::{self, StanceOptions};
+use crate::gravity;
 use crate::gravity_free;
 use crate::hopper::Hopper;
+use crate::hybrid::StanceOptions;
 use crate::roots::newton_bracketed;
 use crate::scalar::{gradient, seeded};
 use crate::spring::Spring;

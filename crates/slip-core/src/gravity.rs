@@ -15,55 +15,15 @@
 
 use crate::hopper::Hopper;
 use crate::hybrid::{
-    Chart, Charted, StanceSystem, charted_options, compression, integrate, integrate_sensitivities,
-    leg_velocity_trig, stretch,
+    Chart, Charted, StanceOptions, StanceSystem, charted_options, compression, integrate,
+    integrate_sensitivities, leg_velocity_trig, stance_time_bound, stretch,
 };
-use crate::ode::{Limits, Method, OdeError, State, Tolerances};
+use crate::ode::{OdeError, State};
 use crate::scalar::{Scalar, c, gradient, seeded};
 use crate::spring::Spring;
 use crate::status::Status;
 use nalgebra::{Matrix2, Matrix3x2, Vector2};
 use std::f64::consts::FRAC_PI_2;
-
-/// Accuracy and bounds of the stance integration.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct StanceOptions {
-    /// Error control of the integrator.
-    pub tol: Tolerances,
-    /// Step bounds.
-    pub limits: Limits,
-    /// The stance may last at most this many times the longer of the crossing time η0 / v and
-    /// the free-fall time from rest length (see [`stance_time_bound`]).
-    pub max_crossings: f64,
-    /// The integration method.
-    pub method: Method,
-}
-
-impl Default for StanceOptions {
-    fn default() -> Self {
-        Self {
-            tol: Tolerances {
-                rtol: 1e-10,
-                atol: 1e-12,
-            },
-            limits: Limits::default(),
-            max_crossings: 1000.0,
-            method: Method::Dop853,
-        }
-    }
-}
-
-/// The time bound of a stance: `max_crossings` times η0 / v, or the free-fall time from the
-/// rest length, whichever is longer (a slow hopper still sinks onto its spring).
-pub fn stance_time_bound(eta0: f64, g: f64, v: f64, max_crossings: f64) -> f64 {
-    let crossing = eta0 / v;
-    let fall = if g > 0.0 {
-        (2.0 * eta0 / g).sqrt()
-    } else {
-        0.0
-    };
-    max_crossings * crossing.max(fall)
-}
 
 /// The options of one stance with the step size capped at a sixth of the stance's time scale
 /// (as [`crate::hybrid::MIN_STEPS`] asks of a stance that lifted off): the shorter of the chord
@@ -811,6 +771,7 @@ fn jacobian_of<Sys: PointStance, S: Spring>(
 mod tests {
     use super::*;
     use crate::hopper::Params;
+    use crate::ode::{Limits, Tolerances};
     use crate::spring::LinearSpring;
 
     fn hopper(k: f64, beta: f64) -> Hopper<LinearSpring> {
@@ -827,13 +788,13 @@ mod tests {
             ..StanceOptions::default()
         };
         let air = Hopper::new(
-            crate::spring::SpringLaw::Air(crate::spring::AirSpring { c: 20.0 }),
+            crate::law::SpringLaw::Air(crate::spring::AirSpring { c: 20.0 }),
             Params::new(1.0, 1.0, 1.1),
         )
         .unwrap();
         let linear = |k, beta| {
             Hopper::new(
-                crate::spring::SpringLaw::Linear(LinearSpring { k }),
+                crate::law::SpringLaw::Linear(LinearSpring { k }),
                 Params::new(1.0, 1.5, beta),
             )
             .unwrap()

@@ -9,14 +9,54 @@
 //! dt*/dp = −(∇h·∂y/∂p) / (∇h·f) times the vector field there.
 
 use crate::eft::two_sum;
-use crate::gravity::StanceOptions;
 use crate::ode::{
-    DenseStep, Direction, Event, Measure, Observation, OdeError, State, solve_measured,
+    DenseStep, Direction, Event, Limits, Measure, Method, Observation, OdeError, State, Tolerances,
+    solve_measured,
 };
 use crate::scalar::{Scalar, gradient, seeded};
 use crate::status::Status;
 use nalgebra::SVector;
 use num_dual::{Dual64, DualSVec64};
+
+/// Accuracy and bounds of the stance integration.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct StanceOptions {
+    /// Error control of the integrator.
+    pub tol: Tolerances,
+    /// Step bounds.
+    pub limits: Limits,
+    /// The stance may last at most this many times the longer of the crossing time η0 / v and
+    /// the free-fall time from rest length (see [`stance_time_bound`]).
+    pub max_crossings: f64,
+    /// The integration method.
+    pub method: Method,
+}
+
+impl Default for StanceOptions {
+    fn default() -> Self {
+        Self {
+            tol: Tolerances {
+                rtol: 1e-10,
+                atol: 1e-12,
+            },
+            limits: Limits::default(),
+            max_crossings: 1000.0,
+            method: Method::Dop853,
+        }
+    }
+}
+
+/// The time bound of a stance: `max_crossings` times η0 / v, or the free-fall time from the
+/// rest length, whichever is longer (a slow hopper still sinks onto its spring).
+pub fn stance_time_bound(eta0: f64, g: f64, v: f64, max_crossings: f64) -> f64 {
+    let crossing = eta0 / v;
+    let fall = if g > 0.0 {
+        (2.0 * eta0 / g).sqrt()
+    } else {
+        0.0
+    };
+    max_crossings * crossing.max(fall)
+}
 
 /// The stance equations of a hopper with N state components (positions, then velocities).
 pub trait StanceSystem<const N: usize> {

@@ -21,12 +21,13 @@
 //! grazes the leg circle at touchdown is integrated as the displacement from touchdown in the
 //! frame of the placed leg ([`GrazingBody`]).
 
-use crate::gravity::{Entry, GRAZING, StanceOptions, stance_time_bound};
+use crate::gravity::{Entry, GRAZING};
 use crate::hopper::{Hopper, Protocol};
 use crate::hybrid::{
     Chart, Charted, StanceSystem, charted_options, compression, integrate, integrate_sensitivities,
     leg_velocity_trig, stretch,
 };
+use crate::hybrid::{StanceOptions, stance_time_bound};
 use crate::ode::{OdeError, State};
 use crate::roots::newton_bracketed;
 use crate::scalar::{Scalar, c, gradient, seeded};

@@ -21,8 +21,8 @@
 use crate::batch::Executor;
 use crate::continuation::{self, End, Parameter, Settings};
 use crate::error::Error;
-use crate::gravity::StanceOptions;
 use crate::hopper::Hopper;
+use crate::hybrid::StanceOptions;
 use crate::pitch::Touchdown;
 use crate::pitch_gaits::{self, Evaluation, Level};
 use crate::spring::Spring;

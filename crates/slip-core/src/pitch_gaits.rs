@@ -34,23 +34,17 @@ use crate::batch::Executor;
 use crate::control::Control;
 use crate::error::Error;
 use crate::fixed_points::{self, Model};
-use crate::gravity::{self, StanceOptions};
+use crate::gravity;
 use crate::hopper::{Hopper, Params, Protocol};
+use crate::hybrid::StanceOptions;
 use crate::pitch::{self, Touchdown};
+pub use crate::pitch_level::{Level, PitchOrbit, energy, speed_at};
+use crate::pitch_level::{level_speed, same_start, wrap};
 use crate::pitch_symmetric::{Scan, Scanned, Window, symmetric_starts};
 use crate::spring::Spring;
 use crate::status::Status;
 use nalgebra::{Complex, Matrix3, Matrix4, Matrix4x3, RowVector3, Vector3};
-use std::f64::consts::{PI, TAU};
-
-/// The level the gaits are solved on.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub enum Level {
-    /// Gaits through the touchdown speed v.
-    Speed(f64),
-    /// Gaits of total mechanical energy E (see [`energy`]).
-    Energy(f64),
-}
+use std::f64::consts::TAU;
 
 /// How the gaits are searched for.
 #[derive(Debug, Clone, PartialEq)]
@@ -81,30 +75,6 @@ pub const DEFAULT_RATES: usize = 64;
 
 /// Touchdown angles tried at rest (θ = θ̇ = 0), on a grid over (0, β).
 const REST_STARTS: usize = 16;
-
-/// A periodic gait of the pitching body.
-#[derive(Debug, Clone, PartialEq)]
-pub struct PitchOrbit {
-    /// Its touchdown states, one per stride, in orbit order from the one of smallest δ, with θ
-    /// in (−π, π].
-    pub points: Vec<Touchdown>,
-    /// Whole turns of the body over one period (θ returns to itself plus 2π · turns).
-    pub turns: i64,
-    /// Its total mechanical energy.
-    pub energy: f64,
-    /// Eigenvalues of the period-n map's Jacobian in (v, δ, θ, θ̇): the reduced multipliers and
-    /// the energy's 1 (to the integration's accuracy), in decreasing modulus.
-    pub eigenvalues: [Complex<f64>; 4],
-    /// Multipliers of the period-n map on the energy level, in (δ, θ, θ̇), in decreasing modulus.
-    pub multipliers: [Complex<f64>; 3],
-}
-
-impl PitchOrbit {
-    /// Asymptotically stable on its energy level: every multiplier inside the unit circle.
-    pub fn stable(&self) -> bool {
-        self.multipliers.iter().all(|m| m.norm() < 1.0)
-    }
-}
 
 /// Which starts of the search reached a gait.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -144,52 +114,6 @@ pub struct Gaits {
     pub gaits: Vec<Gait>,
     /// What the scan searched.
     pub window: Option<Window>,
-}
-
-/// The height of the centre of mass at a touchdown with pitch θ, and its derivative in θ.
-pub(crate) fn touchdown_height(p: &Params, theta: f64) -> (f64, f64) {
-    let (s, c) = theta.sin_cos();
-    match p.protocol {
-        Protocol::Inertial => (p.eta0 * p.beta.sin() - p.d * c, p.d * s),
-        Protocol::Body => {
-            let (sb, cb) = (p.beta - theta).sin_cos();
-            (p.eta0 * sb - p.d * c, -p.eta0 * cb + p.d * s)
-        }
-    }
-}
-
-/// The total mechanical energy at a touchdown: ½ m v² + ½ I θ̇² + m g y_G, the potential
-/// measured from the ground (the spring is at rest length at touchdown).
-pub fn energy<S: Spring>(hopper: &Hopper<S>, td: &Touchdown) -> f64 {
-    let p = hopper.params();
-    let inertia = p.inertia.unwrap_or(0.0);
-    let (y, _) = touchdown_height(p, td.theta);
-    0.5 * p.m * td.v * td.v + 0.5 * inertia * td.omega * td.omega + p.m * p.g * y
-}
-
-/// The touchdown speed at energy E (see [`energy`]) with pitch state (θ, θ̇); `None` where the
-/// energy does not reach the touchdown height with that pitch rate.
-pub fn speed_at<S: Spring>(hopper: &Hopper<S>, e: f64, theta: f64, omega: f64) -> Option<f64> {
-    level_speed(hopper.params(), e, theta, omega).map(|(v, _, _)| v)
-}
-
-/// The touchdown speed at energy E with pitch state (θ, θ̇), with its gradient in (θ, θ̇);
-/// `None` where the energy does not reach that state.
-fn level_speed(p: &Params, e: f64, theta: f64, omega: f64) -> Option<(f64, f64, f64)> {
-    let inertia = p.inertia.unwrap_or(0.0);
-    let (y, dy) = touchdown_height(p, theta);
-    let v2 = (2.0 * e - inertia * omega * omega) / p.m - 2.0 * p.g * y;
-    if v2.is_nan() || v2 <= 0.0 {
-        return None;
-    }
-    let v = v2.sqrt();
-    Some((v, -p.g * dy / v, -inertia * omega / (p.m * v)))
-}
-
-/// The angle in (−π, π].
-pub(crate) fn wrap(a: f64) -> f64 {
-    let w = a - TAU * (a / TAU).round();
-    if w <= -PI { w + TAU } else { w }
 }
 
 /// The period-n map from the first stride's (δ, θ, θ̇) on a level, with the Newton Jacobian.
@@ -390,18 +314,8 @@ pub(crate) fn orbit<S: Spring>(hopper: &Hopper<S>, e: Evaluation) -> PitchOrbit 
     }
 }
 
-/// Touchdown states this close (angles in radians, rates relative to 1 + |θ̇|) are one.
-const SAME: f64 = 1e-7;
-
 fn same_state(a: &Touchdown, b: &Touchdown) -> bool {
     same_start(&[a.delta, a.theta, a.omega], &[b.delta, b.theta, b.omega])
-}
-
-/// Whether two first strides (δ, θ, θ̇) are one, to [`SAME`].
-pub(crate) fn same_start(a: &[f64; 3], b: &[f64; 3]) -> bool {
-    (a[0] - b[0]).abs() < SAME
-        && wrap(a[1] - b[1]).abs() < SAME
-        && (a[2] - b[2]).abs() < SAME * (1.0 + a[2].abs())
 }
 
 /// The search's starting points (δ, θ, θ̇) for the first stride, in a fixed order.
@@ -655,6 +569,7 @@ pub fn sourced_orbits_from<S: Spring>(
 mod tests {
     use super::*;
     use crate::spring::LinearSpring;
+    use std::f64::consts::PI;
 
     fn figure5(d: f64, inertia: f64, protocol: Protocol) -> Hopper<LinearSpring> {
         let p = Params {

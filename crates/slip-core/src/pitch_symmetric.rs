@@ -42,12 +42,13 @@
 use crate::batch::Executor;
 use crate::error::Error;
 use crate::fixed_points::clustered;
-use crate::gravity::{StanceOptions, stance_time_bound, step_capped};
+use crate::gravity::step_capped;
 use crate::hopper::{Hopper, Params};
+use crate::hybrid::{StanceOptions, stance_time_bound};
 use crate::hybrid::{StanceSystem, integrate};
 use crate::ode::State;
 use crate::pitch::{self, RigidBody, Touchdown};
-use crate::pitch_gaits::{Level, PitchOrbit, same_start, touchdown_height, wrap};
+use crate::pitch_level::{Level, PitchOrbit, same_start, touchdown_height, wrap};
 use crate::spring::Spring;
 use std::f64::consts::PI;
 

@@ -10,12 +10,10 @@
 use crate::control::Control;
 use crate::error::Error;
 use crate::evaluate::{check_speeds, check_stance_options};
-use crate::gravity::{
-    self, Entry, GrazingPointMass, PointMass, PointStance, StanceOptions, stance_time_bound,
-};
+use crate::gravity::{self, Entry, GrazingPointMass, PointMass, PointStance};
 use crate::gravity_free;
 use crate::hopper::Hopper;
-use crate::hybrid::{Charted, charted_options, integrate};
+use crate::hybrid::{Charted, StanceOptions, charted_options, integrate, stance_time_bound};
 use crate::ode::{DenseStep, Observation, State};
 use crate::pitch::{self, BodyStance, GrazingBody, PitchingBody, Touchdown};
 use crate::spring::Spring;

@@ -3,8 +3,9 @@
 
 #![allow(clippy::unwrap_used)] // test helpers, outside #[test] functions
 
-use slip_core::gravity::{self, Entry, GRAZING, StanceOptions};
+use slip_core::gravity::{self, Entry, GRAZING};
 use slip_core::hopper::Protocol;
+use slip_core::hybrid::StanceOptions;
 use slip_core::ode::{Measure, Method, Observation, Plain, State, Tolerances, solve_measured};
 use slip_core::pitch::{self, Touchdown};
 use slip_core::{AirSpring, Hopper, LinearSpring, Params, Status};

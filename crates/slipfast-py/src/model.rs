@@ -15,7 +15,7 @@ use slip_core::exact::{
     EXACT_CHUNK, ExactColumns, ExactInputs, check_exact, exact_batch, exact_point, state_dimension,
 };
 use slip_core::fixed_points::{self, Model as FixedPointModel};
-use slip_core::gravity::StanceOptions;
+use slip_core::hybrid::StanceOptions;
 use slip_core::lyapunov::{self, Exponent, Rule as LyapunovRule};
 use slip_core::ode::{Limits, Method, Tolerances};
 use slip_core::orbit_diagram;

@@ -1,5 +1,6 @@
 use super::*;
-use crate::spring::{AirSpring, AirSpringLls, LinearSpring, SpringLaw};
+use crate::law::SpringLaw;
+use crate::spring::{AirSpring, AirSpringLls, LinearSpring};
 use crate::{Hopper, Params, sweep_angle};
 use approx::assert_relative_eq;
 

@@ -6,7 +6,7 @@
 #![allow(clippy::needless_range_loop)] // the loops follow the tableau's indices
 
 use super::dop853_tableau::{A, B, C, D, E3, E5, STAGES};
-use super::dopri5::{DENSE_TERMS, DenseStep, Measure, Scheme, State, Tolerances};
+use super::scheme::{DENSE_TERMS, DenseStep, Measure, Scheme, State, Tolerances};
 
 /// The scheme's stage storage: the 12 stages, the end point and the 3 dense-output stages.
 pub(crate) struct Dop853Scheme<const N: usize> {
