@@ -1,9 +1,11 @@
 """The modules of the core and of the Python package import each other without circles.
 
 A circle means two modules that cannot be read, tested or replaced one without the other: a
-lower layer that reaches up. The Rust graph is read from the sources (``crate::`` and
-``super::`` paths outside comments and ``#[cfg(test)]`` modules: a unit test may use what lies
-above the code it tests); the Python graph from every import statement, lazy ones included.
+lower layer that reaches up. The core's folders are its layers (base, numerics, model, maps,
+analysis), and no module uses one above its own. The Rust graph is read from the sources
+(``crate::`` and ``super::`` paths outside comments and ``#[cfg(test)]`` modules: a unit test
+may use what lies above the code it tests); the Python graph from every import statement, lazy
+ones included.
 """
 
 from __future__ import annotations
@@ -85,9 +87,14 @@ def rust_graph() -> dict[str, set[str]]:
             continue
         code = _without_tests_and_comments(path.read_text(encoding="utf-8"))
         parent = name.rsplit("::", 1)[0] if "::" in name else ""
-        for target in re.findall(r"\bcrate::(\w+(?:::\w+)?)", code):
-            head = target.split("::")[0]
-            graph[name].add(target if target in modules else head)
+        for target in re.findall(r"\bcrate::(\w+(?:::\w+)*)", code):
+            parts = target.split("::")
+            # The longest prefix of the path that is a module (the rest names an item).
+            known = [
+                p for p in ("::".join(parts[:k]) for k in range(len(parts), 0, -1)) if p in modules
+            ]
+            if known:
+                graph[name].add(known[0])
         for target in re.findall(r"\bsuper::(\w+)", code):
             if parent:
                 graph[name].add(f"{parent}::{target}")
@@ -122,10 +129,15 @@ def python_graph() -> dict[str, set[str]]:
     return graph
 
 
+# The core's layers, lowest first: a module may use its own layer and those below.
+LAYERS = ["base", "numerics", "model", "maps", "analysis"]
+
+
 def test_the_graphs_are_read():
     rust = rust_graph()
-    assert {"ode::solver", "ode::scheme", "spring", "custom", "law"} <= set(rust)
-    assert "ode::scheme" in rust["ode::solver"] and "spring" in rust["law"]
+    assert {"numerics::ode::solver", "numerics::ode::scheme", "model::law"} <= set(rust)
+    assert "numerics::ode::scheme" in rust["numerics::ode::solver"]
+    assert "model::spring" in rust["model::law"]
     python = python_graph()
     assert "slipfast.hopper" in python["slipfast"]
     # A component is found where there is one.
@@ -136,6 +148,20 @@ def test_the_graphs_are_read():
 
 def test_the_core_has_no_import_circles():
     assert _strongly_connected(rust_graph()) == []
+
+
+def test_every_module_of_the_core_sits_in_a_layer_and_uses_none_above_it():
+    graph = rust_graph()
+    folders = {p.name for p in CORE.iterdir() if p.is_dir()}
+    assert folders == set(LAYERS), folders
+    assert not [p.name for p in CORE.glob("*.rs") if p.name != "lib.rs"]
+    upward = [
+        (module, used)
+        for module, uses in graph.items()
+        for used in uses
+        if LAYERS.index(used.split("::")[0]) > LAYERS.index(module.split("::")[0])
+    ]
+    assert upward == [], upward
 
 
 # The one circle left in the Python package: Hopper.groups() returns Groups and

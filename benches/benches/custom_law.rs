@@ -4,14 +4,14 @@
 //! process, one after the other; benches/README.md gives the ratios.
 
 use criterion::{Criterion, criterion_group, criterion_main};
-use slip_core::gravity;
-use slip_core::hopper::Protocol;
-use slip_core::hybrid::StanceOptions;
-use slip_core::ode::{Method, Tolerances};
-use slip_core::pitch::{self, Touchdown};
+use slip_core::maps::gravity_free;
+use slip_core::model::gravity;
+use slip_core::model::hopper::Protocol;
+use slip_core::model::hybrid::StanceOptions;
+use slip_core::model::pitch::{self, Touchdown};
+use slip_core::numerics::ode::{Method, Tolerances};
 use slip_core::{
     AirSpring, AirSpringLls, CustomSpring, Dual64, Hopper, LinearSpring, Params, Spring,
-    gravity_free,
 };
 use std::f64::consts::FRAC_PI_2;
 use std::hint::black_box;

@@ -4,11 +4,11 @@
 //! and without the Jacobian.
 
 use criterion::{Criterion, criterion_group, criterion_main};
-use slip_core::gravity;
-use slip_core::hopper::Protocol;
-use slip_core::hybrid::StanceOptions;
-use slip_core::ode::{Method, Tolerances};
-use slip_core::pitch::{self, Touchdown};
+use slip_core::model::gravity;
+use slip_core::model::hopper::Protocol;
+use slip_core::model::hybrid::StanceOptions;
+use slip_core::model::pitch::{self, Touchdown};
+use slip_core::numerics::ode::{Method, Tolerances};
 use slip_core::{Hopper, LinearSpring, Params};
 use std::hint::black_box;
 

@@ -3,9 +3,9 @@
 //! Parameters are Figure 7's (k = 100, m = 1, η0 = 1.5, β = 1.25) and Figure 11's air spring.
 
 use criterion::{Criterion, criterion_group, criterion_main};
+use slip_core::maps::{evaluate, gravity_free};
 use slip_core::{
-    AirSpring, Dual64, Executor, Hopper, LinearSpring, Params, SpringLaw, evaluate, gravity_free,
-    sweep_angle,
+    AirSpring, Dual64, Executor, Hopper, LinearSpring, Params, SpringLaw, sweep_angle,
 };
 use std::hint::black_box;
 

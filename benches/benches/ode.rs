@@ -1,7 +1,7 @@
 //! Criterion benchmarks of the Dormand–Prince integrator on problems with known solutions.
 
 use criterion::{Criterion, criterion_group, criterion_main};
-use slip_core::ode::{Direction, Event, Limits, Observation, State, Tolerances, solve};
+use slip_core::numerics::ode::{Direction, Event, Limits, Observation, State, Tolerances, solve};
 use std::hint::black_box;
 
 fn bench_dopri(c: &mut Criterion) {

@@ -2,7 +2,7 @@
 
 #![allow(clippy::unwrap_used)] // test helpers, outside #[test] functions
 
-use slip_core::ode::{
+use slip_core::numerics::ode::{
     Direction, Event, Limits, Method, Observation, OdeError, Solution, State, Tolerances,
     solve_with,
 };
@@ -74,7 +74,7 @@ fn harmonic_oscillator_to_tolerance_with_few_steps() {
     let s = sol.stats;
     // f(y0), one in hinit, twelve per attempt; no continuous extension was needed.
     assert_eq!(s.evaluations, 2 + 12 * (s.accepted + s.rejected));
-    let dp5 = slip_core::ode::solve(
+    let dp5 = slip_core::numerics::ode::solve(
         oscillator,
         0.0,
         State::<2>::new(1.0, 0.0),

@@ -1,10 +1,10 @@
 //! Properties of the gravity-free map through the public API of slip-core.
 
-use slip_core::evaluate::{Stage, StepColumns, gravity_free_batch};
-use slip_core::roots::newton_bracketed;
+use slip_core::maps::evaluate::{Stage, StepColumns, gravity_free_batch};
+use slip_core::maps::gravity_free;
+use slip_core::numerics::roots::newton_bracketed;
 use slip_core::{
-    AirSpring, Dual64, Executor, Hopper, LinearSpring, Params, SpringLaw, Status, gravity_free,
-    sweep_angle,
+    AirSpring, Dual64, Executor, Hopper, LinearSpring, Params, SpringLaw, Status, sweep_angle,
 };
 use std::f64::consts::{FRAC_PI_2, PI};
 

@@ -3,11 +3,13 @@
 
 #![allow(clippy::unwrap_used)] // test helpers, outside #[test] functions
 
-use slip_core::gravity::{self, Entry, GRAZING};
-use slip_core::hopper::Protocol;
-use slip_core::hybrid::StanceOptions;
-use slip_core::ode::{Measure, Method, Observation, Plain, State, Tolerances, solve_measured};
-use slip_core::pitch::{self, Touchdown};
+use slip_core::model::gravity::{self, Entry, GRAZING};
+use slip_core::model::hopper::Protocol;
+use slip_core::model::hybrid::StanceOptions;
+use slip_core::model::pitch::{self, Touchdown};
+use slip_core::numerics::ode::{
+    Measure, Method, Observation, Plain, State, Tolerances, solve_measured,
+};
 use slip_core::{AirSpring, Hopper, LinearSpring, Params, Status};
 use std::f64::consts::FRAC_PI_2;
 
@@ -56,7 +58,7 @@ fn a_measured_displacement_takes_the_steps_of_the_state_it_displaces() {
         rtol: 1e-9,
         atol: 1e-12,
     };
-    let limits = slip_core::ode::Limits::default();
+    let limits = slip_core::numerics::ode::Limits::default();
     let run = |shift: bool| {
         let c = State::<2>::new(3.0, -2.0);
         let (y0, offset) = if shift {
@@ -128,7 +130,7 @@ fn glancing_stances_lift_off_where_the_parabola_leaves_the_leg_circle() {
         );
         // e to full precision: δ − lo is exact (Sterbenz), lo = β − fl(π/2) − err rounded, and
         // fl(π/2) = π/2 − 6.1e-17.
-        let (_, err) = slip_core::eft::two_sum(p.beta, -FRAC_PI_2);
+        let (_, err) = slip_core::numerics::eft::two_sum(p.beta, -FRAC_PI_2);
         let exact_e = (delta - lo) - err + 6.123_233_995_736_766e-17;
         let sweep = step.liftoff.sweep;
         assert!(

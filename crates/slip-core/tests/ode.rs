@@ -1,6 +1,8 @@
 //! The Dormand–Prince integrator against problems with closed-form solutions and event times.
 
-use slip_core::ode::{Direction, Event, Limits, Observation, OdeError, State, Tolerances, solve};
+use slip_core::numerics::ode::{
+    Direction, Event, Limits, Observation, OdeError, State, Tolerances, solve,
+};
 use std::f64::consts::PI;
 
 const TIGHT: Tolerances = Tolerances {

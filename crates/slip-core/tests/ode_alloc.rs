@@ -3,7 +3,7 @@
 // The only unsafe code of the workspace: the GlobalAlloc shim that counts allocations.
 #![allow(unsafe_code)]
 
-use slip_core::ode::{Direction, Event, Limits, Observation, State, Tolerances, solve};
+use slip_core::numerics::ode::{Direction, Event, Limits, Observation, State, Tolerances, solve};
 use std::alloc::{GlobalAlloc, Layout, System};
 use std::cell::Cell;
 use std::sync::atomic::{AtomicUsize, Ordering};

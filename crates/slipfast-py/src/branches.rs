@@ -1,6 +1,6 @@
 //! Conversion of continuation results (branches, diagrams) into plain Python values.
 
-use slip_core::continuation::{Branch, Diagram, Kind};
+use slip_core::analysis::continuation::{Branch, Diagram, Kind};
 
 /// A branch as (p, delta, multiplier, [(kind, p, delta, multiplier)], [(end, status code, p,
 /// delta); 2]).

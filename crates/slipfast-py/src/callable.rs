@@ -125,7 +125,7 @@ fn call(py: Python<'_>, f: &Py<PyAny>, eta: f64, name: &str) -> f64 {
         Err(e) => {
             let msg = format!(
                 "the spring's {name} failed at eta = {}",
-                slip_core::error::short(eta)
+                slip_core::base::error::short(eta)
             );
             let wrapped = pyo3::exceptions::PyValueError::new_err(msg);
             wrapped.set_cause(py, Some(e));

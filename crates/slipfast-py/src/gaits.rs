@@ -1,9 +1,9 @@
 //! Conversion of the pitching body's periodic gaits and their branches into plain Python
 //! values.
 
-use slip_core::pitch_branches::{PitchBranch, PitchBranchPoint, PitchKind};
-use slip_core::pitch_gaits::{Gaits, PitchOrbit};
-use slip_core::pitch_symmetric::Window;
+use slip_core::analysis::pitch_branches::{PitchBranch, PitchBranchPoint, PitchKind};
+use slip_core::analysis::pitch_gaits::{Gaits, PitchOrbit};
+use slip_core::analysis::pitch_symmetric::Window;
 
 /// A gait as (touchdown states (v, δ, θ, θ̇) per stride, turns, energy, eigenvalues (re, im),
 /// multipliers (re, im)).

@@ -8,22 +8,22 @@ use crate::run::{Work, run_here, run_watched, unpanicked};
 use numpy::{Element, PyArray1, PyReadonlyArray1};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
-use slip_core::basins::{self, Fate, Settling};
-use slip_core::continuation::{self, Parameter, Sampling, Settings};
-use slip_core::evaluate::{self, CHUNK, Stage, StepColumns};
-use slip_core::exact::{
+use slip_core::analysis::basins::{self, Fate, Settling};
+use slip_core::analysis::continuation::{self, Parameter, Sampling, Settings};
+use slip_core::analysis::fixed_points::{self, Model as FixedPointModel};
+use slip_core::analysis::lyapunov::{self, Exponent, Rule as LyapunovRule};
+use slip_core::analysis::orbit_diagram;
+use slip_core::analysis::pitch_branches::{self, PitchParameter};
+use slip_core::analysis::pitch_gaits::{self, Level, Search};
+use slip_core::analysis::pitch_symmetric::{self, Scan};
+use slip_core::maps::evaluate::{self, CHUNK, Stage, StepColumns};
+use slip_core::maps::exact::{
     EXACT_CHUNK, ExactColumns, ExactInputs, check_exact, exact_batch, exact_point, state_dimension,
 };
-use slip_core::fixed_points::{self, Model as FixedPointModel};
-use slip_core::hybrid::StanceOptions;
-use slip_core::lyapunov::{self, Exponent, Rule as LyapunovRule};
-use slip_core::ode::{Limits, Method, Tolerances};
-use slip_core::orbit_diagram;
-use slip_core::pitch::Touchdown;
-use slip_core::pitch_branches::{self, PitchParameter};
-use slip_core::pitch_gaits::{self, Level, Search};
-use slip_core::pitch_symmetric::{self, Scan};
-use slip_core::simulate::{self, Sample, StanceModel};
+use slip_core::maps::simulate::{self, Sample, StanceModel};
+use slip_core::model::hybrid::StanceOptions;
+use slip_core::model::pitch::Touchdown;
+use slip_core::numerics::ode::{Limits, Method, Tolerances};
 use slip_core::{
     AirSpring, AirSpringLls, CallableSpring, CustomSpring, Executor, Hopper, LinearSpring, Params,
     Spring, SpringLaw, for_law,
@@ -164,7 +164,7 @@ type ValuesAndDerivatives<'py> = (Bound<'py, PyArray1<f64>>, Option<Bound<'py, P
 /// gigabytes of output takes a while.
 fn filled_checked<T: Clone + Send + Sync>(py: Python<'_>, n: usize, value: T) -> PyResult<Vec<T>> {
     const BLOCK: usize = 1 << 20;
-    let mut out = slip_core::memory::with_capacity(n).map_err(to_py)?;
+    let mut out = slip_core::base::memory::with_capacity(n).map_err(to_py)?;
     while out.len() < n {
         let k = (n - out.len()).min(BLOCK);
         py.detach(|| out.extend(std::iter::repeat_n(value.clone(), k)));
@@ -185,7 +185,7 @@ fn column_of<'py, T: Element, I>(
     items: &[I],
     f: impl Fn(&I) -> T,
 ) -> PyResult<Bound<'py, PyArray1<T>>> {
-    let mut out = slip_core::memory::with_capacity(items.len()).map_err(to_py)?;
+    let mut out = slip_core::base::memory::with_capacity(items.len()).map_err(to_py)?;
     out.extend(items.iter().map(f));
     column(py, out)
 }
@@ -251,7 +251,7 @@ fn fixed_point_model(
         "gravity-free" => Ok(FixedPointModel::GravityFree),
         "gravity" => {
             let opts = stance_options(rtol, atol, max_steps, method)?;
-            slip_core::evaluate::check_stance_options(&opts).map_err(to_py)?;
+            slip_core::maps::evaluate::check_stance_options(&opts).map_err(to_py)?;
             Ok(FixedPointModel::Gravity(opts))
         }
         other => Err(to_py(slip_core::Error::InvalidOption {
@@ -669,7 +669,7 @@ impl PyHopper {
     /// The pitching body's orbits of least period `period` on a level (`level` "v" or
     /// "energy", at `value`), searched from `rates` pitch rates per point-mass orbit, the
     /// `guesses` (δ, θ, θ̇) and, for period 1, the symmetric `scan`; see
-    /// `slip_core::pitch_gaits`. Each orbit comes with its source and certificate, and the
+    /// `slip_core::analysis::pitch_gaits`. Each orbit comes with its source and certificate, and the
     /// scan's window with them. `progress(total)` returns the callback that is then called
     /// with the number of starts done (or None).
     #[pyo3(signature = (level, value, period, rates, guesses, scan, rtol, atol, max_steps, method, n_threads=None, progress=None))]
@@ -702,7 +702,7 @@ impl PyHopper {
             }
         };
         let opts = stance_options(rtol, atol, max_steps, method)?;
-        slip_core::evaluate::check_stance_options(&opts).map_err(to_py)?;
+        slip_core::maps::evaluate::check_stance_options(&opts).map_err(to_py)?;
         let scan = scan.map(|(deltas, turns)| Scan { deltas, turns });
         let search = Search {
             rates,
@@ -848,7 +848,7 @@ impl PyHopper {
         method: &str,
     ) -> PyResult<PitchBranchTuple> {
         let opts = stance_options(rtol, atol, max_steps, method)?;
-        slip_core::evaluate::check_stance_options(&opts).map_err(to_py)?;
+        slip_core::maps::evaluate::check_stance_options(&opts).map_err(to_py)?;
         let parameter = match parameter {
             "v" => PitchParameter::Speed,
             "energy" => PitchParameter::Energy,

@@ -1,0 +1,713 @@
+//! Periodic gaits of the pitching body (section 2.3, Figure 5): the orbits of least period n of
+//! the four-dimensional touchdown map (v, δ, θ, θ̇) ↦ (v, δ, θ, θ̇)′ of (2.4)–(2.5), each with
+//! its four eigenvalues.
+//!
+//! Energy is conserved, so every orbit lies on one energy level and one of its eigenvalues is 1.
+//! On a level the touchdown speed is a function of the pitch state,
+//! ½ m v² = E − ½ I θ̇² − m g y_G(θ) (y_G the height of the centre of mass at touchdown, which
+//! depends on θ through the hip and the protocol), and the map reduces to three dimensions in
+//! (δ, θ, θ̇). Its orbits are solved there by a damped Newton iteration with the exact Jacobian
+//! of [`pitch::return_map_jacobian`]; the reduced map's three multipliers are the eigenvalues
+//! other than the energy's 1, and decide stability. Solving at a given touchdown speed instead
+//! ([`Level::Speed`]) finds the gaits through that speed: the same orbits, since a state that
+//! returns in (δ, θ, θ̇) returns in v by energy conservation.
+//!
+//! θ is an angle: the maps of both protocols are 2π-periodic in it, so an orbit may turn the
+//! body by whole turns (a somersault per stride); [`PitchOrbit::turns`] counts them.
+//!
+//! The iteration starts from the symmetric gaits bracketed by [`crate::analysis::pitch_symmetric`]'s scan
+//! (period 1: every gait symmetric under the stance's and flight's reversibility, within the
+//! scan's [`Window`]), from the point-mass gaits (d = 0, the same spring, mass, leg
+//! and g) of every period dividing n, combined with pitch rates on a grid and the pitch angle a
+//! time-symmetric stride would have at that rate (θ_TD = θ̇ t_flight / 2: the body turns through
+//! θ = 0 at the apex), from a few touchdown angles at rest, and from the caller's guesses.
+//! Asymmetric gaits, and gaits of period n > 1, far from all of these can be missed: for them
+//! the search is a multi-start, not a bracketing. [`pitch_gaits`] says of each gait which it
+//! came from ([`Source`]) and whether the scan's window certifies it ([`Gait::certified`]).
+//!
+//! The search's domain is d |θ̇| < v at every touchdown: the hip's speed from pitching stays
+//! below the centre of mass's. Beyond it the hip's height in flight is driven by the spin, not
+//! the fall, and the map's strides shrink to touch-and-go contacts of a spinning body, where
+//! the iteration would otherwise end up (the map is then near the identity in pitch).
+
+use crate::analysis::fixed_points::{self, Model};
+use crate::analysis::pitch_symmetric::{Scan, Scanned, Window, symmetric_starts};
+use crate::base::batch::Executor;
+use crate::base::control::Control;
+use crate::base::error::Error;
+use crate::base::status::Status;
+use crate::model::gravity;
+use crate::model::hopper::{Hopper, Params, Protocol};
+use crate::model::hybrid::StanceOptions;
+use crate::model::pitch::{self, Touchdown};
+pub use crate::model::pitch_level::{Level, PitchOrbit, energy, speed_at};
+use crate::model::pitch_level::{level_speed, same_start, wrap};
+use crate::model::spring::Spring;
+use nalgebra::{Complex, Matrix3, Matrix4, Matrix4x3, RowVector3, Vector3};
+use std::f64::consts::TAU;
+
+/// How the gaits are searched for.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Search {
+    /// Pitch rates per point-mass orbit (at least 1): a grid over ±2π / t_flight, so that the
+    /// symmetric pitch angles θ̇ t_flight / 2 cover a whole turn, and θ̇ = 0 (added when the
+    /// count is even).
+    pub rates: usize,
+    /// Further starting points (δ, θ, θ̇) for the first stride.
+    pub guesses: Vec<[f64; 3]>,
+    /// The grid bracketing the symmetric gaits (period 1 only; see [`crate::analysis::pitch_symmetric`]),
+    /// or `None` to search from the other starts alone.
+    pub scan: Option<Scan>,
+}
+
+impl Default for Search {
+    fn default() -> Self {
+        Self {
+            rates: DEFAULT_RATES,
+            guesses: Vec::new(),
+            scan: Some(Scan::default()),
+        }
+    }
+}
+
+/// Pitch rates per point-mass orbit in the default search.
+pub const DEFAULT_RATES: usize = 64;
+
+/// Touchdown angles tried at rest (θ = θ̇ = 0), on a grid over (0, β).
+const REST_STARTS: usize = 16;
+
+/// Which starts of the search reached a gait.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Source {
+    /// A start of the symmetric scan (other starts may reach it too).
+    Scan,
+    /// Only the multi-start's: point-mass gaits with pitch rates, touchdowns at rest, guesses.
+    MultiStart,
+}
+
+impl Source {
+    /// Its name in the Python API.
+    pub fn name(self) -> &'static str {
+        match self {
+            Source::Scan => "symmetric scan",
+            Source::MultiStart => "multi-start",
+        }
+    }
+}
+
+/// A periodic gait and how it was found.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Gait {
+    /// The gait.
+    pub orbit: PitchOrbit,
+    /// Which starts reached it.
+    pub source: Source,
+    /// Reached by the scan and inside its window ([`Window::contains`]): a symmetric gait of
+    /// the window, where none is missed.
+    pub certified: bool,
+}
+
+/// The gaits of a search and the window of its symmetric scan (`None` without one).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Gaits {
+    /// Ordered by their first point's (δ, θ, θ̇).
+    pub gaits: Vec<Gait>,
+    /// What the scan searched.
+    pub window: Option<Window>,
+}
+
+/// The period-n map from the first stride's (δ, θ, θ̇) on a level, with the Newton Jacobian.
+#[derive(Clone)]
+pub(crate) struct Evaluation {
+    pub(crate) residual: Vector3<f64>,
+    /// ∂residual/∂(δ, θ, θ̇) on the level.
+    pub(crate) jacobian: Matrix3<f64>,
+    /// The period-n map's Jacobian in (v, δ, θ, θ̇).
+    pub(crate) map: Matrix4<f64>,
+    /// The period-n map's Jacobian on the first point's energy level, in (δ, θ, θ̇).
+    pub(crate) on_level: Matrix3<f64>,
+    pub(crate) points: Vec<Touchdown>,
+    pub(crate) turns: i64,
+}
+
+impl Evaluation {
+    /// ∂residual/∂v at fixed (δ, θ, θ̇): the map's dependence on the first touchdown speed.
+    pub(crate) fn speed_column(&self) -> Vector3<f64> {
+        self.map.fixed_view::<3, 1>(1, 0).into_owned()
+    }
+}
+
+fn speed_gradient(p: &Params, level: Level, x: &Vector3<f64>) -> Option<(f64, RowVector3<f64>)> {
+    match level {
+        Level::Speed(v) => Some((v, RowVector3::zeros())),
+        Level::Energy(e) => {
+            level_speed(p, e, x[1], x[2]).map(|(v, dt, dw)| (v, RowVector3::new(0.0, dt, dw)))
+        }
+    }
+}
+
+/// ∂(v, δ, θ, θ̇)/∂(δ, θ, θ̇) of the first touchdown on a level.
+fn chart(dv: RowVector3<f64>) -> Matrix4x3<f64> {
+    let mut t = Matrix4x3::zeros();
+    t.set_row(0, &dv);
+    t.fixed_view_mut::<3, 3>(1, 0).fill_with_identity();
+    t
+}
+
+pub(crate) fn evaluate<S: Spring>(
+    hopper: &Hopper<S>,
+    level: Level,
+    period: usize,
+    x: &Vector3<f64>,
+    opts: &StanceOptions,
+) -> Result<Evaluation, Status> {
+    let p = hopper.params();
+    // No touchdown on this level with this pitch rate: the energy does not reach it.
+    let (v, dv) = speed_gradient(p, level, x).ok_or(Status::TouchdownOutOfRange)?;
+    let first = Touchdown {
+        v,
+        delta: x[0],
+        theta: x[1],
+        omega: x[2],
+    };
+    let mut td = first;
+    let mut map = Matrix4::identity();
+    let mut points = Vec::with_capacity(period);
+    for _ in 0..period {
+        if p.d * td.omega.abs() >= td.v {
+            return Err(Status::TouchdownOutOfRange);
+        }
+        let step = pitch::return_map_jacobian(hopper, &td, opts);
+        if !step.step.status.is_ok() {
+            return Err(step.step.status);
+        }
+        map = step.map * map;
+        points.push(td);
+        td = step.step.next;
+    }
+    let turned = td.theta - x[1];
+    let residual = Vector3::new(td.delta - x[0], wrap(turned), td.omega - x[2]);
+    if !residual.iter().all(|r| r.is_finite()) {
+        return Err(Status::NumericalFailure);
+    }
+    let turns = ((turned - residual[1]) / TAU).round() as i64;
+    let reduced = |dv: RowVector3<f64>| -> Matrix3<f64> {
+        (map * chart(dv)).fixed_view::<3, 3>(1, 0).into_owned()
+    };
+    let jacobian = reduced(dv) - Matrix3::identity();
+    let e = energy(hopper, &first);
+    let level_dv = level_speed(p, e, first.theta, first.omega)
+        .map_or(RowVector3::zeros(), |(_, dt, dw)| {
+            RowVector3::new(0.0, dt, dw)
+        });
+    Ok(Evaluation {
+        residual,
+        jacobian,
+        map,
+        on_level: reduced(level_dv),
+        points,
+        turns,
+    })
+}
+
+/// The largest component of `x` in units of the state's scale: radians for δ and θ, the rate
+/// relative to 1 + |θ̇| (a rate's error grows with it).
+fn sup(x: &Vector3<f64>, at: &Vector3<f64>) -> f64 {
+    x[0].abs()
+        .max(x[1].abs())
+        .max(x[2].abs() / (1.0 + at[2].abs()))
+}
+
+/// Newton steps at most; a start that has not converged by then is given up.
+const MAX_ITERATIONS: usize = 60;
+/// The longest Newton step, in the units of [`sup`].
+const MAX_STEP: f64 = 0.5;
+/// Step halvings per Newton step before the start is given up.
+const MAX_HALVINGS: usize = 30;
+
+/// A damped Newton iteration for the period-n orbit from `x`: the full step is taken when it
+/// lowers the residual, halved otherwise (and when it leaves the map's domain). Converged when a
+/// full step is below 1e-11 of the state's scale, or when the residual is at the integration's
+/// noise and no step lowers it further.
+pub(crate) fn solve<S: Spring>(
+    hopper: &Hopper<S>,
+    level: Level,
+    period: usize,
+    start: Vector3<f64>,
+    opts: &StanceOptions,
+    control: &Control,
+) -> Option<(Vector3<f64>, Evaluation)> {
+    let noise = 1e3 * opts.tol.rtol.max(f64::EPSILON);
+    let mut x = start;
+    let mut here = evaluate(hopper, level, period, &x, opts).ok()?;
+    for _ in 0..MAX_ITERATIONS {
+        if control.stopped() {
+            return None;
+        }
+        let mut step = here.jacobian.lu().solve(&(-here.residual))?;
+        if !step.iter().all(|s| s.is_finite()) {
+            return None;
+        }
+        // A trust region: a near-singular Jacobian throws the iterate far from where it was
+        // linearised, and the halving below only guards the residual.
+        let length = sup(&step, &x);
+        if length > MAX_STEP {
+            step *= MAX_STEP / length;
+        }
+        let size = sup(&here.residual, &x);
+        let mut alpha = 1.0;
+        let mut accepted = None;
+        for _ in 0..MAX_HALVINGS {
+            let trial = x + step * alpha;
+            if let Ok(e) = evaluate(hopper, level, period, &trial, opts)
+                && sup(&e.residual, &trial) < size.max(f64::MIN_POSITIVE) * (1.0 - 1e-4 * alpha)
+            {
+                accepted = Some((trial, e));
+                break;
+            }
+            alpha *= 0.5;
+        }
+        match accepted {
+            Some((trial, e)) => {
+                let done = alpha == 1.0 && length <= 1e-11;
+                x = trial;
+                here = e;
+                if done {
+                    return Some((x, here));
+                }
+            }
+            None if size <= noise => return Some((x, here)),
+            None => return None,
+        }
+    }
+    None
+}
+
+/// Sorted by decreasing modulus; of a conjugate pair, the positive imaginary part first.
+pub(crate) fn sorted<const D: usize>(ev: &[Complex<f64>]) -> [Complex<f64>; D] {
+    let mut out: [Complex<f64>; D] = std::array::from_fn(|i| ev[i]);
+    out.sort_by(|a, b| b.norm().total_cmp(&a.norm()).then(b.im.total_cmp(&a.im)));
+    out
+}
+
+/// The orbit through a converged first stride, canonical: θ wrapped, started at its smallest δ.
+pub(crate) fn orbit<S: Spring>(hopper: &Hopper<S>, e: Evaluation) -> PitchOrbit {
+    let level_energy = energy(hopper, &e.points[0]);
+    let mut points: Vec<Touchdown> = e
+        .points
+        .iter()
+        .map(|t| Touchdown {
+            theta: wrap(t.theta),
+            ..*t
+        })
+        .collect();
+    let start = (0..points.len())
+        .min_by(|&a, &b| points[a].delta.total_cmp(&points[b].delta))
+        .unwrap_or(0);
+    points.rotate_left(start);
+    PitchOrbit {
+        points,
+        turns: e.turns,
+        energy: level_energy,
+        eigenvalues: sorted(e.map.complex_eigenvalues().as_slice()),
+        multipliers: sorted(e.on_level.complex_eigenvalues().as_slice()),
+    }
+}
+
+fn same_state(a: &Touchdown, b: &Touchdown) -> bool {
+    same_start(&[a.delta, a.theta, a.omega], &[b.delta, b.theta, b.omega])
+}
+
+/// The search's starting points (δ, θ, θ̇) for the first stride, in a fixed order.
+pub fn starts<S: Spring + Clone>(
+    hopper: &Hopper<S>,
+    level: Level,
+    period: usize,
+    opts: &StanceOptions,
+    search: &Search,
+    exec: &Executor,
+) -> Result<Vec<[f64; 3]>, Error> {
+    check(hopper, level, period, &search.guesses)?;
+    if let Some(scan) = &search.scan {
+        crate::analysis::pitch_symmetric::check_scan(scan)?;
+    }
+    if !(1..=100_000).contains(&search.rates) {
+        return Err(Error::InvalidParameter {
+            name: "rates",
+            value: search.rates as f64,
+            range: "an integer in [1, 100000]",
+        });
+    }
+    let p = *hopper.params();
+    let point_mass = Hopper::new(
+        hopper.spring().clone(),
+        Params {
+            d: 0.0,
+            inertia: None,
+            protocol: Protocol::Inertial,
+            ..p
+        },
+    )?;
+    let v = match level {
+        Level::Speed(v) => Some(v),
+        Level::Energy(e) => level_speed(&p, e, 0.0, 0.0).map(|(v, _, _)| v),
+    };
+    let mut out: Vec<[f64; 3]> = Vec::new();
+    if let Some(v) = v {
+        let model = Model::Gravity(*opts);
+        let grid = fixed_points::DEFAULT_GRID / 4;
+        for m in (1..=period).filter(|m| period.is_multiple_of(*m)) {
+            for o in fixed_points::periodic_orbits(&point_mass, v, &model, m, grid, exec)? {
+                let delta = o.points[0];
+                let t_flight = gravity::return_map(&point_mass, v, delta, opts).t_flight;
+                if !(t_flight.is_finite() && t_flight > 0.0) {
+                    continue;
+                }
+                let max_rate = TAU / t_flight;
+                let n = search.rates;
+                let rates = (0..n).map(|i| {
+                    if n == 1 {
+                        0.0
+                    } else {
+                        -max_rate + 2.0 * max_rate * i as f64 / (n - 1) as f64
+                    }
+                });
+                // θ̇ = 0 always: the gaits of a slightly offset hip pitch slowly.
+                let zero = n.is_multiple_of(2).then_some(0.0);
+                for rate in rates.chain(zero) {
+                    out.push([delta, wrap(0.5 * rate * t_flight), rate]);
+                }
+            }
+        }
+    }
+    for i in 1..=REST_STARTS {
+        let delta = fixed_points::clustered(0.0, p.beta, i as f64 / (REST_STARTS + 1) as f64);
+        out.push([delta, 0.0, 0.0]);
+    }
+    out.extend_from_slice(&search.guesses);
+    Ok(out)
+}
+
+fn check<S: Spring>(
+    hopper: &Hopper<S>,
+    level: Level,
+    period: usize,
+    starts: &[[f64; 3]],
+) -> Result<(), Error> {
+    let p = hopper.params();
+    if p.d <= 0.0 {
+        return Err(Error::InvalidInput(
+            "the pitching gaits need a hip offset d > 0; for d = 0 use the point-mass fixed points",
+        ));
+    }
+    let (name, value) = match level {
+        Level::Speed(v) => ("v", v),
+        Level::Energy(e) => ("energy", e),
+    };
+    if !(value.is_finite() && value > 0.0) {
+        return Err(Error::InvalidParameter {
+            name,
+            value,
+            range: "finite and > 0",
+        });
+    }
+    fixed_points::check_period("period", period)?;
+    if let Some(bad) = starts.iter().flatten().find(|g| !g.is_finite()) {
+        return Err(Error::InvalidParameter {
+            name: "guess",
+            value: *bad,
+            range: "finite (δ, θ, θ̇) rows",
+        });
+    }
+    Ok(())
+}
+
+/// Starts solved per chunk between progress records.
+const CHUNK: usize = 32;
+
+/// Every orbit of least period `period` found from the search's [`starts`] on `level` and, for
+/// period 1, the [`symmetric_starts`] of its scan, each once, ordered by its first point's
+/// (δ, θ, θ̇). The progress recorded is the solving of the starts (the scan records none).
+pub fn pitch_orbits<S: Spring + Clone>(
+    hopper: &Hopper<S>,
+    level: Level,
+    period: usize,
+    opts: &StanceOptions,
+    search: &Search,
+    exec: &Executor,
+) -> Result<Vec<PitchOrbit>, Error> {
+    let found = pitch_gaits(hopper, level, period, opts, search, exec)?;
+    Ok(found.gaits.into_iter().map(|g| g.orbit).collect())
+}
+
+/// The orbits of [`pitch_orbits`], each with the starts that reached it and whether the scan's
+/// window certifies it, and that window.
+pub fn pitch_gaits<S: Spring + Clone>(
+    hopper: &Hopper<S>,
+    level: Level,
+    period: usize,
+    opts: &StanceOptions,
+    search: &Search,
+    exec: &Executor,
+) -> Result<Gaits, Error> {
+    let (mut all, window) = match search.scan {
+        Some(scan) if period == 1 => {
+            check(hopper, level, period, &search.guesses)?;
+            let Scanned { starts, window } =
+                symmetric_starts(hopper, level, opts, &scan, &exec.quiet())?;
+            (starts, Some(window))
+        }
+        _ => (Vec::new(), None),
+    };
+    let scanned = all.len();
+    all.extend(starts(hopper, level, period, opts, search, &exec.quiet())?);
+    let found = sourced_orbits_from(hopper, level, period, opts, &all, scanned, exec)?;
+    Ok(certify(hopper, window, found))
+}
+
+/// The gaits of `found` with their certificates from the scan's `window`.
+pub fn certify<S: Spring>(
+    hopper: &Hopper<S>,
+    window: Option<Window>,
+    found: Vec<(PitchOrbit, Source)>,
+) -> Gaits {
+    let gaits = found
+        .into_iter()
+        .map(|(orbit, source)| {
+            let certified = source == Source::Scan
+                && window.is_some_and(|w| w.contains(hopper.params(), &orbit));
+            Gait {
+                orbit,
+                source,
+                certified,
+            }
+        })
+        .collect();
+    Gaits { gaits, window }
+}
+
+/// Every orbit of least period `period` reached from `starts` (δ, θ, θ̇) on `level`, each once,
+/// ordered by its first point's (δ, θ, θ̇). Starts are solved in parallel, in chunks, after each
+/// of which the number of starts done is recorded in `exec`. The result does not depend on the
+/// thread count of `exec`.
+pub fn pitch_orbits_from<S: Spring>(
+    hopper: &Hopper<S>,
+    level: Level,
+    period: usize,
+    opts: &StanceOptions,
+    starts: &[[f64; 3]],
+    exec: &Executor,
+) -> Result<Vec<PitchOrbit>, Error> {
+    let found = sourced_orbits_from(hopper, level, period, opts, starts, 0, exec)?;
+    Ok(found.into_iter().map(|(o, _)| o).collect())
+}
+
+/// The orbits of [`pitch_orbits_from`], each with its [`Source`]: the first `scanned` starts
+/// are the symmetric scan's, and an orbit one of them reaches is the scan's.
+pub fn sourced_orbits_from<S: Spring>(
+    hopper: &Hopper<S>,
+    level: Level,
+    period: usize,
+    opts: &StanceOptions,
+    starts: &[[f64; 3]],
+    scanned: usize,
+    exec: &Executor,
+) -> Result<Vec<(PitchOrbit, Source)>, Error> {
+    check(hopper, level, period, starts)?;
+    let mut solved: Vec<Option<PitchOrbit>> = Vec::with_capacity(starts.len());
+    let one = |s: &[f64; 3]| {
+        solve(
+            hopper,
+            level,
+            period,
+            Vector3::from(*s),
+            opts,
+            exec.control(),
+        )
+        .map(|(_, e)| orbit(hopper, e))
+    };
+    for (k, chunk) in starts.chunks(CHUNK).enumerate() {
+        solved.extend(exec.map(chunk, &one)?);
+        exec.record(k * CHUNK + chunk.len());
+    }
+    let mut orbits: Vec<(PitchOrbit, Source)> = Vec::new();
+    for (k, solution) in solved.into_iter().enumerate() {
+        let Some(o) = solution else {
+            continue;
+        };
+        let source = if k < scanned {
+            Source::Scan
+        } else {
+            Source::MultiStart
+        };
+        if (1..period).any(|j| same_state(&o.points[j], &o.points[0])) {
+            continue;
+        }
+        // The scan's starts come first: a gait the scan reaches is the scan's, whatever else
+        // reaches it.
+        let seen = orbits.iter().any(|(q, _)| {
+            q.points
+                .iter()
+                .zip(&o.points)
+                .all(|(a, b)| same_state(a, b))
+        });
+        if !seen {
+            orbits.push((o, source));
+        }
+    }
+    orbits.sort_by(|(a, _), (b, _)| {
+        let (x, y) = (&a.points[0], &b.points[0]);
+        x.delta
+            .total_cmp(&y.delta)
+            .then(x.theta.total_cmp(&y.theta))
+            .then(x.omega.total_cmp(&y.omega))
+    });
+    Ok(orbits)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::model::spring::LinearSpring;
+    use std::f64::consts::PI;
+
+    fn figure5(d: f64, inertia: f64, protocol: Protocol) -> Hopper<LinearSpring> {
+        let p = Params {
+            d,
+            inertia: Some(inertia),
+            protocol,
+            ..Params::new(1.0, 1.5, 1.0)
+        };
+        Hopper::new(LinearSpring { k: 100.0 }, p).unwrap()
+    }
+
+    #[test]
+    fn orbits_return_to_themselves_with_an_energy_eigenvalue_of_one() {
+        // Tight tolerances: the somersaulting gaits' multipliers reach −200, and the map's error
+        // at the default rtol = 1e-10 is a few 1e-8 there.
+        let mut opts = StanceOptions::default();
+        opts.tol.rtol = 1e-12;
+        opts.tol.atol = 1e-14;
+        // Figure 5(a) with the whole search, 5(b) (stiff pitch, slow in a debug build) from its
+        // gait's neighbourhood only.
+        let cases = [
+            (0.015, 2.25e-2, 7.93, None),
+            (0.15, 2.25e-4, 8.26, Some([0.124, -0.3184, -3.048])),
+        ];
+        for (d, inertia, v, guess) in cases {
+            let h = figure5(d, inertia, Protocol::Inertial);
+            let level = Level::Speed(v);
+            let starts = match guess {
+                Some(g) => vec![g],
+                None => starts(
+                    &h,
+                    level,
+                    1,
+                    &opts,
+                    &Search::default(),
+                    &Executor::default(),
+                )
+                .unwrap(),
+            };
+            let found =
+                pitch_orbits_from(&h, level, 1, &opts, &starts, &Executor::default()).unwrap();
+            assert!(!found.is_empty());
+            for o in &found {
+                let td = o.points[0];
+                assert!((td.v - v).abs() < 1e-12);
+                // The map without the variational equations is another integration.
+                let next = pitch::return_map(&h, &td, &opts).next;
+                assert!((next.delta - td.delta).abs() < 1e-8, "{o:?}");
+                assert!(wrap(next.theta - td.theta).abs() < 1e-8, "{o:?} {next:?}");
+                assert!((next.omega - td.omega).abs() < 1e-8 * (1.0 + td.omega.abs()));
+                assert!((next.v - v).abs() < 1e-8);
+                let one = o
+                    .eigenvalues
+                    .iter()
+                    .map(|l| (l - Complex::new(1.0, 0.0)).norm())
+                    .fold(f64::INFINITY, f64::min);
+                assert!(one < 1e-7, "{:?}", o.eigenvalues);
+            }
+        }
+    }
+
+    #[test]
+    fn the_energy_level_finds_the_gaits_of_the_speed() {
+        let opts = StanceOptions::default();
+        let h = figure5(0.015, 2.25e-2, Protocol::Body);
+        let at_speed = pitch_orbits(
+            &h,
+            Level::Speed(7.93),
+            1,
+            &opts,
+            &Search::default(),
+            &Executor::default(),
+        )
+        .unwrap();
+        for o in &at_speed {
+            let on_level = pitch_orbits(
+                &h,
+                Level::Energy(o.energy),
+                1,
+                &opts,
+                &Search {
+                    rates: 1,
+                    guesses: vec![[o.points[0].delta, o.points[0].theta, o.points[0].omega]],
+                    scan: None,
+                },
+                &Executor::default(),
+            )
+            .unwrap();
+            let same = on_level
+                .iter()
+                .find(|q| same_state(&q.points[0], &o.points[0]))
+                .expect("the gait on its own energy level");
+            assert!((same.points[0].v - 7.93).abs() < 1e-9);
+            for (a, b) in same.multipliers.iter().zip(&o.multipliers) {
+                assert!((a - b).norm() < 1e-9);
+            }
+        }
+    }
+
+    #[test]
+    fn a_gait_reached_from_the_scan_is_the_scans() {
+        let opts = StanceOptions::default();
+        let h = figure5(0.015, 2.25e-2, Protocol::Inertial);
+        let level = Level::Speed(7.93);
+        let start = [0.147, -0.0103, -0.0871];
+        let exec = Executor::default();
+        let sources = |starts: &[[f64; 3]], scanned| {
+            sourced_orbits_from(&h, level, 1, &opts, starts, scanned, &exec)
+                .unwrap()
+                .into_iter()
+                .map(|(_, s)| s)
+                .collect::<Vec<_>>()
+        };
+        assert_eq!(sources(&[start], 1), [Source::Scan]);
+        assert_eq!(sources(&[start], 0), [Source::MultiStart]);
+        // Reached by both: the scan's.
+        assert_eq!(sources(&[start, start], 1), [Source::Scan]);
+    }
+
+    #[test]
+    fn wrap_is_into_the_half_open_circle() {
+        assert_eq!(wrap(PI), PI);
+        assert_eq!(wrap(-PI), PI);
+        assert!((wrap(3.0 * PI + 0.1) - (-PI + 0.1)).abs() < 1e-12);
+        assert!((wrap(-0.2) + 0.2).abs() < 1e-15);
+    }
+
+    #[test]
+    fn a_point_mass_is_refused() {
+        let h = Hopper::new(LinearSpring { k: 100.0 }, Params::new(1.0, 1.5, 1.0)).unwrap();
+        let r = pitch_orbits(
+            &h,
+            Level::Speed(8.0),
+            1,
+            &StanceOptions::default(),
+            &Search::default(),
+            &Executor::default(),
+        );
+        assert!(matches!(r, Err(Error::InvalidInput(_))));
+    }
+}
