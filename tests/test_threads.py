@@ -68,9 +68,10 @@ def test_a_loop_over_thread_counts_leaves_a_bounded_number_of_threads():
         same = True
         for n in range(1, 201):
             same &= bool(np.array_equal(h.return_map(v, 0.3, n_threads=n).delta, ref))
-        # Dropped pools end their threads asynchronously.
-        for _ in range(100):
-            if threads() <= base + 300:
+        # Dropped pools end their threads asynchronously: wait (up to 10 s) for the bound the
+        # test holds them to, not for a looser one.
+        for _ in range(200):
+            if threads() <= base + 256 + 8:
                 break
             time.sleep(0.05)
         print(json.dumps({"base": base, "after": threads(), "same": same}))
