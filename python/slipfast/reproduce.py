@@ -361,10 +361,11 @@ def fig7(fig: Any, quick: bool) -> list[Comparison]:
         slip="Gaps at negative touchdown angles",
     ))  # fmt: skip
     # (2.26) compares squares: it passes downward liftoffs from below the touchdown height.
+    from slipfast.plot.maps import _inequality_sides
+
     d = np.linspace(h.beta - PI / 2, h.beta, 2001)[1:-1]
-    psi = h.sweep_angle(8.0, d)
-    energy = 2 * h.g * h.eta0 * (np.sin(h.beta) - np.sin(h.beta + psi))
-    printed = np.sin(d + PI - psi - 2 * h.beta) ** 2 >= energy / (8.0**2 + energy)
+    left, right = _inequality_sides(h, 8.0, d)
+    printed = left >= right
     stumble = np.asarray(h.return_map(8.0, d).status) == Status.STUMBLE
     missed = int(np.count_nonzero(stumble & printed))
     out.append(Comparison(
