@@ -1,6 +1,6 @@
 //! Conversion of continuation results (branches, diagrams) into plain Python values.
 
-use slip_core::analysis::continuation::{Branch, Diagram, Kind};
+use slip_core::analysis::continuation::{Branch, Diagram};
 
 /// A branch as (p, delta, multiplier, [(kind, p, delta, multiplier)], [(end, status code, p,
 /// delta); 2]).
@@ -20,17 +20,13 @@ pub type DiagramTuple = (
 );
 
 pub fn branch_tuple(b: &Branch) -> BranchTuple {
-    let kind = |k: Kind| match k {
-        Kind::SaddleNode => "saddle-node",
-        Kind::PeriodDoubling => "period-doubling",
-    };
     (
         b.points.iter().map(|p| p.p).collect(),
         b.points.iter().map(|p| p.delta).collect(),
         b.points.iter().map(|p| p.multiplier).collect(),
         b.special
             .iter()
-            .map(|s| (kind(s.kind), s.at.p, s.at.delta, s.at.multiplier))
+            .map(|s| (s.kind.name(), s.at.p, s.at.delta, s.at.multiplier))
             .collect(),
         b.ends
             .map(|e| (e.why.name(), e.why.status().code(), e.p, e.delta)),

@@ -1,7 +1,7 @@
 //! Conversion of the pitching body's periodic gaits and their branches into plain Python
 //! values.
 
-use slip_core::analysis::pitch_branches::{PitchBranch, PitchBranchPoint, PitchKind};
+use slip_core::analysis::pitch_branches::{PitchBranch, PitchBranchPoint};
 use slip_core::analysis::pitch_gaits::{Gaits, PitchOrbit};
 use slip_core::analysis::pitch_symmetric::Window;
 
@@ -70,16 +70,11 @@ fn point_tuple(p: &PitchBranchPoint) -> PitchPointTuple {
 }
 
 pub fn pitch_branch_tuple(b: &PitchBranch) -> PitchBranchTuple {
-    let kind = |k: PitchKind| match k {
-        PitchKind::SaddleNode => "saddle-node",
-        PitchKind::PeriodDoubling => "period-doubling",
-        PitchKind::Torus => "torus",
-    };
     (
         b.points.iter().map(point_tuple).collect(),
         b.special
             .iter()
-            .map(|s| (kind(s.kind), point_tuple(&s.at)))
+            .map(|s| (s.kind.name(), point_tuple(&s.at)))
             .collect(),
         b.ends.map(|e| (e.why.name(), e.why.status().code(), e.p)),
     )

@@ -1,10 +1,13 @@
 //! Domains of attraction (Figure 13): the fate of each start (v̄, δ0) under the return map.
 
 use crate::analysis::fixed_points::Model;
+use crate::analysis::starts;
 use crate::base::batch::Executor;
 use crate::base::control::{Control, poll_due};
 use crate::base::error::Error;
 use crate::base::status::Status;
+use crate::maps::point_mass::PointMass;
+use crate::maps::return_map::{ReturnMap, State};
 use crate::model::hopper::Hopper;
 use crate::model::spring::Spring;
 
@@ -50,7 +53,7 @@ const RING: usize = 128;
 
 /// The fate of the orbit of (v, δ0). A stop asked of `control` ends the orbit early (its fate
 /// is then meaningless).
-pub fn fate<S: Spring>(
+pub fn fate<S: Spring + Clone>(
     hopper: &Hopper<S>,
     v: f64,
     delta0: f64,
@@ -58,33 +61,56 @@ pub fn fate<S: Spring>(
     how: &Settling,
     control: &Control,
 ) -> Fate {
-    if v.is_nan() || delta0.is_nan() {
+    if v.is_nan() {
         return Fate::default();
     }
-    let mut ring = [f64::NAN; RING];
+    fate_of(
+        &PointMass::new(hopper, v, model),
+        &State::<1>::new(delta0),
+        how,
+        control,
+    )
+    .0
+}
+
+/// The fate of the orbit of x0 under any map, with the settled orbit's point of smallest first
+/// coordinate (NaN where it did not settle); [`Fate::delta`] is that coordinate. Two states
+/// are one when their [`ReturnMap::difference`] is below the tolerance in every coordinate.
+pub fn fate_of<const N: usize, M: ReturnMap<N>>(
+    map: &M,
+    x0: &State<N>,
+    how: &Settling,
+    control: &Control,
+) -> (Fate, State<N>) {
+    let unsettled = State::<N>::repeat(f64::NAN);
+    if x0.iter().any(|x| x.is_nan()) {
+        return (Fate::default(), unsettled);
+    }
+    let mut ring = [unsettled; RING];
     let mut streak = [0u32; 65];
-    let mut delta = delta0;
-    ring[0] = delta;
+    let mut x = *x0;
+    ring[0] = x;
+    let close = |a: &State<N>, b: &State<N>, tol: f64| map.difference(a, b).amax() < tol;
     for n in 1..=how.n_max {
         if poll_due(n) && control.stopped() {
-            return Fate::default();
+            return (Fate::default(), unsettled);
         }
-        let next = model.step(hopper, v, delta);
-        delta = match next {
-            Ok(d) => d,
+        x = match map.step(&x) {
+            Ok(next) => next,
             Err(status) => {
-                return Fate {
+                let fate = Fate {
                     period: 0,
                     status,
                     strides: n as u32,
                     delta: f64::NAN,
                 };
+                return (fate, unsettled);
             }
         };
-        ring[n % RING] = delta;
+        ring[n % RING] = x;
         for k in 1..=how.k_max.min(n) {
             let back = ring[(n + RING - k) % RING];
-            if (delta - back).abs() < how.tol {
+            if close(&x, &back, how.tol) {
                 streak[k] += 1;
                 if streak[k] as usize >= k {
                     // An orbit still converging with λ < 0 meets the period-2k test before the
@@ -92,27 +118,32 @@ pub fn fate<S: Spring>(
                     let at = |i: usize| ring[(n + RING - i) % RING];
                     let period = (1..=k)
                         .filter(|j| k % j == 0)
-                        .find(|&j| (0..k - j).all(|i| (at(i) - at(i + j)).abs() < 100.0 * how.tol))
+                        .find(|&j| (0..k - j).all(|i| close(&at(i), &at(i + j), 100.0 * how.tol)))
                         .unwrap_or(k);
-                    let smallest = (0..period).map(at).fold(f64::INFINITY, f64::min);
-                    return Fate {
+                    let smallest = (0..period)
+                        .map(at)
+                        .reduce(|a, b| if b[0] < a[0] { b } else { a })
+                        .unwrap_or(unsettled);
+                    let fate = Fate {
                         period: period as u32,
                         status: Status::Ok,
                         strides: n as u32,
-                        delta: smallest,
+                        delta: smallest[0],
                     };
+                    return (fate, smallest);
                 }
             } else {
                 streak[k] = 0;
             }
         }
     }
-    Fate {
+    let fate = Fate {
         period: 0,
         status: Status::Ok,
         strides: how.n_max as u32,
         delta: f64::NAN,
-    }
+    };
+    (fate, unsettled)
 }
 
 /// Starts per chunk between progress records (a start takes up to n_max strides of ~0.3 µs
@@ -126,7 +157,7 @@ pub fn chunk(model: &Model) -> usize {
 
 /// The fates of every start (v[i], δ0[i]), in parallel, into `out`.
 #[allow(clippy::too_many_arguments)]
-pub fn fates<S: Spring>(
+pub fn fates<S: Spring + Clone>(
     hopper: &Hopper<S>,
     v: &[f64],
     delta0: &[f64],
@@ -135,19 +166,9 @@ pub fn fates<S: Spring>(
     exec: &Executor,
     out: &mut [Fate],
 ) -> Result<(), Error> {
-    if v.len() != delta0.len() || out.len() != v.len() {
-        return Err(Error::InvalidInput(
-            "v, delta0 and the output must have the same length",
-        ));
-    }
+    starts::check_lengths(v, delta0, out.len())?;
     crate::analysis::fixed_points::check_period("k_max", how.k_max)?;
-    if !(how.tol.is_finite() && how.tol > 0.0) {
-        return Err(Error::InvalidParameter {
-            name: "tol",
-            value: how.tol,
-            range: "finite and > 0",
-        });
-    }
+    starts::check_tolerance("tol", how.tol)?;
     if how.n_max < 1 || how.n_max > u32::MAX as usize {
         return Err(Error::InvalidParameter {
             name: "n_max",
@@ -155,17 +176,9 @@ pub fn fates<S: Spring>(
             range: "an integer in [1, 2^32)",
         });
     }
-    crate::maps::evaluate::check_speeds(hopper.params().m, v)?;
-    crate::maps::evaluate::check_angles(delta0)?;
-    if hopper.params().d != 0.0 {
-        return Err(Error::InvalidInput(
-            "basins of the pitching map (d > 0) are not available",
-        ));
-    }
-    let eval = |i: usize| fate(hopper, v[i], delta0[i], model, how, exec.control());
-    exec.map_chunked(v.len(), chunk(model), &eval, |start, recs: &[Fate]| {
-        out[start..start + recs.len()].copy_from_slice(recs)
-    })
+    let pitching = "basins of the pitching map (d > 0) are not available";
+    let one = |i: usize| fate(hopper, v[i], delta0[i], model, how, exec.control());
+    starts::each(hopper, v, delta0, pitching, exec, chunk(model), &one, out)
 }
 
 #[cfg(test)]

@@ -10,12 +10,17 @@
 //! branch is a root of F to the corrector's tolerance whatever its accuracy, and the special
 //! points are located on the multiplier λ = ∂P/∂δ, which is exact.
 
-use crate::analysis::fixed_points::{self, Model, least_margin, stumble_margin};
+pub use crate::analysis::arclength::{BranchEnd, End, Kind, Settings};
+use crate::analysis::arclength::{Node, Problem};
+use crate::analysis::fixed_points::{self, Model, least_margin};
 use crate::base::batch::Executor;
 use crate::base::error::Error;
 use crate::base::status::Status;
+use crate::maps::point_mass::{Gap, PointMass};
+use crate::maps::return_map::{Boundary, Family, Jacobian, Linearised, State};
 use crate::model::hopper::Hopper;
 use crate::model::spring::Spring;
+use std::borrow::Cow;
 
 /// The parameter a branch is followed in.
 #[derive(Debug, Clone, PartialEq)]
@@ -72,6 +77,18 @@ impl Parameter {
         })
     }
 
+    /// A speed checked as a value of [`Parameter::Speed`].
+    pub(crate) fn apply_speed(value: f64) -> Result<(), Error> {
+        if value.is_finite() && value > 0.0 {
+            return Ok(());
+        }
+        Err(Error::InvalidParameter {
+            name: "v",
+            value,
+            range: "finite and > 0",
+        })
+    }
+
     /// The hopper and speed with this parameter set to `value` (validated).
     pub fn apply<S: Spring + Clone>(
         &self,
@@ -83,13 +100,7 @@ impl Parameter {
         let mut spring = hopper.spring().clone();
         match self {
             Parameter::Speed => {
-                if !(value.is_finite() && value > 0.0) {
-                    return Err(Error::InvalidParameter {
-                        name: "v",
-                        value,
-                        range: "finite and > 0",
-                    });
-                }
+                Self::apply_speed(value)?;
                 return Ok((hopper.clone(), value));
             }
             Parameter::Beta => p.beta = value,
@@ -107,45 +118,11 @@ impl Parameter {
     }
 }
 
-/// Why one end of a branch is where it is.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum End {
-    /// The parameter reached the end of the requested range.
-    Bound,
-    /// The fixed point left the touchdown range (0, β): at δ̄ → β this is the change of type of
-    /// section 2.1.6 (the linear spring's upper branch), at δ̄ → 0 the lower branch's limit.
-    TouchdownRange,
-    /// The map became undefined next to the branch (the status says why).
-    Undefined(Status),
-    /// The parameter left its valid range (β ∉ (0, π/2), k ≤ 0, ...).
-    InvalidParameter,
-    /// The corrector stopped converging although the map is defined.
-    NoConvergence,
-    /// The branch reached the requested number of points.
-    MaxPoints,
-}
+/// A branch of the point mass's gaits.
+pub type Branch = crate::analysis::arclength::Branch<BranchPoint>;
 
-impl End {
-    /// A short public name.
-    pub fn name(&self) -> &'static str {
-        match self {
-            End::Bound => "bound",
-            End::TouchdownRange => "touchdown-range",
-            End::Undefined(_) => "undefined",
-            End::InvalidParameter => "invalid-parameter",
-            End::NoConvergence => "no-convergence",
-            End::MaxPoints => "max-points",
-        }
-    }
-
-    /// The map's status for [`End::Undefined`], `Ok` otherwise.
-    pub fn status(&self) -> Status {
-        match self {
-            End::Undefined(s) => *s,
-            _ => Status::Ok,
-        }
-    }
-}
+/// A located bifurcation on a branch of the point mass's gaits.
+pub type SpecialPoint = crate::analysis::arclength::SpecialPoint<BranchPoint>;
 
 /// A point of a branch.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -158,492 +135,119 @@ pub struct BranchPoint {
     pub multiplier: f64,
 }
 
-/// The kind of a located bifurcation.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum Kind {
-    /// A fold of the branch in the parameter, λ = 1 (2.27).
-    SaddleNode,
-    /// λ = −1: a period-2 orbit is born.
-    PeriodDoubling,
+/// The point mass's maps along a parameter: the family its branches are followed in.
+pub(crate) struct Line<'a, S: Spring + Clone> {
+    pub(crate) hopper: &'a Hopper<S>,
+    pub(crate) v: f64,
+    pub(crate) parameter: &'a Parameter,
+    pub(crate) model: &'a Model,
 }
 
-/// A located bifurcation point on a branch.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct SpecialPoint {
-    /// Which bifurcation.
-    pub kind: Kind,
-    /// The point (its multiplier is ±1 to the location's accuracy).
-    pub at: BranchPoint,
-}
+impl<S: Spring + Clone> Family<1> for Line<'_, S> {
+    type Map<'b>
+        = PointMass<'b, S>
+    where
+        Self: 'b;
 
-/// A branch of fixed points, ordered along its arclength.
-#[derive(Debug, Clone, PartialEq)]
-pub struct Branch {
-    /// The points, at most [`Settings::step`] apart in the scaled (δ, q) plane.
-    pub points: Vec<BranchPoint>,
-    /// The bifurcations on it, in branch order.
-    pub special: Vec<SpecialPoint>,
-    /// Why the branch ends where it does: before its first point and after its last.
-    pub ends: [BranchEnd; 2],
-}
-
-/// One end of a branch.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct BranchEnd {
-    /// Why it ends.
-    pub why: End,
-    /// The parameter at the end: the last point's, or the located limit where the branch
-    /// leaves the touchdown range at δ̄ → 0.
-    pub p: f64,
-    /// δ̄ at the end (0 for that limit).
-    pub delta: f64,
-}
-
-/// How branches are followed.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Settings {
-    /// The largest arclength step in the scaled (δ, q) plane.
-    pub step: f64,
-    /// The most points per branch (both directions together).
-    pub max_points: usize,
-    /// The grid of the fixed-point searches that seed the branches.
-    pub grid: usize,
-}
-
-impl Default for Settings {
-    fn default() -> Self {
-        Self {
-            step: 0.01,
-            max_points: 20_000,
-            grid: fixed_points::DEFAULT_GRID,
-        }
-    }
-}
-
-/// The corrector's tolerance on its last Newton update (scaled units), and the largest update
-/// accepted when the iteration stalls at the map's rounding level (integrated maps).
-const NEWTON_TOL: f64 = 1e-12;
-const NOISE_TOL: f64 = 1e-9;
-const NEWTON_MAX: usize = 12;
-/// The step below which a branch is declared ended at the last failure.
-const STEP_MIN: f64 = 1e-10;
-/// Successive tangents must turn by less than this angle's cosine (about 25°).
-const TURN_COS: f64 = 0.9;
-/// A branch whose steps stay below `CRAWL_STEP` times the largest for `CRAWL_MAX` points in a
-/// row ends there.
-const CRAWL_STEP: f64 = 1e-4;
-const CRAWL_MAX: usize = 200;
-
-/// F and its partial derivatives at one point.
-#[derive(Debug, Clone, Copy)]
-struct Eval {
-    f: f64,
-    f_delta: f64,
-    f_q: f64,
-    beta: f64,
-}
-
-impl Eval {
-    fn multiplier(&self) -> f64 {
-        self.f_delta + 1.0
-    }
-
-    /// The unit tangent (−F_q, F_δ), turned to agree with `along`.
-    fn tangent(&self, along: [f64; 2]) -> [f64; 2] {
-        let n = self.f_q.hypot(self.f_delta);
-        let t = [-self.f_q / n, self.f_delta / n];
-        if t[0] * along[0] + t[1] * along[1] < 0.0 {
-            [-t[0], -t[1]]
-        } else {
-            t
-        }
-    }
-}
-
-/// A corrected point (δ, q) with F's derivatives there.
-#[derive(Debug, Clone, Copy)]
-struct Node {
-    x: [f64; 2],
-    e: Eval,
-}
-
-/// A traced half branch: its points, the bifurcations on it and why it ended.
-type Traced = (Vec<Node>, Vec<SpecialPoint>, End);
-
-/// One continuation problem: the map of a hopper with one parameter varied over [lo, hi].
-struct Problem<'a, S: Spring> {
-    hopper: &'a Hopper<S>,
-    v: f64,
-    parameter: &'a Parameter,
-    model: &'a Model,
-    lo: f64,
-    hi: f64,
-    /// Polled at every step of a branch.
-    exec: &'a Executor,
-}
-
-impl<S: Spring + Clone> Problem<'_, S> {
-    fn p(&self, q: f64) -> f64 {
-        self.lo + q * (self.hi - self.lo)
-    }
-
-    fn q(&self, p: f64) -> f64 {
-        (p - self.lo) / (self.hi - self.lo)
-    }
-
-    fn at(&self, p: f64) -> Result<(Hopper<S>, f64), End> {
-        self.parameter
-            .apply(self.hopper, self.v, p)
-            .map_err(|_| End::InvalidParameter)
-    }
-
-    /// P(δ) at parameter p, without derivatives.
-    fn map_at(&self, delta: f64, p: f64) -> Result<f64, End> {
-        let (h, v) = self.at(p)?;
-        self.model.step(&h, v, delta).map_err(End::Undefined)
-    }
-
-    fn eval(&self, delta: f64, q: f64) -> Result<Eval, End> {
-        let p = self.p(q);
-        let scale = self.hi - self.lo;
+    fn at(&self, p: f64) -> Result<PointMass<'_, S>, Error> {
         if *self.parameter == Parameter::Speed {
-            let (next, d_delta, d_v) = self
-                .model
-                .step_with_gradient(self.hopper, p, delta)
-                .map_err(End::Undefined)?;
-            return Ok(Eval {
-                f: next - delta,
-                f_delta: d_delta - 1.0,
-                f_q: d_v * scale,
-                beta: self.hopper.params().beta,
-            });
+            // The hopper itself, borrowed: only the speed changes.
+            Parameter::apply_speed(p)?;
+            return Ok(PointMass::new(self.hopper, p, self.model));
         }
-        let (h, v) = self.at(p)?;
-        let (next, d_delta) = self
-            .model
-            .step_with_slope(&h, v, delta)
-            .map_err(End::Undefined)?;
-        // Central difference in p, one-sided where a neighbour leaves the valid range (g = 0)
-        // or the map's domain. The step is small because a branch's end can be a boundary layer
-        // (the change of type): the end is located to about the step. It is larger for the
-        // integrated map, whose rounding level is the integrator's tolerance.
-        let relative = match self.model {
+        let (h, v) = self.parameter.apply(self.hopper, self.v, p)?;
+        Ok(PointMass {
+            hopper: Cow::Owned(h),
+            v,
+            model: *self.model,
+        })
+    }
+
+    fn with_parameter_derivative(
+        &self,
+        p: f64,
+        x: &State<1>,
+    ) -> Option<Result<(Linearised<1>, State<1>), Status>> {
+        (*self.parameter == Parameter::Speed).then(|| {
+            let (next, d_delta, d_v) =
+                PointMass::new(self.hopper, p, self.model).step_with_gradient(x[0])?;
+            Ok((
+                Linearised {
+                    next: State::<1>::new(next),
+                    jacobian: Jacobian::<1>::new(d_delta),
+                },
+                State::<1>::new(d_v),
+            ))
+        })
+    }
+
+    fn difference_step(&self) -> f64 {
+        // Larger for the integrated map, whose rounding level is the integrator's tolerance.
+        match self.model {
             Model::GravityFree => 1e-9,
             Model::Gravity(_) => 1e-7,
+        }
+    }
+
+    fn noise(&self) -> f64 {
+        NOISE_TOL
+    }
+
+    /// δ̄ → β is the change of type (section 2.1.6); δ̄ → 0 is where a gait meets the gap's
+    /// edge, where P's derivative diverges: the limit is where P(0; p) becomes undefined.
+    fn boundary(&self, x: &State<1>, p: f64) -> Boundary<1> {
+        let Ok(map) = self.at(p) else {
+            return Boundary::None;
         };
-        let dp = relative * p.abs().max(scale.abs());
-        let d_p = match (self.map_at(delta, p + dp), self.map_at(delta, p - dp)) {
-            (Ok(a), Ok(b)) => (a - b) / (2.0 * dp),
-            (Ok(a), Err(_)) => (a - next) / dp,
-            (Err(_), Ok(b)) => (next - b) / dp,
-            (Err(e), Err(_)) => return Err(e),
-        };
-        Ok(Eval {
-            f: next - delta,
-            f_delta: d_delta - 1.0,
-            f_q: d_p * scale,
-            beta: h.params().beta,
-        })
+        let beta = map.hopper.params().beta;
+        if x[0] > beta * (1.0 - 1e-6) {
+            Boundary::Reached
+        } else if x[0] <= 1e-3 * beta {
+            Boundary::Limit {
+                at: State::<1>::new(0.0),
+            }
+        } else {
+            Boundary::None
+        }
     }
+}
 
-    /// Newton's iteration in δ at fixed q (a seed, or the point where a branch meets a bound).
-    fn settle(&self, mut delta: f64, q: f64) -> Result<Node, End> {
-        let mut last = f64::INFINITY;
-        for _ in 0..NEWTON_MAX * 3 {
-            let e = self.eval(delta, q)?;
-            let step = -e.f / e.f_delta;
-            if !step.is_finite() {
-                return Err(End::NoConvergence);
-            }
-            delta += step;
-            if !(delta > 0.0 && delta < e.beta) {
-                return Err(End::TouchdownRange);
-            }
-            if step.abs() <= NEWTON_TOL || (step.abs() <= NOISE_TOL && step.abs() >= last) {
-                return Ok(Node { x: [delta, q], e });
-            }
-            last = step.abs();
-        }
-        Err(End::NoConvergence)
-    }
+/// The largest Newton update accepted when the corrector stalls at the map's rounding level
+/// (integrated maps).
+const NOISE_TOL: f64 = 1e-9;
 
-    /// The pseudo-arclength corrector: the root of F on the line through x + s t normal to t,
-    /// with the number of Newton iterations it took.
-    fn correct(&self, x: [f64; 2], t: [f64; 2], s: f64) -> Result<(Node, usize), End> {
-        let mut y = [x[0] + s * t[0], x[1] + s * t[1]];
-        let mut last = f64::INFINITY;
-        for it in 1..=NEWTON_MAX {
-            let e = self.eval(y[0], y[1])?;
-            let r0 = e.f;
-            let r1 = t[0] * (y[0] - x[0]) + t[1] * (y[1] - x[1]) - s;
-            let det = e.f_delta * t[1] - e.f_q * t[0];
-            let d0 = (-r0 * t[1] + e.f_q * r1) / det;
-            let d1 = (-e.f_delta * r1 + t[0] * r0) / det;
-            if !(d0.is_finite() && d1.is_finite()) {
-                return Err(End::NoConvergence);
-            }
-            y = [y[0] + d0, y[1] + d1];
-            let size = d0.abs().max(d1.abs());
-            if size <= NEWTON_TOL || (size <= NOISE_TOL && size >= 0.5 * last) {
-                if !(y[0] > 0.0 && y[0] < e.beta) {
-                    return Err(End::TouchdownRange);
-                }
-                // The derivatives from before the last (tiny) update serve for the tangent and λ.
-                return Ok((Node { x: y, e }, it));
-            }
-            if it > 3 && size > 0.5 * last {
-                return Err(End::NoConvergence);
-            }
-            last = size;
-        }
-        Err(End::NoConvergence)
-    }
+type Engine<'a, S> = Problem<'a, Line<'a, S>, 1>;
 
-    fn point(&self, n: &Node) -> BranchPoint {
-        BranchPoint {
-            p: self.p(n.x[1]),
-            delta: n.x[0],
-            multiplier: n.e.multiplier(),
-        }
+fn engine<'a, S: Spring + Clone>(
+    line: &'a Line<'a, S>,
+    range: (f64, f64),
+    exec: &'a Executor,
+) -> Engine<'a, S> {
+    Problem {
+        family: line,
+        lo: range.0,
+        hi: range.1,
+        w: State::<1>::new(1.0),
+        exec,
     }
+}
 
-    /// The point between `a` (s = 0) and the accepted step's end (s = `h`) where λ = `target`,
-    /// by Illinois iterations on s with the corrector; `gb` is λ − target at s = `h`.
-    fn locate(&self, a: &Node, t: [f64; 2], h: f64, target: f64, gb: f64) -> Option<Node> {
-        let (mut s0, mut g0) = (0.0, a.e.multiplier() - target);
-        let (mut s1, mut g1) = (h, gb);
-        let mut best: Option<Node> = None;
-        let mut side = 0;
-        for _ in 0..80 {
-            let s = if g1 != g0 {
-                (s0 * g1 - s1 * g0) / (g1 - g0)
-            } else {
-                0.5 * (s0 + s1)
-            };
-            let s = if s > s0.min(s1) && s < s0.max(s1) {
-                s
-            } else {
-                0.5 * (s0 + s1)
-            };
-            let (n, _) = self.correct(a.x, t, s).ok()?;
-            let g = n.e.multiplier() - target;
-            best = Some(n);
-            if g == 0.0 || (s1 - s0).abs() <= 1e-13 {
-                break;
-            }
-            if (g < 0.0) == (g1 < 0.0) {
-                (s1, g1) = (s, g);
-                if side == -1 {
-                    g0 *= 0.5;
-                }
-                side = -1;
-            } else {
-                (s0, g0) = (s, g);
-                if side == 1 {
-                    g1 *= 0.5;
-                }
-                side = 1;
-            }
-            if (s1 - s0).abs() <= 1e-13 {
-                break;
-            }
-        }
-        best
+fn point<S: Spring + Clone>(e: &Engine<'_, S>, n: &Node<1, Linearised<1>>) -> BranchPoint {
+    let (p, x) = e.at(n);
+    BranchPoint {
+        p,
+        delta: x[0],
+        multiplier: n.lin.jacobian[(0, 0)],
     }
+}
 
-    /// Follows the branch through `seed` in one direction (`dir` = ±1: the sign of the
-    /// parameter's initial change).
-    fn trace(&self, seed: &Node, dir: f64, settings: &Settings) -> Result<Traced, Error> {
-        let mut nodes = vec![*seed];
-        let mut special = Vec::new();
-        let mut x = *seed;
-        let mut t = seed.e.tangent([0.0, dir]);
-        if t[1] == 0.0 {
-            t = seed.e.tangent([dir, 0.0]);
-        }
-        let h_max = settings.step;
-        let mut h = 0.1 * h_max;
-        // Accepted steps in a row far below the largest: a branch crawling into a singular
-        // end (the derivative of P diverges where a gait meets the gap's edge at δ̄ → 0).
-        let mut crawling = 0;
-        let mut failure = End::NoConvergence;
-        loop {
-            self.exec.check()?;
-            if nodes.len() >= settings.max_points {
-                return Ok((nodes, special, End::MaxPoints));
-            }
-            if crawling > CRAWL_MAX {
-                return Ok((nodes, special, failure));
-            }
-            let trial = self.correct(x.x, t, h).and_then(|(y, its)| {
-                let t_new = y.e.tangent(t);
-                if t_new[0] * t[0] + t_new[1] * t[1] < TURN_COS {
-                    Err(End::NoConvergence)
-                } else {
-                    Ok((y, its, t_new))
-                }
-            });
-            let (y, its, t_new) = match trial {
-                Ok(ok) => ok,
-                Err(why) => {
-                    failure = why;
-                    h *= 0.5;
-                    if h < STEP_MIN {
-                        return Ok((nodes, special, why));
-                    }
-                    continue;
-                }
-            };
-            // Beyond the range: the last point is where the branch meets the bound.
-            if !(0.0..=1.0).contains(&y.x[1]) {
-                let bound = if y.x[1] > 1.0 { 1.0 } else { 0.0 };
-                let tau = (bound - x.x[1]) / (y.x[1] - x.x[1]);
-                let guess = x.x[0] + tau * (y.x[0] - x.x[0]);
-                if let Ok(b) = self.settle(guess, bound) {
-                    let tb = b.e.tangent(t);
-                    self.detect(&x, t, &b, tb, &mut special);
-                    nodes.push(b);
-                }
-                return Ok((nodes, special, End::Bound));
-            }
-            self.detect(&x, t, &y, t_new, &mut special);
-            nodes.push(y);
-            x = y;
-            t = t_new;
-            if its <= 3 {
-                h = (1.5 * h).min(h_max);
-            }
-            crawling = if h < CRAWL_STEP * h_max {
-                crawling + 1
-            } else {
-                0
-            };
-        }
-    }
-
-    /// Locates the bifurcations between two consecutive points `a` and `b` of a branch, with
-    /// tangents `t` and `tb` there.
-    fn detect(
-        &self,
-        a: &Node,
-        t: [f64; 2],
-        b: &Node,
-        tb: [f64; 2],
-        special: &mut Vec<SpecialPoint>,
-    ) {
-        let h = t[0] * (b.x[0] - a.x[0]) + t[1] * (b.x[1] - a.x[1]);
-        let (la, lb) = (a.e.multiplier(), b.e.multiplier());
-        // A fold: λ crosses 1 where the branch turns back in the parameter.
-        let turns = (t[1] < 0.0) != (tb[1] < 0.0);
-        if (la - 1.0).signum() != (lb - 1.0).signum()
-            && turns
-            && let Some(n) = self.locate(a, t, h, 1.0, lb - 1.0)
-        {
-            special.push(SpecialPoint {
-                kind: Kind::SaddleNode,
-                at: self.point(&n),
-            });
-        }
-        if (la + 1.0).signum() != (lb + 1.0).signum()
-            && let Some(n) = self.locate(a, t, h, -1.0, lb + 1.0)
-        {
-            special.push(SpecialPoint {
-                kind: Kind::PeriodDoubling,
-                at: self.point(&n),
-            });
-        }
-    }
-
-    /// Why a traced half ends and where: a failure next to δ = β or δ = 0 is the branch
-    /// leaving the touchdown range. At δ̄ → 0 the gait meets the gap's edge, where P's
-    /// derivative diverges and the steps crawl; its limit is the parameter value where P(0; p)
-    /// becomes undefined, located by bisection from the last point outwards.
-    fn finish(&self, nodes: &[Node], end: End) -> BranchEnd {
-        let last = nodes[nodes.len() - 1];
-        let at = |p: f64, delta: f64| BranchEnd { why: end, p, delta };
-        let plain = at(self.p(last.x[1]), last.x[0]);
-        if !matches!(
-            end,
-            End::Undefined(_) | End::NoConvergence | End::TouchdownRange
-        ) {
-            return plain;
-        }
-        let beta = last.e.beta;
-        if last.x[0] > beta * (1.0 - 1e-6) {
-            let mut b = at(self.p(last.x[1]), last.x[0]);
-            b.why = End::TouchdownRange;
-            return b;
-        }
-        if last.x[0] > 1e-3 * beta || nodes.len() < 2 {
-            return plain;
-        }
-        let defined = |q: f64| self.map_at(0.0, self.p(q)).is_ok();
-        let q_in = last.x[1];
-        if !defined(q_in) {
-            return plain;
-        }
-        let dir = (last.x[1] - nodes[nodes.len() - 2].x[1]).signum();
-        let mut width = 1e-9;
-        let q_out = loop {
-            let q = q_in + dir * width;
-            if !(0.0..=1.0).contains(&q) {
-                return plain;
-            }
-            if !defined(q) {
-                break q;
-            }
-            width *= 2.0;
-            if width > 0.5 {
-                return plain;
-            }
-        };
-        let (mut a, mut b) = (q_in, q_out);
-        while (b - a).abs() > 1e-13 {
-            let mid = 0.5 * (a + b);
-            if defined(mid) {
-                a = mid;
-            } else {
-                b = mid;
-            }
-        }
-        BranchEnd {
-            why: End::TouchdownRange,
-            p: self.p(a),
-            delta: 0.0,
-        }
-    }
-
-    /// The whole branch through `seed`: both directions, joined.
-    fn branch(&self, seed: &Node, settings: &Settings) -> Result<Branch, Error> {
-        let mut half = *settings;
-        half.max_points = settings.max_points.div_ceil(2).max(2);
-        let (back, back_special, back_end) = self.trace(seed, -1.0, &half)?;
-        let (fwd, fwd_special, fwd_end) = self.trace(seed, 1.0, &half)?;
-        let back_end = self.finish(&back, back_end);
-        let fwd_end = self.finish(&fwd, fwd_end);
-        let mut points: Vec<BranchPoint> = back.iter().rev().map(|n| self.point(n)).collect();
-        points.extend(fwd.iter().skip(1).map(|n| self.point(n)));
-        let mut special: Vec<SpecialPoint> = back_special.into_iter().rev().collect();
-        special.extend(fwd_special);
-        Ok(Branch {
-            points,
-            special,
-            ends: [back_end, fwd_end],
-        })
-    }
-
-    /// Whether the branch passes through the fixed point `delta` at scaled parameter `q`.
-    fn passes_through(&self, branch: &Branch, delta: f64, q: f64) -> bool {
-        branch.points.windows(2).any(|w| {
-            let (qa, qb) = (self.q(w[0].p), self.q(w[1].p));
-            if (qa - q) * (qb - q) > 0.0 || qa == qb {
-                return false;
-            }
-            let tau = (q - qa) / (qb - qa);
-            let guess = w[0].delta + tau * (w[1].delta - w[0].delta);
-            matches!(self.settle(guess, q), Ok(n) if (n.x[0] - delta).abs() <= 1e-7)
-        })
-    }
+/// The branch through a corrected seed, in the public types.
+fn follow<S: Spring + Clone>(
+    e: &Engine<'_, S>,
+    seed: &Node<1, Linearised<1>>,
+    settings: &Settings,
+) -> Result<Branch, Error> {
+    Ok(e.branch(seed, settings)?.public(|n| point(e, n)))
 }
 
 /// A finite parameter range (lo, hi) with lo < hi, and `at` inside it.
@@ -721,19 +325,17 @@ pub fn branch<S: Spring + Clone>(
     check_range(hopper, v, parameter, range)?;
     check_settings(settings)?;
     check_interval(range, at)?;
-    let problem = Problem {
+    let line = Line {
         hopper,
         v,
         parameter,
         model,
-        lo: range.0,
-        hi: range.1,
-        exec,
     };
-    let seed = problem
-        .settle(delta, problem.q(at))
+    let e = engine(&line, range, exec);
+    let seed = e
+        .settle(State::<1>::new(delta), e.q(at))
         .map_err(|_| Error::InvalidInput("no fixed point near delta at that parameter value"))?;
-    problem.branch(&seed, settings)
+    follow(&e, &seed, settings)
 }
 
 /// The stumble intervals of the touchdown range at one parameter value.
@@ -791,7 +393,7 @@ impl Default for Sampling {
 
 /// The intervals of (β − π/2, β) where the stance ends in a stumble, with edges bisected to a
 /// few ulps.
-fn stumble_intervals<S: Spring>(
+fn stumble_intervals<S: Spring + Clone>(
     hopper: &Hopper<S>,
     v: f64,
     model: &Model,
@@ -801,7 +403,8 @@ fn stumble_intervals<S: Spring>(
     let lo = beta - std::f64::consts::FRAC_PI_2;
     let at = |i: usize| fixed_points::clustered(lo, beta, i as f64 / n as f64);
     // NaN where the stance itself is undefined: neither gap nor gait.
-    let margin = |d: f64| stumble_margin(hopper, v, d, model).unwrap_or(f64::NAN);
+    let map = PointMass::new(hopper, v, model);
+    let margin = |d: f64| map.stumble_margin(d).unwrap_or(f64::NAN);
     let xs: Vec<f64> = (1..n).map(at).collect();
     let ms: Vec<f64> = xs.iter().map(|&d| margin(d)).collect();
     let inside = |m: f64| m < 0.0;
@@ -886,15 +489,13 @@ pub fn diagram<S: Spring + Clone>(
             range: "at least 16",
         });
     }
-    let problem = Problem {
+    let line = Line {
         hopper,
         v,
         parameter,
         model,
-        lo: range.0,
-        hi: range.1,
-        exec,
     };
+    let problem = engine(&line, range, exec);
     let n_seeds = sampling.seeds;
     // Over a positive range of a decade or more (a stiffness group's, say), the seeds are
     // spaced geometrically: evenly spaced ones over (0.02, 10) all fell above the air spring's
@@ -927,12 +528,19 @@ pub fn diagram<S: Spring + Clone>(
                 continue;
             }
             covered[j] = true;
-            let Ok(seed) = problem.settle(seeds[j].1, q) else {
+            let Ok(seed) = problem.settle(State::<1>::new(seeds[j].1), q) else {
                 continue;
             };
-            let b = problem.branch(&seed, settings)?;
+            let b = follow(&problem, &seed, settings)?;
+            let traced: Vec<(f64, State<1>)> = b
+                .points
+                .iter()
+                .map(|p| (p.p, State::<1>::new(p.delta)))
+                .collect();
             for k in 0..seeds.len() {
-                if !covered[k] && problem.passes_through(&b, seeds[k].1, seeds[k].0) {
+                if !covered[k]
+                    && problem.passes_through(&traced, &State::<1>::new(seeds[k].1), seeds[k].0)
+                {
                     covered[k] = true;
                 }
             }

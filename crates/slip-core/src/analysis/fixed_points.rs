@@ -10,25 +10,17 @@
 //! the quadrature for the gravity-free map, the variational equations for the exact one).
 
 use crate::base::batch::Executor;
+use crate::base::control::Control;
 use crate::base::error::Error;
 use crate::base::status::Status;
-use crate::maps::gravity_free;
-use crate::model::gravity;
+pub use crate::maps::point_mass::Model;
+use crate::maps::point_mass::{Gap, PointMass};
+use crate::maps::return_map::Linearisation;
+use crate::maps::return_map::{Iterate, Linearised, ReturnMap, State};
 use crate::model::hopper::Hopper;
-use crate::model::hybrid::StanceOptions;
 use crate::model::spring::Spring;
-use crate::numerics::roots::newton_bracketed;
-use crate::numerics::scalar::{gradient, seeded};
-use num_dual::Dual64;
-
-/// Which map's gaits.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub enum Model {
-    /// The gravity-free map (2.20).
-    GravityFree,
-    /// The exact map with gravity in stance (2.6), d = 0.
-    Gravity(StanceOptions),
-}
+use crate::numerics::roots::{illinois, newton_bracketed};
+use crate::numerics::small;
 
 /// A period-1 gait.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -52,132 +44,18 @@ pub const DEFAULT_GRID: usize = 512;
 /// A grid point and F, F′ there (or why the map is undefined there).
 type Sample = (f64, Result<(f64, f64), Status>);
 
-impl Model {
-    /// One step δ ↦ P(v, δ) of the one-dimensional map with dP/dδ (exact), or the status where
-    /// it is undefined.
-    pub fn step_with_slope<S: Spring>(
-        &self,
-        hopper: &Hopper<S>,
-        v: f64,
-        delta: f64,
-    ) -> Result<(f64, f64), Status> {
-        match self {
-            Model::GravityFree => {
-                let s = gravity_free::return_map(
-                    hopper,
-                    Dual64::from_re(v),
-                    Dual64::from_re(delta).derivative(),
-                );
-                match s.status {
-                    Status::Ok => finite([s.delta.re, s.delta.eps]).map(|[x, d]| (x, d)),
-                    other => Err(other),
-                }
-            }
-            Model::Gravity(opts) => {
-                let j = gravity::return_map_jacobian(hopper, v, delta, opts);
-                match j.step.status {
-                    Status::Ok => finite([j.step.delta, j.map[(1, 1)]]).map(|[x, d]| (x, d)),
-                    other => Err(other),
-                }
-            }
-        }
-    }
-
-    /// One step with both partial derivatives: (P, ∂P/∂δ, ∂P/∂v), exact.
-    pub fn step_with_gradient<S: Spring>(
-        &self,
-        hopper: &Hopper<S>,
-        v: f64,
-        delta: f64,
-    ) -> Result<(f64, f64, f64), Status> {
-        match self {
-            Model::GravityFree => {
-                use nalgebra::SVector;
-                let s = gravity_free::return_map(
-                    hopper,
-                    seeded(v, SVector::from([1.0, 0.0])),
-                    seeded(delta, SVector::from([0.0, 1.0])),
-                );
-                match s.status {
-                    Status::Ok => {
-                        let d = gradient(&s.delta);
-                        finite([s.delta.re, d[1], d[0]]).map(|[x, a, b]| (x, a, b))
-                    }
-                    other => Err(other),
-                }
-            }
-            Model::Gravity(opts) => {
-                let j = gravity::return_map_jacobian(hopper, v, delta, opts);
-                match j.step.status {
-                    Status::Ok => finite([j.step.delta, j.map[(1, 1)], j.map[(1, 0)]])
-                        .map(|[x, a, b]| (x, a, b)),
-                    other => Err(other),
-                }
-            }
-        }
-    }
-
-    /// One step δ ↦ P(v, δ) without the derivative (cheaper for the exact map).
-    pub fn step<S: Spring>(&self, hopper: &Hopper<S>, v: f64, delta: f64) -> Result<f64, Status> {
-        let (status, next) = match self {
-            Model::GravityFree => {
-                let s = gravity_free::return_map(hopper, v, delta);
-                (s.status, s.delta)
-            }
-            Model::Gravity(opts) => {
-                let s = gravity::return_map(hopper, v, delta, opts);
-                (s.status, s.delta)
-            }
-        };
-        if status == Status::Ok {
-            finite([next]).map(|[next]| next)
-        } else {
-            Err(status)
-        }
-    }
-}
-
-/// A step and its derivatives, or NUMERICAL_FAILURE where one is not finite (constants of
-/// extreme magnitude): what the maps report there too, so the analyses never meet an OK step
-/// they cannot use.
-fn finite<const N: usize>(x: [f64; N]) -> Result<[f64; N], Status> {
-    if x.iter().all(|x| x.is_finite()) {
-        Ok(x)
-    } else {
-        Err(Status::NumericalFailure)
-    }
-}
-
-/// F = Pⁿ(δ) − δ and F′ = (Pⁿ)′(δ) − 1 at δ (n = `period`), or the status where an iterate
-/// is undefined.
-fn residual<S: Spring>(
-    hopper: &Hopper<S>,
-    v: f64,
+/// F = Pⁿ(δ) − δ and F′ = (Pⁿ)′(δ) − 1 at δ, or the status where an iterate is undefined.
+fn residual<M: ReturnMap<1, Linear = Linearised<1>>>(
+    map: &Iterate<'_, M>,
     delta: f64,
-    model: &Model,
-    period: usize,
 ) -> Result<(f64, f64), Status> {
-    let (mut x, mut slope) = (delta, 1.0);
-    for _ in 0..period {
-        let (next, d) = model.step_with_slope(hopper, v, x)?;
-        (x, slope) = (next, slope * d);
-    }
-    Ok((x - delta, slope - 1.0))
+    let l = map.linearise(&State::<1>::new(delta))?;
+    Ok((l.next[0] - delta, l.jacobian[(0, 0)] - 1.0))
 }
 
 /// F = Pⁿ(δ) − δ alone (no derivative: cheaper for the exact map), or `None`.
-fn value<S: Spring>(
-    hopper: &Hopper<S>,
-    v: f64,
-    delta: f64,
-    model: &Model,
-    period: usize,
-) -> Option<f64> {
-    let mut x = delta;
-    for _ in 0..period {
-        x = model.step(hopper, v, x).ok()?;
-    }
-    Some(x - delta)
+fn value<M: ReturnMap<1, Linear = Linearised<1>>>(map: &Iterate<'_, M>, delta: f64) -> Option<f64> {
+    Some(map.step(&State::<1>::new(delta)).ok()?[0] - delta)
 }
 
 /// The search grid on [0, β): δ = β s(u) with s the smoothstep 3u² − 2u³ of uniform u, so the
@@ -200,25 +78,20 @@ pub const MAX_GRID: usize = 10_000_000;
 
 /// Every period-1 fixed point at speed `v` with δ̄ in (0, β), in increasing δ̄, searched on a
 /// grid of `n` points (16 ≤ n ≤ [`MAX_GRID`]) evaluated on `exec`.
-pub fn fixed_points<S: Spring>(
+pub fn fixed_points<S: Spring + Clone>(
     hopper: &Hopper<S>,
     v: f64,
     model: &Model,
     n: usize,
     exec: &Executor,
 ) -> Result<Vec<FixedPoint>, Error> {
-    roots_of_iterate(hopper, v, model, n, 1, exec)
+    check_search(hopper, v, n)?;
+    let map = PointMass::new(hopper, v, model);
+    bracketed_roots(&map, hopper.params().beta, n, 1, exec)
 }
 
-/// The roots δ ∈ (0, β) of Pⁿ(δ) = δ (n = `period`) with (Pⁿ)′ there.
-fn roots_of_iterate<S: Spring>(
-    hopper: &Hopper<S>,
-    v: f64,
-    model: &Model,
-    n: usize,
-    period: usize,
-    exec: &Executor,
-) -> Result<Vec<FixedPoint>, Error> {
+/// The speed, grid and hopper of a point-mass search checked.
+fn check_search<S: Spring>(hopper: &Hopper<S>, v: f64, n: usize) -> Result<(), Error> {
     if v.is_nan() {
         return Err(Error::InvalidParameter {
             name: "v",
@@ -246,13 +119,24 @@ fn roots_of_iterate<S: Spring>(
             "the pitching map (d > 0) has four dimensions: its gaits are pitch_gaits::pitch_orbits",
         ));
     }
-    let beta = hopper.params().beta;
-    let f = |d: f64| residual(hopper, v, d, model, period).ok();
+    Ok(())
+}
+
+/// The roots δ ∈ (0, β) of Pⁿ(δ) = δ (n = `period`) of a one-dimensional map, with (Pⁿ)′
+/// there, bracketed on a grid of `n` points.
+pub fn bracketed_roots<M: ReturnMap<1, Linear = Linearised<1>>>(
+    map: &M,
+    beta: f64,
+    n: usize,
+    period: usize,
+    exec: &Executor,
+) -> Result<Vec<FixedPoint>, Error> {
+    let map = Iterate { map, n: period };
+    let f = |d: f64| residual(&map, d).ok();
     // The grid's maps are independent: evaluated in parallel (most of the search's time).
     let mut points = crate::base::memory::with_capacity(n)?;
     points.extend(grid(beta, n));
-    let samples: Vec<Sample> =
-        exec.map(&points, &|&d| (d, residual(hopper, v, d, model, period)))?;
+    let samples: Vec<Sample> = exec.map(&points, &|&d| (d, residual(&map, d)))?;
     let mut roots: Vec<f64> = Vec::new();
     let newton = |a: f64, b: f64| -> Option<f64> {
         // F is defined at both ends; a gap inside would make the Newton iteration meet NaN.
@@ -274,7 +158,7 @@ fn roots_of_iterate<S: Spring>(
                 (Err(Status::Stumble), Ok((fb, _))) if fb > 0.0 => Some((b, fb, a)),
                 _ => None,
             };
-            let g = |d: f64| value(hopper, v, d, model, period);
+            let g = |d: f64| value(&map, d);
             if let Some((inside, f_in, outside)) = edge
                 && let Some((edge, f_edge)) = domain_edge(&g, inside, outside)
                 && (f_in < 0.0) != (f_edge < 0.0)
@@ -351,38 +235,80 @@ fn domain_edge(
     Some((inside, g_edge))
 }
 
-/// The zero of F′ in [a, b] (F′(a) has the sign of `da`, F′(b) the other), by Illinois
-/// iterations on F′ (F″ is not available), or `None` if F is undefined on the way.
-fn extremum(f: &dyn Fn(f64) -> Option<(f64, f64)>, mut a: f64, mut b: f64, da: f64) -> Option<f64> {
-    let mut fa = da;
-    let mut fb = f(b)?.1;
-    let mut side = 0;
-    for _ in 0..100 {
-        let c = (a * fb - b * fa) / (fb - fa);
-        let c = if c > a.min(b) && c < a.max(b) {
-            c
-        } else {
-            0.5 * (a + b)
-        };
-        let fc = f(c)?.1;
-        if fc == 0.0 || (b - a).abs() <= 4.0 * f64::EPSILON * c.abs() {
-            return Some(c);
+/// The zero of F′ in [a, b] (F′(a) = `da`, F′(b) of the other sign), by Illinois iterations
+/// on F′ (F″ is not available) to a few ulps, or `None` if F is undefined on the way.
+fn extremum(f: &dyn Fn(f64) -> Option<(f64, f64)>, a: f64, b: f64, da: f64) -> Option<f64> {
+    let db = f(b)?.1;
+    let narrow = |a: f64, b: f64, x: f64| (b - a).abs() <= 4.0 * f64::EPSILON * x.abs();
+    illinois(|x| f(x).map(|(_, d)| d), (a, da), (b, db), narrow, 100)
+}
+
+/// Newton steps at most; a start that has not converged by then is given up.
+const MAX_ITERATIONS: usize = 60;
+/// The longest Newton step, in the units of [`ReturnMap::scale`].
+const MAX_STEP: f64 = 0.5;
+/// Step halvings per Newton step before the start is given up.
+const MAX_HALVINGS: usize = 30;
+
+/// A fixed point of any map from a start: a damped Newton iteration on P(x) − x = 0 with the
+/// exact Jacobian. The full step is taken when it lowers the residual, halved otherwise (and
+/// when it leaves the map's domain). Converged when a full step is below 1e-11 of the state's
+/// scale, or when the residual is at the map's `noise` and no step lowers it further. `None`
+/// where it does not converge, or when `control` is stopped.
+pub fn newton<const N: usize, M: ReturnMap<N>>(
+    map: &M,
+    start: State<N>,
+    noise: f64,
+    control: &Control,
+) -> Option<(State<N>, M::Linear)> {
+    // The largest component in units of the state's scale.
+    let sup = |v: &State<N>, at: &State<N>| v.component_div(&map.scale(at)).amax();
+    let residual = |l: &M::Linear, x: &State<N>| map.difference(&l.next(), x);
+    let mut x = start;
+    let mut here = map.linearise(&x).ok()?;
+    for _ in 0..MAX_ITERATIONS {
+        if control.stopped() {
+            return None;
         }
-        if (fc < 0.0) == (fb < 0.0) {
-            (b, fb) = (c, fc);
-            if side == -1 {
-                fa *= 0.5;
+        let r = residual(&here, &x);
+        let mut step = small::solve(&here.residual_jacobian(), &(-r))?;
+        if !step.iter().all(|s| s.is_finite()) {
+            return None;
+        }
+        // A trust region: a near-singular Jacobian throws the iterate far from where it was
+        // linearised, and the halving below only guards the residual.
+        let length = sup(&step, &x);
+        if length > MAX_STEP {
+            step *= MAX_STEP / length;
+        }
+        let size = sup(&r, &x);
+        let mut alpha = 1.0;
+        let mut accepted = None;
+        for _ in 0..MAX_HALVINGS {
+            let trial = x + step * alpha;
+            if let Ok(l) = map.linearise(&trial)
+                && sup(&residual(&l, &trial), &trial)
+                    < size.max(f64::MIN_POSITIVE) * (1.0 - 1e-4 * alpha)
+            {
+                accepted = Some((trial, l));
+                break;
             }
-            side = -1;
-        } else {
-            (a, fa) = (c, fc);
-            if side == 1 {
-                fb *= 0.5;
+            alpha *= 0.5;
+        }
+        match accepted {
+            Some((trial, l)) => {
+                let done = alpha == 1.0 && length <= 1e-11;
+                x = trial;
+                here = l;
+                if done {
+                    return Some((x, here));
+                }
             }
-            side = 1;
+            None if size <= noise => return Some((x, here)),
+            None => return None,
         }
     }
-    Some(0.5 * (a + b))
+    None
 }
 
 /// The saddle-node speed v̄_SN (2.27): the lowest speed in [v_lo, v_hi] at which period-1
@@ -390,7 +316,7 @@ fn extremum(f: &dyn Fn(f64) -> Option<(f64, f64)>, mut a: f64, mut b: f64, da: f
 /// then the speed is bisected between it and the last without one to a relative 1e-10 (the
 /// pair born at the fold is found by the extremum test of [`fixed_points`]). `None` if gaits
 /// exist at `v_lo` already or nowhere in the range.
-pub fn saddle_node_speed<S: Spring>(
+pub fn saddle_node_speed<S: Spring + Clone>(
     hopper: &Hopper<S>,
     model: &Model,
     v_lo: f64,
@@ -431,7 +357,7 @@ pub(crate) fn check_period(name: &'static str, period: usize) -> Result<(), Erro
 /// Every orbit of least period `period` (≥ 1) at speed `v` with a point in (0, β), each once,
 /// ordered by its smallest point. The roots of Pⁿ(δ) = δ are searched on a grid of
 /// `n · period` points (Pⁿ oscillates n times as fast); those of a smaller period are dropped.
-pub fn periodic_orbits<S: Spring>(
+pub fn periodic_orbits<S: Spring + Clone>(
     hopper: &Hopper<S>,
     v: f64,
     model: &Model,
@@ -440,13 +366,16 @@ pub fn periodic_orbits<S: Spring>(
     exec: &Executor,
 ) -> Result<Vec<PeriodicOrbit>, Error> {
     check_period("period", period)?;
-    let roots = roots_of_iterate(hopper, v, model, n.saturating_mul(period), period, exec)?;
+    let n = n.saturating_mul(period);
+    check_search(hopper, v, n)?;
+    let map = PointMass::new(hopper, v, model);
+    let roots = bracketed_roots(&map, hopper.params().beta, n, period, exec)?;
     let mut orbits: Vec<PeriodicOrbit> = Vec::new();
     for root in roots {
         let mut points = vec![root.delta];
         let mut x = root.delta;
         for _ in 1..period {
-            match model.step(hopper, v, x) {
+            match map.step_delta(x) {
                 Ok(next) => x = next,
                 Err(_) => break,
             }
@@ -478,59 +407,10 @@ pub fn periodic_orbits<S: Spring>(
     Ok(orbits)
 }
 
-/// How far the flight after a stance at (v, δ) is from stumbling: positive when it reaches the
-/// touchdown height on a descending branch (or lifts off above it), negative when it stumbles,
-/// and, for an upward liftoff below the touchdown height, the discriminant of (2.26) (its
-/// apex's excess over the touchdown height, times 2g) in units of v², which passes zero where
-/// the gap opens. `None` where the stance itself is undefined.
-pub(crate) fn stumble_margin<S: Spring>(
-    hopper: &Hopper<S>,
-    v: f64,
-    delta: f64,
-    model: &Model,
-) -> Option<f64> {
-    let p = hopper.params();
-    match model {
-        Model::GravityFree => {
-            let l = gravity_free::stance_map(hopper, v, delta);
-            if l.status != Status::Ok {
-                return None;
-            }
-            let half = 0.5 * l.sweep;
-            let below = (p.beta + half).cos() * half.sin() < 0.0;
-            if !below {
-                return Some(1.0);
-            }
-            let theta = l.delta_lo;
-            if theta <= 0.0 {
-                return Some(-1.0);
-            }
-            // (2.26): sin²θ + (1 − S) cos²θ, 1 − S = (4gη0/v²) cos(β + Δψ/2) sin(Δψ/2)
-            let oms = (half + p.beta).cos() * half.sin() * (4.0 * p.g * p.eta0 / (v * v));
-            Some(theta.sin().powi(2) + oms * theta.cos().powi(2))
-        }
-        Model::Gravity(opts) => {
-            let l = gravity::stance_map(hopper, v, delta, opts);
-            if l.status != Status::Ok {
-                return None;
-            }
-            let (y, vy) = (l.state[1], l.state[3]);
-            let y_td = p.eta0 * p.beta.sin();
-            if y >= y_td {
-                return Some(1.0);
-            }
-            if vy <= 0.0 {
-                return Some(-1.0);
-            }
-            Some((vy * vy + 2.0 * p.g * (y - y_td)) / (v * v))
-        }
-    }
-}
-
 /// The smallest stumble margin over the touchdown range at speed v: a grid of `n` points
 /// clustered at both ends (evaluated on `exec`), refined around its smallest value by
 /// golden-section search.
-pub(crate) fn least_margin<S: Spring>(
+pub(crate) fn least_margin<S: Spring + Clone>(
     hopper: &Hopper<S>,
     v: f64,
     model: &Model,
@@ -540,7 +420,8 @@ pub(crate) fn least_margin<S: Spring>(
     let beta = hopper.params().beta;
     let lo = beta - std::f64::consts::FRAC_PI_2;
     let at = |u: f64| clustered(lo, beta, u);
-    let m = |u: f64| stumble_margin(hopper, v, at(u), model).unwrap_or(f64::INFINITY);
+    let map = PointMass::new(hopper, v, model);
+    let m = |u: f64| map.stumble_margin(at(u)).unwrap_or(f64::INFINITY);
     let mut us = crate::base::memory::with_capacity(n)?;
     us.extend((1..n).map(|i| i as f64 / n as f64));
     let vals: Vec<f64> = exec.map(&us, &|&u| m(u))?;
@@ -577,7 +458,7 @@ pub(crate) fn least_margin<S: Spring>(
 /// not part of the gap). Scanned on `scan` geometric steps, then the least stumble margin
 /// over δ is bisected to zero in v to a relative 1e-10. `None` if the gap is open at `v_lo`
 /// already or nowhere in the range.
-pub fn gap_onset_speed<S: Spring>(
+pub fn gap_onset_speed<S: Spring + Clone>(
     hopper: &Hopper<S>,
     model: &Model,
     v_lo: f64,
@@ -659,6 +540,7 @@ fn lowest_speed(
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::maps::gravity_free;
     use crate::model::hopper::Params;
     use crate::model::spring::LinearSpring;
 

@@ -2,10 +2,13 @@
 //! (3.2), from exact derivatives along the orbit.
 
 use crate::analysis::fixed_points::Model;
+use crate::analysis::starts;
 use crate::base::batch::Executor;
 use crate::base::control::{Control, poll_due};
 use crate::base::error::Error;
 use crate::base::status::Status;
+use crate::maps::point_mass::PointMass;
+use crate::maps::return_map::{Linearisation, ReturnMap, State};
 use crate::model::hopper::Hopper;
 use crate::model::spring::Spring;
 
@@ -44,7 +47,7 @@ pub struct Rule {
 
 /// The Lyapunov exponent (3.1) of the orbit of δ0 at speed v, with the rule (3.2). A stop asked
 /// of `control` ends the orbit early (its exponent is then meaningless).
-pub fn exponent<S: Spring>(
+pub fn exponent<S: Spring + Clone>(
     hopper: &Hopper<S>,
     v: f64,
     delta0: f64,
@@ -55,15 +58,41 @@ pub fn exponent<S: Spring>(
     if v.is_nan() || delta0.is_nan() {
         return Exponent::default();
     }
-    let mut delta = delta0;
+    largest_exponent(
+        &PointMass::new(hopper, v, model),
+        &State::<1>::new(delta0),
+        rule,
+        control,
+    )
+}
+
+/// The largest Lyapunov exponent of the orbit of x0 under any map on its energy level, by
+/// renormalised tangent iteration: a tangent vector is carried by the Jacobian on the level and
+/// rescaled to unit length each stride, and the exponent is the mean of the logarithms of
+/// the growths, λ_K = (1/K) Σ ln |M_k w_{k−1}|. For N = 1 this is (3.1), (1/K) Σ ln |P′(δ_k)|,
+/// to the last bit. The rule (3.2) stops it early. A stop asked of `control` ends the orbit
+/// early (its exponent is then meaningless).
+pub fn largest_exponent<const N: usize, M: ReturnMap<N>>(
+    map: &M,
+    x0: &State<N>,
+    rule: &Rule,
+    control: &Control,
+) -> Exponent {
+    if x0.iter().any(|x| x.is_nan()) {
+        return Exponent::default();
+    }
+    let mut x = *x0;
+    // Along the diagonal: no special direction, and not orthogonal to the growing one but by
+    // coincidence.
+    let mut w = State::<N>::repeat(1.0 / (N as f64).sqrt());
     let mut sum = 0.0;
     let mut previous = f64::NAN;
     for k in 1..=rule.n_max {
         if poll_due(k) && control.stopped() {
             return Exponent::default();
         }
-        let (next, slope) = match model.step_with_slope(hopper, v, delta) {
-            Ok(s) => s,
+        let lin = match map.linearise(&x) {
+            Ok(l) => l,
             Err(status) => {
                 return Exponent {
                     exponent: f64::NAN,
@@ -72,7 +101,21 @@ pub fn exponent<S: Spring>(
                 };
             }
         };
-        sum += slope.abs().ln();
+        w = lin.on_level() * w;
+        // The length without overflow: the derivative diverges towards the gap's edge.
+        let scale = w.amax();
+        let growth = if scale > 0.0 {
+            scale * (w / scale).norm()
+        } else {
+            0.0
+        };
+        sum += growth.ln();
+        if growth > 0.0 {
+            w /= growth;
+        } else {
+            // A collapsed tangent (P′ = 0): the sum is −∞ for good; carry on from a fresh one.
+            w = State::<N>::repeat(1.0 / (N as f64).sqrt());
+        }
         let lambda = sum / k as f64;
         if !rule.full && k > 1 && (lambda - previous).abs() < rule.tol {
             return Exponent {
@@ -82,7 +125,7 @@ pub fn exponent<S: Spring>(
             };
         }
         previous = lambda;
-        delta = next;
+        x = lin.next();
     }
     Exponent {
         exponent: previous,
@@ -102,7 +145,7 @@ pub fn chunk(model: &Model) -> usize {
 
 /// The exponents at every (v[i], δ0[i]), in parallel, into `out`.
 #[allow(clippy::too_many_arguments)]
-pub fn exponents<S: Spring>(
+pub fn exponents<S: Spring + Clone>(
     hopper: &Hopper<S>,
     v: &[f64],
     delta0: &[f64],
@@ -111,11 +154,7 @@ pub fn exponents<S: Spring>(
     exec: &Executor,
     out: &mut [Exponent],
 ) -> Result<(), Error> {
-    if v.len() != delta0.len() || out.len() != v.len() {
-        return Err(Error::InvalidInput(
-            "v, delta0 and the output must have the same length",
-        ));
-    }
+    starts::check_lengths(v, delta0, out.len())?;
     if !(2..=crate::maps::evaluate::MAX_ITERATIONS).contains(&rule.n_max) {
         return Err(Error::InvalidParameter {
             name: "n_max",
@@ -123,24 +162,10 @@ pub fn exponents<S: Spring>(
             range: "an integer in [2, 1e12]",
         });
     }
-    if !(rule.tol.is_finite() && rule.tol > 0.0) {
-        return Err(Error::InvalidParameter {
-            name: "tol",
-            value: rule.tol,
-            range: "finite and > 0",
-        });
-    }
-    crate::maps::evaluate::check_speeds(hopper.params().m, v)?;
-    crate::maps::evaluate::check_angles(delta0)?;
-    if hopper.params().d != 0.0 {
-        return Err(Error::InvalidInput(
-            "Lyapunov exponents of the pitching map (d > 0) are not available",
-        ));
-    }
-    let eval = |i: usize| exponent(hopper, v[i], delta0[i], model, rule, exec.control());
-    exec.map_chunked(v.len(), chunk(model), &eval, |start, recs: &[Exponent]| {
-        out[start..start + recs.len()].copy_from_slice(recs)
-    })
+    starts::check_tolerance("tol", rule.tol)?;
+    let pitching = "Lyapunov exponents of the pitching map (d > 0) are not available";
+    let one = |i: usize| exponent(hopper, v[i], delta0[i], model, rule, exec.control());
+    starts::each(hopper, v, delta0, pitching, exec, chunk(model), &one, out)
 }
 
 #[cfg(test)]
@@ -180,6 +205,101 @@ mod tests {
         assert!(
             (e.exponent - stable.multiplier.abs().ln()).abs() < 2e-3,
             "{e:?} {stable:?}"
+        );
+    }
+
+    #[test]
+    fn the_tangent_iteration_of_a_point_mass_is_the_sum_of_log_slopes() {
+        // (3.1) written out: (1/K) Σ ln |P′(δ_k)| along the orbit, against the generic rule.
+        let h = Hopper::new(LinearSpring { k: 100.0 }, Params::new(1.0, 1.5, 1.25)).unwrap();
+        let v = 5.0;
+        let start = crate::analysis::fixed_points::fixed_points(
+            &h,
+            v,
+            &Model::GravityFree,
+            512,
+            &Executor::default(),
+        )
+        .unwrap()[0]
+            .delta
+            + 1e-3;
+        let map = PointMass::new(&h, v, &Model::GravityFree);
+        let rule = Rule {
+            n_max: 500,
+            tol: 1e-6,
+            full: true,
+        };
+        let e = exponent(&h, v, start, &Model::GravityFree, &rule, &Control::new());
+        assert_eq!(e.status, Status::Ok);
+        let (mut delta, mut sum) = (start, 0.0);
+        for _ in 0..500 {
+            let (next, slope) = map.step_with_slope(delta).unwrap();
+            sum += slope.abs().ln();
+            delta = next;
+        }
+        assert_eq!(e.exponent, sum / 500.0);
+    }
+
+    #[test]
+    fn the_largest_exponent_of_a_pitching_gait_is_the_log_of_its_largest_multiplier() {
+        use crate::analysis::pitch_gaits::{Level, energy, pitch_orbits_from};
+        use crate::maps::pitching::PitchingMap;
+        use crate::model::hopper::Protocol;
+        use crate::model::hybrid::StanceOptions;
+        // Figure 5(b): a stiff pitch, the gait a saddle (|μ| ≈ 4.9) on its energy level.
+        let p = Params {
+            d: 0.15,
+            inertia: Some(2.25e-4),
+            protocol: Protocol::Inertial,
+            ..Params::new(1.0, 1.5, 1.0)
+        };
+        let h = Hopper::new(LinearSpring { k: 100.0 }, p).unwrap();
+        let mut opts = StanceOptions::default();
+        opts.tol.rtol = 1e-12;
+        opts.tol.atol = 1e-14;
+        let gait = pitch_orbits_from(
+            &h,
+            Level::Speed(8.26),
+            1,
+            &opts,
+            &[[0.124, -0.3184, -3.048]],
+            &Executor::default(),
+        )
+        .unwrap()
+        .remove(0);
+        let td = gait.points[0];
+        let map = PitchingMap::new(&h, Level::Energy(energy(&h, &td)), 1, &opts);
+        let rho = gait.multipliers[0].norm();
+        let x0 = crate::maps::return_map::State::<3>::new(td.delta, td.theta, td.omega);
+        // The orbit leaves the saddle like ρᴷ times the gait's residual (≈ 1e-10): over 8
+        // strides it stays where the Jacobian is the gait's, M, and the tangent iteration is
+        // (1/K) ln |Mᴷ w0| to the drift's order.
+        let rule = Rule {
+            n_max: 8,
+            tol: 1e-6,
+            full: true,
+        };
+        let e = largest_exponent(&map, &x0, &rule, &Control::new());
+        assert_eq!((e.status, e.iterations), (Status::Ok, 8));
+        let m = map.linearise(&x0).unwrap().on_level();
+        let w0 = crate::maps::return_map::State::<3>::repeat(1.0 / 3.0_f64.sqrt());
+        let power = |k: i32| {
+            let mut w = w0;
+            let mut sum = 0.0;
+            for _ in 0..k {
+                w = m * w;
+                sum += w.norm().ln();
+                w /= w.norm();
+            }
+            sum / k as f64
+        };
+        assert!((e.exponent - power(8)).abs() < 1e-4, "{e:?} {}", power(8));
+        // And the powers of M grow like ρᴷ: the exponent of a long orbit is ln ρ.
+        assert!(
+            (power(2000) - rho.ln()).abs() < 5e-3,
+            "{} {}",
+            power(2000),
+            rho.ln()
         );
     }
 }

@@ -2,6 +2,7 @@
 //! branches and their bifurcations, Lyapunov exponents, basins and orbit diagrams, for the
 //! point mass and the pitching body.
 
+pub mod arclength;
 pub mod basins;
 pub mod continuation;
 pub mod fixed_points;
@@ -10,3 +11,4 @@ pub mod orbit_diagram;
 pub mod pitch_branches;
 pub mod pitch_gaits;
 pub mod pitch_symmetric;
+pub mod starts;

@@ -7,6 +7,8 @@ use crate::base::batch::Executor;
 use crate::base::control::{Control, poll_due};
 use crate::base::error::Error;
 use crate::base::status::Status;
+use crate::maps::point_mass::PointMass;
+use crate::maps::return_map::{ReturnMap, State};
 use crate::model::hopper::Hopper;
 use crate::model::spring::Spring;
 
@@ -22,7 +24,7 @@ pub struct Sampling {
 /// One speed's orbit: `keep` points after `transient` strides from δ0, into `points`; NaN
 /// from the stride where the map became undefined, whose status is returned (`Ok` otherwise).
 /// A stop asked of `control` ends the orbit early (its points are then meaningless).
-pub fn orbit<S: Spring>(
+pub fn orbit<S: Spring + Clone>(
     hopper: &Hopper<S>,
     v: f64,
     delta0: f64,
@@ -31,29 +33,47 @@ pub fn orbit<S: Spring>(
     points: &mut [f64],
     control: &Control,
 ) -> Status {
-    points.fill(f64::NAN);
-    if v.is_nan() || delta0.is_nan() {
+    if v.is_nan() {
+        points.fill(f64::NAN);
         return Status::NanInput;
     }
-    let mut delta = delta0;
+    let map = PointMass::new(hopper, v, model);
+    orbit_of(&map, &State::<1>::new(delta0), sampling, points, control)
+}
+
+/// The attractor of any map from x0: `keep` states after `transient` strides, into `points`
+/// (N values each, row-major); NaN from the stride where the map became undefined, whose
+/// status is returned (`Ok` otherwise).
+pub fn orbit_of<const N: usize, M: ReturnMap<N>>(
+    map: &M,
+    x0: &State<N>,
+    sampling: &Sampling,
+    points: &mut [f64],
+    control: &Control,
+) -> Status {
+    points.fill(f64::NAN);
+    if x0.iter().any(|x| x.is_nan()) {
+        return Status::NanInput;
+    }
+    let mut x = *x0;
     for n in 0..sampling.transient {
         if poll_due(n) && control.stopped() {
             return Status::NanInput;
         }
-        match model.step(hopper, v, delta) {
-            Ok(next) => delta = next,
+        match map.step(&x) {
+            Ok(next) => x = next,
             Err(status) => return status,
         }
     }
-    for (n, p) in points.iter_mut().enumerate() {
+    for (n, p) in points.chunks_exact_mut(N).enumerate() {
         if poll_due(n) && control.stopped() {
             return Status::NanInput;
         }
-        match model.step(hopper, v, delta) {
-            Ok(next) => delta = next,
+        match map.step(&x) {
+            Ok(next) => x = next,
             Err(status) => return status,
         }
-        *p = delta;
+        p.copy_from_slice(x.as_slice());
     }
     Status::Ok
 }
@@ -92,7 +112,7 @@ pub fn check_size(n: usize, sampling: &Sampling) -> Result<(), Error> {
 /// The orbits at every (v[i], δ0[i]), in parallel, into the rows of `points` (row-major,
 /// `keep` per speed) and `status`.
 #[allow(clippy::too_many_arguments)]
-pub fn orbits<S: Spring>(
+pub fn orbits<S: Spring + Clone>(
     hopper: &Hopper<S>,
     v: &[f64],
     delta0: &[f64],
@@ -109,13 +129,12 @@ pub fn orbits<S: Spring>(
             "v, delta0 and the outputs must have matching lengths",
         ));
     }
-    crate::maps::evaluate::check_speeds(hopper.params().m, v)?;
-    crate::maps::evaluate::check_angles(delta0)?;
-    if hopper.params().d != 0.0 {
-        return Err(Error::InvalidInput(
-            "orbit diagrams of the pitching map (d > 0) are not available",
-        ));
-    }
+    crate::analysis::starts::check_starts(
+        hopper,
+        v,
+        delta0,
+        "orbit diagrams of the pitching map (d > 0) are not available",
+    )?;
     // Chunks of about 2·10⁴ gravity-free strides (a few ms) or 200 integrated ones between
     // progress records.
     let strides = (sampling.transient + keep).max(1);

@@ -35,15 +35,15 @@ use crate::analysis::pitch_symmetric::{Scan, Scanned, Window, symmetric_starts};
 use crate::base::batch::Executor;
 use crate::base::control::Control;
 use crate::base::error::Error;
-use crate::base::status::Status;
+use crate::maps::pitching::{Evaluation, PitchingMap};
 use crate::model::gravity;
 use crate::model::hopper::{Hopper, Params, Protocol};
 use crate::model::hybrid::StanceOptions;
-use crate::model::pitch::{self, Touchdown};
+use crate::model::pitch::Touchdown;
 pub use crate::model::pitch_level::{Level, PitchOrbit, energy, speed_at};
 use crate::model::pitch_level::{level_speed, same_start, wrap};
 use crate::model::spring::Spring;
-use nalgebra::{Complex, Matrix3, Matrix4, Matrix4x3, RowVector3, Vector3};
+use nalgebra::{Complex, Vector3};
 use std::f64::consts::TAU;
 
 /// How the gaits are searched for.
@@ -116,120 +116,9 @@ pub struct Gaits {
     pub window: Option<Window>,
 }
 
-/// The period-n map from the first stride's (δ, θ, θ̇) on a level, with the Newton Jacobian.
-#[derive(Clone)]
-pub(crate) struct Evaluation {
-    pub(crate) residual: Vector3<f64>,
-    /// ∂residual/∂(δ, θ, θ̇) on the level.
-    pub(crate) jacobian: Matrix3<f64>,
-    /// The period-n map's Jacobian in (v, δ, θ, θ̇).
-    pub(crate) map: Matrix4<f64>,
-    /// The period-n map's Jacobian on the first point's energy level, in (δ, θ, θ̇).
-    pub(crate) on_level: Matrix3<f64>,
-    pub(crate) points: Vec<Touchdown>,
-    pub(crate) turns: i64,
-}
-
-impl Evaluation {
-    /// ∂residual/∂v at fixed (δ, θ, θ̇): the map's dependence on the first touchdown speed.
-    pub(crate) fn speed_column(&self) -> Vector3<f64> {
-        self.map.fixed_view::<3, 1>(1, 0).into_owned()
-    }
-}
-
-fn speed_gradient(p: &Params, level: Level, x: &Vector3<f64>) -> Option<(f64, RowVector3<f64>)> {
-    match level {
-        Level::Speed(v) => Some((v, RowVector3::zeros())),
-        Level::Energy(e) => {
-            level_speed(p, e, x[1], x[2]).map(|(v, dt, dw)| (v, RowVector3::new(0.0, dt, dw)))
-        }
-    }
-}
-
-/// ∂(v, δ, θ, θ̇)/∂(δ, θ, θ̇) of the first touchdown on a level.
-fn chart(dv: RowVector3<f64>) -> Matrix4x3<f64> {
-    let mut t = Matrix4x3::zeros();
-    t.set_row(0, &dv);
-    t.fixed_view_mut::<3, 3>(1, 0).fill_with_identity();
-    t
-}
-
-pub(crate) fn evaluate<S: Spring>(
-    hopper: &Hopper<S>,
-    level: Level,
-    period: usize,
-    x: &Vector3<f64>,
-    opts: &StanceOptions,
-) -> Result<Evaluation, Status> {
-    let p = hopper.params();
-    // No touchdown on this level with this pitch rate: the energy does not reach it.
-    let (v, dv) = speed_gradient(p, level, x).ok_or(Status::TouchdownOutOfRange)?;
-    let first = Touchdown {
-        v,
-        delta: x[0],
-        theta: x[1],
-        omega: x[2],
-    };
-    let mut td = first;
-    let mut map = Matrix4::identity();
-    let mut points = Vec::with_capacity(period);
-    for _ in 0..period {
-        if p.d * td.omega.abs() >= td.v {
-            return Err(Status::TouchdownOutOfRange);
-        }
-        let step = pitch::return_map_jacobian(hopper, &td, opts);
-        if !step.step.status.is_ok() {
-            return Err(step.step.status);
-        }
-        map = step.map * map;
-        points.push(td);
-        td = step.step.next;
-    }
-    let turned = td.theta - x[1];
-    let residual = Vector3::new(td.delta - x[0], wrap(turned), td.omega - x[2]);
-    if !residual.iter().all(|r| r.is_finite()) {
-        return Err(Status::NumericalFailure);
-    }
-    let turns = ((turned - residual[1]) / TAU).round() as i64;
-    let reduced = |dv: RowVector3<f64>| -> Matrix3<f64> {
-        (map * chart(dv)).fixed_view::<3, 3>(1, 0).into_owned()
-    };
-    let jacobian = reduced(dv) - Matrix3::identity();
-    let e = energy(hopper, &first);
-    let level_dv = level_speed(p, e, first.theta, first.omega)
-        .map_or(RowVector3::zeros(), |(_, dt, dw)| {
-            RowVector3::new(0.0, dt, dw)
-        });
-    Ok(Evaluation {
-        residual,
-        jacobian,
-        map,
-        on_level: reduced(level_dv),
-        points,
-        turns,
-    })
-}
-
-/// The largest component of `x` in units of the state's scale: radians for δ and θ, the rate
-/// relative to 1 + |θ̇| (a rate's error grows with it).
-fn sup(x: &Vector3<f64>, at: &Vector3<f64>) -> f64 {
-    x[0].abs()
-        .max(x[1].abs())
-        .max(x[2].abs() / (1.0 + at[2].abs()))
-}
-
-/// Newton steps at most; a start that has not converged by then is given up.
-const MAX_ITERATIONS: usize = 60;
-/// The longest Newton step, in the units of [`sup`].
-const MAX_STEP: f64 = 0.5;
-/// Step halvings per Newton step before the start is given up.
-const MAX_HALVINGS: usize = 30;
-
-/// A damped Newton iteration for the period-n orbit from `x`: the full step is taken when it
-/// lowers the residual, halved otherwise (and when it leaves the map's domain). Converged when a
-/// full step is below 1e-11 of the state's scale, or when the residual is at the integration's
-/// noise and no step lowers it further.
-pub(crate) fn solve<S: Spring>(
+/// The period-n orbit on a level from `start`, by the fixed-point layer's damped Newton
+/// iteration ([`fixed_points::newton`]) at the integration's noise level.
+pub(crate) fn solve<S: Spring + Clone>(
     hopper: &Hopper<S>,
     level: Level,
     period: usize,
@@ -238,49 +127,8 @@ pub(crate) fn solve<S: Spring>(
     control: &Control,
 ) -> Option<(Vector3<f64>, Evaluation)> {
     let noise = 1e3 * opts.tol.rtol.max(f64::EPSILON);
-    let mut x = start;
-    let mut here = evaluate(hopper, level, period, &x, opts).ok()?;
-    for _ in 0..MAX_ITERATIONS {
-        if control.stopped() {
-            return None;
-        }
-        let mut step = here.jacobian.lu().solve(&(-here.residual))?;
-        if !step.iter().all(|s| s.is_finite()) {
-            return None;
-        }
-        // A trust region: a near-singular Jacobian throws the iterate far from where it was
-        // linearised, and the halving below only guards the residual.
-        let length = sup(&step, &x);
-        if length > MAX_STEP {
-            step *= MAX_STEP / length;
-        }
-        let size = sup(&here.residual, &x);
-        let mut alpha = 1.0;
-        let mut accepted = None;
-        for _ in 0..MAX_HALVINGS {
-            let trial = x + step * alpha;
-            if let Ok(e) = evaluate(hopper, level, period, &trial, opts)
-                && sup(&e.residual, &trial) < size.max(f64::MIN_POSITIVE) * (1.0 - 1e-4 * alpha)
-            {
-                accepted = Some((trial, e));
-                break;
-            }
-            alpha *= 0.5;
-        }
-        match accepted {
-            Some((trial, e)) => {
-                let done = alpha == 1.0 && length <= 1e-11;
-                x = trial;
-                here = e;
-                if done {
-                    return Some((x, here));
-                }
-            }
-            None if size <= noise => return Some((x, here)),
-            None => return None,
-        }
-    }
-    None
+    let map = PitchingMap::new(hopper, level, period, opts);
+    fixed_points::newton(&map, start, noise, control)
 }
 
 /// Sorted by decreasing modulus; of a conjugate pair, the positive imaginary part first.
@@ -490,7 +338,7 @@ pub fn certify<S: Spring>(
 /// ordered by its first point's (δ, θ, θ̇). Starts are solved in parallel, in chunks, after each
 /// of which the number of starts done is recorded in `exec`. The result does not depend on the
 /// thread count of `exec`.
-pub fn pitch_orbits_from<S: Spring>(
+pub fn pitch_orbits_from<S: Spring + Clone>(
     hopper: &Hopper<S>,
     level: Level,
     period: usize,
@@ -504,7 +352,7 @@ pub fn pitch_orbits_from<S: Spring>(
 
 /// The orbits of [`pitch_orbits_from`], each with its [`Source`]: the first `scanned` starts
 /// are the symmetric scan's, and an orbit one of them reaches is the scan's.
-pub fn sourced_orbits_from<S: Spring>(
+pub fn sourced_orbits_from<S: Spring + Clone>(
     hopper: &Hopper<S>,
     level: Level,
     period: usize,
@@ -616,7 +464,7 @@ mod tests {
                 let td = o.points[0];
                 assert!((td.v - v).abs() < 1e-12);
                 // The map without the variational equations is another integration.
-                let next = pitch::return_map(&h, &td, &opts).next;
+                let next = crate::model::pitch::return_map(&h, &td, &opts).next;
                 assert!((next.delta - td.delta).abs() < 1e-8, "{o:?}");
                 assert!(wrap(next.theta - td.theta).abs() < 1e-8, "{o:?} {next:?}");
                 assert!((next.omega - td.omega).abs() < 1e-8 * (1.0 + td.omega.abs()));

@@ -7,4 +7,5 @@ pub mod ode;
 pub mod quadrature;
 pub mod roots;
 pub mod scalar;
+pub mod small;
 pub mod units;

@@ -78,6 +78,56 @@ pub fn newton_signed<F: FnMut(f64) -> (f64, f64)>(
     x
 }
 
+/// A zero of `g` between `a` and `b`, where g(a) and g(b) (given) have opposite signs, by the
+/// Illinois variant of regula falsi (the secant through the bracket's ends, the stale end's
+/// value halved when the same end moves twice). Returns the last point evaluated: where g
+/// vanishes, or once `narrow(a, b, x)` says the bracket around x is small enough, or after
+/// `max` evaluations. `None` where g fails (a map undefined on the way).
+pub fn illinois(
+    mut g: impl FnMut(f64) -> Option<f64>,
+    (mut a, mut ga): (f64, f64),
+    (mut b, mut gb): (f64, f64),
+    narrow: impl Fn(f64, f64, f64) -> bool,
+    max: usize,
+) -> Option<f64> {
+    let mut side = 0;
+    let mut last = None;
+    for _ in 0..max {
+        let x = if gb != ga {
+            (a * gb - b * ga) / (gb - ga)
+        } else {
+            0.5 * (a + b)
+        };
+        let x = if x > a.min(b) && x < a.max(b) {
+            x
+        } else {
+            0.5 * (a + b)
+        };
+        let gx = g(x)?;
+        last = Some(x);
+        if gx == 0.0 || narrow(a, b, x) {
+            break;
+        }
+        if (gx < 0.0) == (gb < 0.0) {
+            (b, gb) = (x, gx);
+            if side == -1 {
+                ga *= 0.5;
+            }
+            side = -1;
+        } else {
+            (a, ga) = (x, gx);
+            if side == 1 {
+                gb *= 0.5;
+            }
+            side = 1;
+        }
+        if narrow(a, b, x) {
+            break;
+        }
+    }
+    last
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -114,5 +164,18 @@ mod tests {
         // cos x − x has its root at the Dottie number.
         let r = newton_bracketed(|x| (x.cos() - x, -x.sin() - 1.0), 0.0, 1.0, 0.0);
         assert!(ulps(r, 0.739_085_133_215_160_6) <= 1);
+    }
+
+    #[test]
+    fn illinois_finds_the_cube_root_of_two_to_a_few_ulps() {
+        let g = |x: f64| Some(x * x * x - 2.0);
+        let narrow = |a: f64, b: f64, x: f64| (b - a).abs() <= 4.0 * f64::EPSILON * x.abs();
+        let x = illinois(g, (0.0, -2.0), (2.0, 6.0), narrow, 100).unwrap();
+        assert!((x - 2f64.cbrt()).abs() <= 4.0 * f64::EPSILON, "{x}");
+        // A failing g ends the search.
+        assert_eq!(
+            illinois(|_| None, (0.0, -1.0), (1.0, 1.0), narrow, 100),
+            None
+        );
     }
 }
