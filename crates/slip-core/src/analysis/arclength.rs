@@ -758,3 +758,182 @@ fn complex_pair_on_circle(mu: &[Complex<f64>]) -> bool {
     mu.iter()
         .any(|z| z.im.abs() > 1e-9 * z.norm().max(1.0) && (z.norm() - 1.0).abs() < 1e-4)
 }
+
+/// The analyses over maps that are not the model's: what a new map (a section, a policy) gets
+/// by implementing the trait, checked against closed forms.
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::analysis::basins::{Settling, fate_of};
+    use crate::analysis::fixed_points::{bracketed_roots, newton};
+    use crate::analysis::lyapunov::{Rule, largest_exponent};
+    use crate::base::control::Control;
+    use crate::maps::return_map::Linearised;
+
+    /// The logistic map x ↦ r x (1 − x).
+    struct Logistic(f64);
+
+    impl ReturnMap<1> for Logistic {
+        type Linear = Linearised<1>;
+        type Full = f64;
+        fn step(&self, x: &State<1>) -> Result<State<1>, Status> {
+            Ok(State::<1>::new(self.0 * x[0] * (1.0 - x[0])))
+        }
+        fn linearise(&self, x: &State<1>) -> Result<Linearised<1>, Status> {
+            Ok(Linearised {
+                next: self.step(x)?,
+                jacobian: Jacobian::<1>::new(self.0 * (1.0 - 2.0 * x[0])),
+            })
+        }
+        fn full(&self, x: &State<1>) -> Option<f64> {
+            Some(x[0])
+        }
+        fn reduce(&self, full: &f64) -> Option<State<1>> {
+            Some(State::<1>::new(*full))
+        }
+    }
+
+    /// The delayed logistic map (x, y) ↦ (y, r y (1 − x)): its fixed point x = y = 1 − 1/r
+    /// loses stability to an invariant circle at r = 2, where det M = r − 1 = 1.
+    struct Delayed(f64);
+
+    impl ReturnMap<2> for Delayed {
+        type Linear = Linearised<2>;
+        type Full = [f64; 2];
+        fn step(&self, x: &State<2>) -> Result<State<2>, Status> {
+            Ok(State::<2>::new(x[1], self.0 * x[1] * (1.0 - x[0])))
+        }
+        fn linearise(&self, x: &State<2>) -> Result<Linearised<2>, Status> {
+            let r = self.0;
+            Ok(Linearised {
+                next: self.step(x)?,
+                jacobian: Jacobian::<2>::new(0.0, 1.0, -r * x[1], r * (1.0 - x[0])),
+            })
+        }
+        fn full(&self, x: &State<2>) -> Option<[f64; 2]> {
+            Some([x[0], x[1]])
+        }
+        fn reduce(&self, full: &[f64; 2]) -> Option<State<2>> {
+            Some(State::<2>::new(full[0], full[1]))
+        }
+    }
+
+    /// A map family in r, with ∂P/∂r from the central difference.
+    struct InR<M>(fn(f64) -> M);
+
+    impl<const N: usize, M: ReturnMap<N> + Sync> Family<N> for InR<M> {
+        type Map<'a>
+            = M
+        where
+            Self: 'a;
+        fn at(&self, p: f64) -> Result<M, Error> {
+            Ok((self.0)(p))
+        }
+        fn difference_step(&self) -> f64 {
+            1e-7
+        }
+        fn noise(&self) -> f64 {
+            1e-12
+        }
+    }
+
+    fn specials<const N: usize, M: ReturnMap<N> + Sync>(
+        family: &InR<M>,
+        range: (f64, f64),
+        at: f64,
+        start: State<N>,
+    ) -> Vec<(Kind, f64)> {
+        let exec = Executor::default();
+        let e = Problem {
+            family,
+            lo: range.0,
+            hi: range.1,
+            w: State::<N>::repeat(1.0),
+            exec: &exec,
+        };
+        let seed = e.settle(start, e.q(at)).unwrap();
+        let traced = e.branch(&seed, &Settings::default()).unwrap();
+        assert_eq!(traced.ends.map(|end| end.why), [End::Bound, End::Bound]);
+        traced
+            .special
+            .iter()
+            .map(|s| (s.test, e.at(&s.at).0))
+            .collect()
+    }
+
+    #[test]
+    fn the_logistic_map_doubles_its_period_at_three() {
+        let found = specials(&InR(Logistic), (2.5, 3.5), 2.8, State::<1>::new(0.6));
+        assert_eq!(found.len(), 1, "{found:?}");
+        assert_eq!(found[0].0, Kind::PeriodDoubling);
+        assert!((found[0].1 - 3.0).abs() < 1e-9, "{found:?}");
+    }
+
+    #[test]
+    fn the_delayed_logistic_map_has_a_torus_bifurcation_at_two() {
+        let x = 1.0 - 1.0 / 1.8;
+        let found = specials(&InR(Delayed), (1.5, 2.5), 1.8, State::<2>::new(x, x));
+        assert_eq!(found.len(), 1, "{found:?}");
+        assert_eq!(found[0].0, Kind::Torus);
+        assert!((found[0].1 - 2.0).abs() < 1e-9, "{found:?}");
+    }
+
+    #[test]
+    fn fixed_points_exponents_and_fates_of_any_map() {
+        let exec = Executor::default();
+        // 0 and 1 − 1/r by bracketing, and the delayed map's by Newton from a start.
+        let roots = bracketed_roots(&Logistic(2.8), 1.0, 64, 1, &exec).unwrap();
+        assert_eq!(roots.len(), 2, "{roots:?}");
+        assert_eq!((roots[0].delta, roots[0].multiplier), (0.0, 2.8));
+        assert!((roots[1].delta - (1.0 - 1.0 / 2.8)).abs() < 1e-15);
+        assert!((roots[1].multiplier - (2.0 - 2.8)).abs() < 1e-14);
+        // Period 2 past the doubling: the roots of P² include the 2-cycle's two points.
+        let cycle = bracketed_roots(&Logistic(3.2), 1.0, 256, 2, &exec).unwrap();
+        let (a, b) = ((4.2 - 0.84f64.sqrt()) / 6.4, (4.2 + 0.84f64.sqrt()) / 6.4);
+        for p in [a, b] {
+            assert!(cycle.iter().any(|r| (r.delta - p).abs() < 1e-14), "{cycle:?} {p}");
+        }
+        let (x, _) = newton(
+            &Delayed(1.8),
+            State::<2>::new(0.4, 0.5),
+            1e-14,
+            &Control::new(),
+        )
+        .unwrap();
+        assert!((x - State::<2>::repeat(1.0 - 1.0 / 1.8)).amax() < 1e-14);
+        // The fully chaotic logistic map's exponent is ln 2.
+        let rule = Rule {
+            n_max: 200_000,
+            tol: 1e-9,
+            full: true,
+        };
+        let e = largest_exponent(
+            &Logistic(4.0),
+            &State::<1>::new(0.3),
+            &rule,
+            &Control::new(),
+        );
+        assert!((e.exponent - 2f64.ln()).abs() < 1e-2, "{e:?}");
+        // Past the torus bifurcation the fixed point repels; below it orbits settle on it.
+        let how = Settling {
+            n_max: 10_000,
+            k_max: 8,
+            tol: 1e-12,
+        };
+        let (fate, point) = fate_of(
+            &Delayed(1.8),
+            &State::<2>::new(0.4, 0.5),
+            &how,
+            &Control::new(),
+        );
+        assert_eq!((fate.period, fate.status), (1, Status::Ok));
+        assert!((point - State::<2>::repeat(1.0 - 1.0 / 1.8)).amax() < 1e-10);
+        let (fate, _) = fate_of(
+            &Delayed(2.1),
+            &State::<2>::new(0.4, 0.5),
+            &how,
+            &Control::new(),
+        );
+        assert_eq!(fate.period, 0);
+    }
+}
