@@ -891,7 +891,10 @@ mod tests {
         let cycle = bracketed_roots(&Logistic(3.2), 1.0, 256, 2, &exec).unwrap();
         let (a, b) = ((4.2 - 0.84f64.sqrt()) / 6.4, (4.2 + 0.84f64.sqrt()) / 6.4);
         for p in [a, b] {
-            assert!(cycle.iter().any(|r| (r.delta - p).abs() < 1e-14), "{cycle:?} {p}");
+            assert!(
+                cycle.iter().any(|r| (r.delta - p).abs() < 1e-14),
+                "{cycle:?} {p}"
+            );
         }
         let (x, _) = newton(
             &Delayed(1.8),

@@ -405,20 +405,17 @@ fn strides_loop<S: Spring>(
                 }
             }
             (false, m) => {
-                let free = m == StanceModel::GravityFree;
+                // The integrable stance of section 2.1 has no gravity in stance.
+                let g = if m == StanceModel::GravityFree {
+                    0.0
+                } else {
+                    p.g
+                };
                 if gravity::entry(p.beta, td.delta) == Entry::Grazing {
-                    let sys = if free {
-                        GrazingPointMass::without_gravity(hopper, td.v)
-                    } else {
-                        GrazingPointMass::new(hopper, td.v)
-                    };
+                    let sys = GrazingPointMass::new(hopper, td.v, g);
                     run.stance(&sys, sys.start(td.v, td.delta), td.v, clock)
                 } else {
-                    let sys = if free {
-                        PointMass::without_gravity(hopper, td.v)
-                    } else {
-                        PointMass::new(hopper, td.v)
-                    };
+                    let sys = PointMass::new(hopper, td.v, g);
                     run.stance(&sys, sys.start(td.v, td.delta), td.v, clock)
                 }
             }

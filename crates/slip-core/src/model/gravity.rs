@@ -131,17 +131,10 @@ fn half_period(stiffness: f64) -> f64 {
 }
 
 impl<'a, S: Spring> PointMass<'a, S> {
-    /// The stance system of a hopper touching down at speed `v` (its d and inertia are ignored).
-    pub fn new(hopper: &'a Hopper<S>, v: f64) -> Self {
-        Self::with_gravity(hopper, v, hopper.params().g)
-    }
-
-    /// The integrable stance of section 2.1: the same hopper with no gravity in stance.
-    pub fn without_gravity(hopper: &'a Hopper<S>, v: f64) -> Self {
-        Self::with_gravity(hopper, v, 0.0)
-    }
-
-    fn with_gravity(hopper: &'a Hopper<S>, v: f64, g: f64) -> Self {
+    /// The stance system of a hopper touching down at speed `v` (its d and inertia are
+    /// ignored) under gravity `g` in stance: the hopper's own, or 0 for the integrable stance
+    /// of section 2.1.
+    pub fn new(hopper: &'a Hopper<S>, v: f64, g: f64) -> Self {
         let (chart, per_force, stiffness) = point_mass_units(hopper, v, g);
         Self {
             spring: hopper.spring(),
@@ -155,17 +148,10 @@ impl<'a, S: Spring> PointMass<'a, S> {
 }
 
 impl<'a, S: Spring> GrazingPointMass<'a, S> {
-    /// The stance system of a hopper touching down at speed `v` (its d and inertia are ignored).
-    pub fn new(hopper: &'a Hopper<S>, v: f64) -> Self {
-        Self::with_gravity(hopper, v, hopper.params().g)
-    }
-
-    /// The integrable stance of section 2.1: the same hopper with no gravity in stance.
-    pub fn without_gravity(hopper: &'a Hopper<S>, v: f64) -> Self {
-        Self::with_gravity(hopper, v, 0.0)
-    }
-
-    fn with_gravity(hopper: &'a Hopper<S>, v: f64, g: f64) -> Self {
+    /// The stance system of a hopper touching down at speed `v` (its d and inertia are
+    /// ignored) under gravity `g` in stance: the hopper's own, or 0 for the integrable stance
+    /// of section 2.1.
+    pub fn new(hopper: &'a Hopper<S>, v: f64, g: f64) -> Self {
         let (chart, per_force, stiffness) = point_mass_units(hopper, v, g);
         Self {
             spring: hopper.spring(),
@@ -539,8 +525,20 @@ fn stance<S: Spring>(
     }
     match entry(p.beta, delta) {
         Entry::Outside => undefined(Status::TouchdownOutOfRange),
-        Entry::Grazing => stance_of(&GrazingPointMass::new(hopper, v), hopper, v, delta, opts),
-        Entry::Ordinary => stance_of(&PointMass::new(hopper, v), hopper, v, delta, opts),
+        Entry::Grazing => stance_of(
+            &GrazingPointMass::new(hopper, v, hopper.params().g),
+            hopper,
+            v,
+            delta,
+            opts,
+        ),
+        Entry::Ordinary => stance_of(
+            &PointMass::new(hopper, v, hopper.params().g),
+            hopper,
+            v,
+            delta,
+            opts,
+        ),
     }
 }
 
@@ -678,8 +676,20 @@ pub fn return_map_jacobian<S: Spring>(
     }
     match entry(p.beta, delta) {
         Entry::Outside => ExactJacobian::undefined(Status::TouchdownOutOfRange, None, 0),
-        Entry::Grazing => jacobian_of(&GrazingPointMass::new(hopper, v), hopper, v, delta, opts),
-        Entry::Ordinary => jacobian_of(&PointMass::new(hopper, v), hopper, v, delta, opts),
+        Entry::Grazing => jacobian_of(
+            &GrazingPointMass::new(hopper, v, hopper.params().g),
+            hopper,
+            v,
+            delta,
+            opts,
+        ),
+        Entry::Ordinary => jacobian_of(
+            &PointMass::new(hopper, v, hopper.params().g),
+            hopper,
+            v,
+            delta,
+            opts,
+        ),
     }
 }
 
