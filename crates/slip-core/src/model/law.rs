@@ -2,7 +2,7 @@
 //! that a front end (the bindings) holds one kind of hopper. It sits above [`crate::model::spring`]
 //! (the trait and the built-in laws) and [`crate::model::custom`] (formulas and host functions).
 
-use crate::base::error::Error;
+use crate::base::error::{Error, positive};
 use crate::model::custom::{CallableSpring, CustomSpring};
 use crate::model::spring::{AirSpring, AirSpringLls, Kinetic, LinearSpring, Spring};
 use crate::numerics::scalar::Scalar;
@@ -20,6 +20,28 @@ pub enum SpringLaw {
     Custom(CustomSpring),
     /// [`CallableSpring`]: functions of the host language.
     Callable(CallableSpring),
+}
+
+impl SpringLaw {
+    /// The law at rest length `eta0`, checked there as a hopper checks it (`eta0` finite and
+    /// > 0 first).
+    pub fn at_rest_length(&self, eta0: f64) -> Result<Self, Error> {
+        positive("eta0", eta0)?;
+        self.clone().bind(eta0)
+    }
+
+    /// V (`order` 0), V′ (1) or V″ (2 and above) of a law bound at `eta0` (see
+    /// [`at_rest_length`](Self::at_rest_length)) at each leg length of `eta`, into `out`.
+    pub fn evaluate(&self, eta0: f64, order: u8, eta: &[f64], out: &mut [f64]) {
+        for (o, &e) in out.iter_mut().zip(eta) {
+            let s = eta0 - e;
+            *o = match order {
+                0 => self.potential(e, s, eta0),
+                1 => self.dpotential(e, s, eta0),
+                _ => self.d2potential(e, s, eta0),
+            };
+        }
+    }
 }
 
 macro_rules! dispatch {
