@@ -12,3 +12,4 @@ pub mod pitch;
 pub mod pitch_level;
 pub mod spring;
 pub mod sweep;
+pub mod touchdown_range;
