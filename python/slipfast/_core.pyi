@@ -6,7 +6,7 @@ from typing import Any, final
 import numpy as np
 import numpy.typing as npt
 
-__all__ = ["STATUS_CODES", "Hopper", "Spring", "__version__"]
+__all__ = ["STATUS_CODES", "Hopper", "Options", "Spring", "__version__"]
 
 __version__: str
 STATUS_CODES: list[tuple[str, int]]
@@ -45,6 +45,32 @@ class Spring:
     def evaluate(self, eta: _F64, eta0: float, order: int) -> _F64: ...
 
 @final
+class Options:
+    """The settings of a call: stance model, integrator, threads (checked when made)."""
+
+    def __new__(
+        cls,
+        stance: str = "gravity-free",
+        rtol: float = ...,
+        atol: float = ...,
+        max_steps: int = ...,
+        method: str = "dop853",
+        n_threads: int | None = None,
+    ) -> Options: ...
+    @property
+    def stance(self) -> str: ...
+    @property
+    def rtol(self) -> float: ...
+    @property
+    def atol(self) -> float: ...
+    @property
+    def max_steps(self) -> int: ...
+    @property
+    def method(self) -> str: ...
+    @property
+    def n_threads(self) -> int | None: ...
+
+@final
 class Hopper:
     """A validated hopper; the numerics behind ``slipfast.Hopper``."""
 
@@ -64,14 +90,14 @@ class Hopper:
         v: _F64,
         delta: _F64,
         derivative: bool,
-        n_threads: int | None = None,
+        options: Options,
         progress: Callable[[int], None] | None = None,
     ) -> tuple[_F64, _F64 | None]: ...
     def turning_point(
         self,
         v: _F64,
         delta: _F64,
-        n_threads: int | None = None,
+        options: Options,
         progress: Callable[[int], None] | None = None,
     ) -> _F64: ...
     def gravity_free(
@@ -80,7 +106,7 @@ class Hopper:
         v: _F64,
         delta: _F64,
         derivative: bool,
-        n_threads: int | None = None,
+        options: Options,
         progress: Callable[[int], None] | None = None,
     ) -> dict[str, Any]: ...
     def sweep_angle_scalar(
@@ -98,22 +124,14 @@ class Hopper:
         theta: _F64 | None,
         omega: _F64 | None,
         derivative: bool,
-        rtol: float,
-        atol: float,
-        max_steps: int,
-        method: str,
-        n_threads: int | None = None,
+        options: Options,
         progress: Callable[[int], None] | None = None,
     ) -> dict[str, Any]: ...
     def fixed_points(
         self,
         v: float,
-        stance: str,
         grid: int,
-        rtol: float,
-        atol: float,
-        max_steps: int,
-        method: str,
+        options: Options,
     ) -> tuple[list[float], list[float]]: ...
     def basins(
         self,
@@ -122,12 +140,7 @@ class Hopper:
         n_max: int,
         k_max: int,
         tol: float,
-        stance: str,
-        rtol: float,
-        atol: float,
-        max_steps: int,
-        method: str,
-        n_threads: int | None = None,
+        options: Options,
         progress: Callable[[int], None] | None = None,
     ) -> tuple[npt.NDArray[np.uint32], npt.NDArray[np.int8], npt.NDArray[np.uint32], _F64]: ...
     def lyapunov(
@@ -137,12 +150,7 @@ class Hopper:
         n_max: int,
         tol: float,
         full: bool,
-        stance: str,
-        rtol: float,
-        atol: float,
-        max_steps: int,
-        method: str,
-        n_threads: int | None = None,
+        options: Options,
         progress: Callable[[int], None] | None = None,
     ) -> tuple[_F64, npt.NDArray[np.uint64], npt.NDArray[np.int8]]: ...
     def gap_onset_speed(
@@ -150,12 +158,8 @@ class Hopper:
         v_lo: float,
         v_hi: float,
         scan: int,
-        stance: str,
         grid: int,
-        rtol: float,
-        atol: float,
-        max_steps: int,
-        method: str,
+        options: Options,
     ) -> float | None: ...
     def pitch_orbits(
         self,
@@ -165,11 +169,7 @@ class Hopper:
         rates: int,
         guesses: list[list[float]],
         scan: tuple[int, int] | None,
-        rtol: float,
-        atol: float,
-        max_steps: int,
-        method: str,
-        n_threads: int | None = None,
+        options: Options,
         progress: Callable[[int, str], Callable[[int], object] | None] | None = None,
     ) -> tuple[
         list[
@@ -189,16 +189,15 @@ class Hopper:
     ]: ...
     def touchdown_energy(self, v: float, theta: float, omega: float) -> float: ...
     def touchdown_speed(self, energy: float, theta: float, omega: float) -> float | None: ...
+    def touchdown_range(
+        self, v: float, theta: float, omega: float
+    ) -> tuple[float | None, list[tuple[float, float]]]: ...
     def periodic_orbits(
         self,
         v: float,
         period: int,
-        stance: str,
         grid: int,
-        rtol: float,
-        atol: float,
-        max_steps: int,
-        method: str,
+        options: Options,
     ) -> list[tuple[list[float], float]]: ...
     def branch(
         self,
@@ -209,12 +208,8 @@ class Hopper:
         delta: float,
         step: float,
         max_points: int,
-        stance: str,
         grid: int,
-        rtol: float,
-        atol: float,
-        max_steps: int,
-        method: str,
+        options: Options,
     ) -> _Branch: ...
     def pitch_branch(
         self,
@@ -225,10 +220,7 @@ class Hopper:
         start: list[float],
         step: float,
         max_points: int,
-        rtol: float,
-        atol: float,
-        max_steps: int,
-        method: str,
+        options: Options,
     ) -> tuple[
         list[tuple[float, list[float], list[tuple[float, float]]]],
         list[tuple[str, tuple[float, list[float], list[tuple[float, float]]]]],
@@ -243,13 +235,8 @@ class Hopper:
         max_points: int,
         seeds: int,
         gap_samples: int,
-        stance: str,
         grid: int,
-        rtol: float,
-        atol: float,
-        max_steps: int,
-        method: str,
-        n_threads: int | None = None,
+        options: Options,
         progress: Callable[[int], None] | None = None,
     ) -> _Diagram: ...
     def orbit_diagram(
@@ -258,12 +245,7 @@ class Hopper:
         delta0: _F64,
         transient: int,
         keep: int,
-        stance: str,
-        rtol: float,
-        atol: float,
-        max_steps: int,
-        method: str,
-        n_threads: int | None = None,
+        options: Options,
         progress: Callable[[int], None] | None = None,
     ) -> tuple[_F64, npt.NDArray[np.int8]]: ...
     def sheet(
@@ -276,13 +258,8 @@ class Hopper:
         max_points: int,
         seeds: int,
         gap_samples: int,
-        stance: str,
         grid: int,
-        rtol: float,
-        atol: float,
-        max_steps: int,
-        method: str,
-        n_threads: int | None = None,
+        options: Options,
         progress: Callable[[int], None] | None = None,
     ) -> list[_Diagram]: ...
     def saddle_node_speed(
@@ -290,26 +267,18 @@ class Hopper:
         v_lo: float,
         v_hi: float,
         scan: int,
-        stance: str,
         grid: int,
-        rtol: float,
-        atol: float,
-        max_steps: int,
-        method: str,
+        options: Options,
     ) -> float | None: ...
     def simulate(
         self,
-        stance: str,
         v: float,
         delta: float,
         theta: float,
         omega: float,
         strides: int,
         points: int,
-        rtol: float,
-        atol: float,
-        max_steps: int,
-        method: str,
+        options: Options,
     ) -> dict[str, Any]: ...
     def exact_scalar(
         self,
@@ -319,10 +288,7 @@ class Hopper:
         theta: float | None,
         omega: float | None,
         derivative: bool,
-        rtol: float,
-        atol: float,
-        max_steps: int,
-        method: str,
+        options: Options,
     ) -> tuple[
         int,
         tuple[float, float, float, float],

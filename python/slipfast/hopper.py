@@ -2,75 +2,30 @@
 
 from __future__ import annotations
 
-import contextlib
-import dataclasses
 import math
-from collections.abc import Iterator
-from typing import Any, Literal, TypeGuard, cast, overload
+from typing import Any, Literal, overload
 
-import numpy as np
 import numpy.typing as npt
 
+from slipfast import _branches, _gaits, _maps, _motion, _sweeps
 from slipfast import _core as _ext
-from slipfast._progress import progress_callback
-from slipfast._validate import (
-    MAX_BASIN_STRIDES,
-    MAX_CONTINUATION_POINTS,
-    MAX_GAP_SAMPLES,
-    MAX_GRID,
-    MAX_ITERATIONS,
-    MAX_ORBIT_POINTS,
-    MAX_PERIOD,
-    MAX_PHASE_POINTS,
-    MAX_RATES,
-    MAX_RUN_SAMPLES,
-    MAX_SCAN,
-    MAX_SEEDS,
-    MAX_STEPS,
-    MAX_STRIDES,
-    bound_text,
-    broadcast_points,
-    finite_real,
-    flag,
-    float_array,
-    option,
-    pickled_state,
-    product_at_most,
-    progress_flag,
-    real_parameter,
-    show,
-    size_int,
-    speed,
-    text,
-    thread_count,
-    value_range,
-)
-from slipfast.bifurcation import (
-    BifurcationDiagram,
-    Branch,
-    OrbitDiagram,
-    branch_from_core,
-    diagram_from_core,
-)
+
+# The defaults and types of the signatures below, importable from here as before the
+# methods' bodies moved to the private modules.
+from slipfast._maps import ArrayLike as ArrayLike
+from slipfast._maps import FloatOrArray as FloatOrArray
+from slipfast._options import DEFAULT_ATOL as DEFAULT_ATOL
+from slipfast._options import DEFAULT_MAX_STEPS as DEFAULT_MAX_STEPS
+from slipfast._options import DEFAULT_METHOD as DEFAULT_METHOD
+from slipfast._options import DEFAULT_RTOL as DEFAULT_RTOL
+from slipfast._options import Method as Method
+from slipfast._options import Stance as Stance
+from slipfast._validate import flag, option, pickled_state, real_parameter, show, text
+from slipfast.bifurcation import BifurcationDiagram, Branch, OrbitDiagram
 from slipfast.exceptions import InvalidParameterError
-from slipfast.labelled import hopper_attrs
 from slipfast.nondimensional import Groups, groups_of, unit_hopper
-from slipfast.pitching import (
-    PitchingBranch,
-    PitchingFixedPoints,
-    PitchingOrbit,
-    fixed_points_from_core,
-    orbits_from_core,
-)
-from slipfast.pitching import branch_from_core as pitching_branch_from_core
-from slipfast.results import (
-    Basins,
-    FixedPoints,
-    LyapunovResult,
-    MapResult,
-    Orbit,
-    StanceResult,
-)
+from slipfast.pitching import PitchingBranch, PitchingFixedPoints, PitchingOrbit
+from slipfast.results import Basins, FixedPoints, LyapunovResult, MapResult, Orbit, StanceResult
 from slipfast.springs import (
     AirSpring,
     AirSpringLLS,
@@ -79,31 +34,10 @@ from slipfast.springs import (
     LinearSpring,
     Spring,
 )
-from slipfast.status import Status
 from slipfast.trajectory import Trajectory
-from slipfast.trajectory import from_core as trajectory_from_core
 
-ArrayLike = float | npt.ArrayLike
-FloatOrArray = float | npt.NDArray[np.float64]
-Stance = Literal["gravity-free", "gravity"]
-_STANCES = ("gravity-free", "gravity")
-
-DEFAULT_RTOL = 1e-10
-"""Default relative tolerance of the stance integration (``stance="gravity"``).
-
-With :data:`DEFAULT_ATOL` it gives the next touchdown state to about 1e-10 (δ, v/v) and 6e-10
-(θ, θ̇) in the worst case and a few 1e-12 typically, measured against SciPy's DOP853 at 1e-13
-over random hoppers (``benches/accuracy_exact_vs_dop853.py``, table in ``benches/README.md``).
-"""
-DEFAULT_ATOL = 1e-12
-"""Default absolute tolerance of the stance integration."""
-DEFAULT_MAX_STEPS = 100_000
-"""Default step bound of the stance integration."""
-Method = Literal["dop853", "dopri5"]
-DEFAULT_METHOD: Method = "dop853"
 UNITS = ("SI", "nondimensional")
 """How a hopper's numbers are read (``Hopper(units=...)``)."""
-"""Default integrator of the stance: Dormand–Prince 8(5,3)."""
 
 
 class Hopper:
@@ -438,24 +372,7 @@ class Hopper:
             points.
 
         """
-        derivative = flag("derivative", derivative)
-        if _is_scalar(v) and _is_scalar(delta):
-            thread_count(n_threads)
-            progress_flag(progress)
-            vs, ds = real_parameter("v", v), real_parameter("delta", delta)
-            with self._closed_range(ds):
-                x, dx = self._core.sweep_angle_scalar(vs, ds, derivative)
-            return (x, dx) if derivative else x
-        progress_flag(progress)
-        shape, scalar, (vf, df) = broadcast_points(v=v, delta=delta)
-        with self._closed_range(df):
-            values, derivs = self._core.sweep_angle(
-                vf, df, derivative, thread_count(n_threads), progress_callback(progress, vf.size)
-            )
-        out = _shape(values, shape, scalar)
-        if derivs is not None:
-            return out, _shape(derivs, shape, scalar)
-        return out
+        return _maps.sweep_angle(self, v, delta, derivative, n_threads, progress)
 
     def turning_point(
         self,
@@ -470,39 +387,7 @@ class Hopper:
         Solved to the last bit: ``eta0 - zeta_b`` is accurate even near glancing contact.
         Arguments as for :meth:`sweep_angle`.
         """
-        if _is_scalar(v) and _is_scalar(delta):
-            thread_count(n_threads)
-            progress_flag(progress)
-            vs, ds = real_parameter("v", v), real_parameter("delta", delta)
-            with self._closed_range(ds):
-                return self._core.turning_point_scalar(vs, ds)
-        progress_flag(progress)
-        shape, scalar, (vf, df) = broadcast_points(v=v, delta=delta)
-        with self._closed_range(df):
-            values = self._core.turning_point(
-                vf, df, thread_count(n_threads), progress_callback(progress, vf.size)
-            )
-        return _shape(values, shape, scalar)
-
-    @contextlib.contextmanager
-    def _closed_range(self, delta: float | npt.NDArray[np.float64]) -> Iterator[None]:
-        """Restate the core's refusal of an angle outside [β − π/2, β] with the range's values.
-
-        Where an angle is outside the range (NaN is not: it gives NaN) the error names it with
-        the range; any other error of the core (a bad speed) stands.
-        """
-        try:
-            yield
-        except InvalidParameterError:
-            d = np.asarray(delta, dtype=np.float64)
-            lo, hi = self.touchdown_range
-            outside = ~np.isnan(d) & ~((d >= lo) & (d <= hi))
-            if not np.any(outside):
-                raise
-            bad = float(d[outside].flat[0])
-            raise InvalidParameterError(
-                f"delta must lie in [β − π/2, β] = [{show(lo)}, {show(hi)}] rad; got {show(bad)}"
-            ) from None
+        return _maps.turning_point(self, v, delta, n_threads, progress)
 
     @property
     def pitching(self) -> bool:
@@ -533,18 +418,9 @@ class Hopper:
         0-d) whose touchdown enters no stance raises ``InvalidParameterError`` stating the
         touchdown range; a batch marks the point ``Status.TOUCHDOWN_OUT_OF_RANGE``.
         """
-        r = self._evaluate(
-            "stance",
-            (v, delta, theta, omega),
-            stance,
-            derivative,
-            (rtol, atol, max_steps, method),
-            n_threads,
-            progress,
-        )
-        return StanceResult(
-            r["v_lo"], r["delta_lo"], r["sweep"], r["status"], r.get("dsweep"), r.get("t_stance")
-        )
+        state = (v, delta, theta, omega)
+        settings = (rtol, atol, max_steps, method)
+        return _maps.stance_map(self, state, stance, derivative, settings, n_threads, progress)
 
     def return_map(
         self,
@@ -631,31 +507,9 @@ class Hopper:
             For a single point whose stance hits the integrator's bounds.
 
         """
-        r = self._evaluate(
-            "return",
-            (v, delta, theta, omega),
-            stance,
-            derivative,
-            (rtol, atol, max_steps, method),
-            n_threads,
-            progress,
-        )
-        return MapResult(
-            r["v"],
-            r["delta"],
-            r["status"],
-            r["v_lo"],
-            r["delta_lo"],
-            r["sweep"],
-            r.get("ddelta"),
-            r.get("dsweep"),
-            theta=r.get("theta"),
-            omega=r.get("omega"),
-            t_stance=r.get("t_stance"),
-            t_flight=r.get("t_flight"),
-            jacobian=r.get("jacobian"),
-            evaluations=r.get("evaluations"),
-        )
+        state = (v, delta, theta, omega)
+        settings = (rtol, atol, max_steps, method)
+        return _maps.return_map(self, state, stance, derivative, settings, n_threads, progress)
 
     def fixed_points(
         self,
@@ -770,40 +624,9 @@ class Hopper:
         -3.05
 
         """
-        stance = self._stance(stance)
-        thread_count(n_threads)
-        progress_flag(progress)
-        if self.pitching:
-            raw = self._pitch_orbits(
-                self._level_speed(v, energy),
-                energy,
-                1,
-                stance,
-                grid,
-                guess,
-                _scan_nodes(scan),
-                rtol,
-                atol,
-                max_steps,
-                method,
-                n_threads,
-                progress,
-            )
-            return fixed_points_from_core(raw)
-        if guess is not None:
-            raise InvalidParameterError("guess is for a pitching hopper (d > 0) only")
-        if scan is not None:
-            raise InvalidParameterError("scan is for a pitching hopper (d > 0) only")
-        speed = self._point_mass_speed(v, energy)
-        delta, mult = self._core.fixed_points(
-            speed,
-            stance,
-            _search_grid(stance, grid),
-            *_integrator(rtol, atol, max_steps, method),
-        )
-        return FixedPoints(
-            speed, np.asarray(delta, dtype=np.float64), np.asarray(mult, dtype=np.float64)
-        )
+        search = (grid, guess, scan)
+        settings = (rtol, atol, max_steps, method)
+        return _gaits.fixed_points(self, (v, energy), stance, search, settings, n_threads, progress)
 
     def energy(self, v: float, theta: float = 0.0, omega: float = 0.0) -> float:
         """The total mechanical energy at a touchdown with speed ``v`` and pitch state (θ, θ̇).
@@ -822,118 +645,7 @@ class Hopper:
         18.406329
 
         """
-        v = finite_real("v", v, at_least=0.0)
-        theta = finite_real("theta", theta)
-        omega = finite_real("omega", omega)
-        if not self.pitching and (theta != 0.0 or omega != 0.0):
-            raise InvalidParameterError(
-                "theta and omega are the pitch state of a pitching hopper (d > 0)"
-            )
-        e = float(self._core.touchdown_energy(v, theta, omega))
-        if not math.isfinite(e):
-            raise InvalidParameterError(
-                f"v, theta, omega must give a finite energy; got v = {show(v)}, theta = "
-                f"{show(theta)}, omega = {show(omega)} (energy {show(e)})"
-            )
-        return e
-
-    def _level_speed(self, v: Any, energy: Any) -> float | None:
-        """The speed of a search, checked: ``v``, or for d = 0 the speed at ``energy``.
-
-        None for a pitching hopper searched at an energy: its speed varies from gait to gait.
-        """
-        if (v is None) == (energy is None):
-            raise InvalidParameterError("give exactly one of v and energy")
-        if v is not None:
-            return speed("v", v, self.m)
-        e = real_parameter("energy", energy)
-        if not (math.isfinite(e) and e > 0.0):
-            raise InvalidParameterError(f"energy must be finite and > 0; got {show(e)}")
-        if self.pitching:
-            return None
-        reached = self._core.touchdown_speed(e, 0.0, 0.0)
-        if reached is None:
-            floor = self._core.touchdown_energy(0.0, 0.0, 0.0)
-            raise InvalidParameterError(
-                f"energy must exceed the touchdown's potential energy m g η0 sin β = "
-                f"{show(floor)}; got {show(e)}"
-            )
-        mv2 = self.m * reached * reached
-        if not (1e-300 <= mv2 <= 1e300):
-            raise InvalidParameterError(
-                f"energy must give a touchdown speed with m v^2 in [1e-300, 1e300]; got "
-                f"{show(e)} (m v^2 = {show(mv2)})"
-            )
-        return float(reached)
-
-    def _point_mass_speed(self, v: Any, energy: Any) -> float:
-        """The speed of a point-mass search (d = 0), from ``v`` or ``energy``, checked."""
-        speed = self._level_speed(v, energy)
-        if speed is None:  # only a pitching hopper has no single speed
-            raise InvalidParameterError("a pitching hopper's search has no single speed")
-        return speed
-
-    def _pitch_orbits(
-        self,
-        v: float | None,
-        energy: Any,
-        period: int,
-        stance: str,
-        grid: Any,
-        guess: Any,
-        scan: tuple[int, int] | None,
-        rtol: Any,
-        atol: Any,
-        max_steps: Any,
-        method: Any,
-        n_threads: Any,
-        progress: bool | None,
-    ) -> tuple[list[Any], Any]:
-        """The core's pitching gaits on the level of ``v`` or ``energy`` and the scan's window."""
-        if stance != "gravity":
-            raise InvalidParameterError(
-                "a pitching hopper (d > 0) has only the integrated stance: use stance='gravity'"
-            )
-        rates = 64 if grid is None else size_int("grid", grid, 1, MAX_RATES)
-        threads = thread_count(n_threads)
-        progress_flag(progress)
-        guesses: list[list[float]] = []
-        if guess is not None:
-            g = float_array("guess", guess)
-            if g.ndim == 1:
-                g = g.reshape(1, -1)
-            if g.ndim != 2 or g.shape[1] != 3:
-                raise InvalidParameterError(
-                    f"guess must be (delta, theta, omega) rows, shape (k, 3); got {g.shape}"
-                )
-            if not np.all(np.isfinite(g)):
-                raise InvalidParameterError("guess must be finite")
-            guesses = g.tolist()
-        level, value = ("v", v) if v is not None else ("energy", real_parameter("energy", energy))
-        # A start costs ~10 Newton steps, each a stance integration with its sensitivities per
-        # stride: 1 to 25 ms for Figure 5's hoppers, the time of ~10⁴ gravity-free maps.
-        weight = 1e4 * period
-
-        # A unit of the scan's work is a row of nodes, three half stances each, or a row's share
-        # of the cells, about as much again.
-        row_weight = 1.5 * (scan[1] if scan else 0)
-
-        def bar(total: int, unit: str) -> Any:
-            w = row_weight if unit == "row" else weight
-            return progress_callback(progress, total, weight=w, unit=unit)
-
-        gaits, window = self._core.pitch_orbits(
-            level,
-            float(value),
-            period,
-            rates,
-            guesses,
-            scan,
-            *_integrator(rtol, atol, max_steps, method),
-            threads,
-            bar,
-        )
-        return list(gaits), window
+        return _gaits.energy(self, v, theta, omega)
 
     def basins(
         self,
@@ -977,30 +689,9 @@ class Hopper:
             ``period``, ``status``, ``strides`` and ``delta`` arrays of the broadcast shape.
 
         """
-        stance = self._stance(stance)
-        n_max = size_int("n_max", n_max, 1, MAX_BASIN_STRIDES)
-        k_max = size_int("k_max", k_max, 1, MAX_PERIOD)
-        progress_flag(progress)
-        shape, _scalar, (vf, df) = broadcast_points(v=v, delta0=delta0)
-        period, status, strides, delta = self._core.basins(
-            vf,
-            df,
-            n_max,
-            k_max,
-            real_parameter("tol", tol),
-            stance,
-            *_integrator(rtol, atol, max_steps, method),
-            thread_count(n_threads),
-            progress_callback(progress, vf.size, weight=100),
-        )
-        integrator = _integrator(rtol, atol, max_steps, method)
-        attrs = hopper_attrs(self, stance, integrator)
-        attrs.update(n_max=int(n_max), k_max=int(k_max), tol=float(tol))
-        return Basins(
-            period.reshape(shape), status.reshape(shape), strides.reshape(shape),
-            delta.reshape(shape),
-            inputs={"v": vf.reshape(shape), "delta0": df.reshape(shape)}, attrs=attrs,
-        )  # fmt: skip
+        settling = (n_max, k_max, tol)
+        settings = (rtol, atol, max_steps, method)
+        return _sweeps.basins(self, (v, delta0), settling, stance, settings, n_threads, progress)
 
     def lyapunov(
         self,
@@ -1056,33 +747,9 @@ class Hopper:
         [False, True]
 
         """
-        stance = self._stance(stance)
-        full = flag("full", full)
-        n_max = size_int("n_max", n_max, 2, MAX_ITERATIONS)
-        progress_flag(progress)
-        d0 = 0.5 * self.beta if delta0 is None else delta0
-        shape, scalar, (vf, df) = broadcast_points(v=v, delta0=d0)
-        exp, its, st = self._core.lyapunov(
-            vf,
-            df,
-            n_max,
-            real_parameter("tol", tol),
-            full,
-            stance,
-            *_integrator(rtol, atol, max_steps, method),
-            thread_count(n_threads),
-            progress_callback(progress, vf.size, weight=1000),
-        )
-        attrs = hopper_attrs(self, stance, _integrator(rtol, atol, max_steps, method))
-        attrs.update(n_max=int(n_max), tol=float(tol), full=int(full))
-        inputs = {"v": vf.reshape(shape), "delta0": df.reshape(shape)}
-        if scalar:
-            return LyapunovResult(
-                float(exp[0]), int(its[0]), Status(int(st[0])), inputs=inputs, attrs=attrs
-            )
-        return LyapunovResult(
-            exp.reshape(shape), its.reshape(shape), st.reshape(shape), inputs=inputs, attrs=attrs
-        )
+        rule = (n_max, tol, full)
+        settings = (rtol, atol, max_steps, method)
+        return _sweeps.lyapunov(self, (v, delta0), rule, stance, settings, n_threads, progress)
 
     def orbit_diagram(
         self,
@@ -1132,30 +799,11 @@ class Hopper:
         [1, 2]
 
         """
-        stance = self._stance(stance)
-        n_transient = size_int("transient", transient, 0, MAX_ITERATIONS)
-        n_keep = size_int("keep", keep, 1, MAX_ORBIT_POINTS)
-        progress_flag(progress)
-        d0 = 0.5 * self.beta if delta0 is None else delta0
-        shape, _scalar, (vf, df) = broadcast_points(v=v, delta0=d0)
-        if len(shape) > 1:
-            raise InvalidParameterError(f"v must be one-dimensional; got shape {shape}")
-        product_at_most("len(v) * keep", (vf.size, n_keep), MAX_ORBIT_POINTS, ": split the speeds")
-        points, status = self._core.orbit_diagram(
-            vf,
-            df,
-            n_transient,
-            n_keep,
-            stance,
-            *_integrator(rtol, atol, max_steps, method),
-            thread_count(n_threads),
-            progress_callback(progress, vf.size, weight=n_transient + n_keep),
+        strides = (transient, keep)
+        settings = (rtol, atol, max_steps, method)
+        return _sweeps.orbit_diagram(
+            self, (v, delta0), strides, stance, settings, n_threads, progress
         )
-        attrs = hopper_attrs(self, stance, _integrator(rtol, atol, max_steps, method))
-        attrs.update(transient=n_transient)
-        if df.size and np.all(df == df[0]):
-            attrs["delta0"] = float(df[0])
-        return OrbitDiagram(vf.copy(), points.reshape(vf.size, n_keep), status, attrs)
 
     def periodic_orbits(
         self,
@@ -1212,40 +860,11 @@ class Hopper:
         [2]
 
         """
-        stance = self._stance(stance)
-        period = size_int("period", period, 1, MAX_PERIOD)
-        thread_count(n_threads)
-        progress_flag(progress)
-        if self.pitching:
-            raw = self._pitch_orbits(
-                self._level_speed(v, energy),
-                energy,
-                period,
-                stance,
-                grid,
-                guess,
-                # Period 1 is a fixed-point search: the symmetric gaits are bracketed as there.
-                _scan_nodes(None) if period == 1 else None,
-                rtol,
-                atol,
-                max_steps,
-                method,
-                n_threads,
-                progress,
-            )
-            return orbits_from_core([orbit for orbit, _, _ in raw[0]])
-        if guess is not None:
-            raise InvalidParameterError("guess is for a pitching hopper (d > 0) only")
-        search_grid = _search_grid(stance, grid)
-        product_at_most("grid * period", (search_grid, period), MAX_GRID)
-        found = self._core.periodic_orbits(
-            self._point_mass_speed(v, energy),
-            period,
-            stance,
-            search_grid,
-            *_integrator(rtol, atol, max_steps, method),
+        search = (grid, guess)
+        settings = (rtol, atol, max_steps, method)
+        return _gaits.periodic_orbits(
+            self, (v, energy), period, stance, search, settings, n_threads, progress
         )
-        return [Orbit(np.asarray(p, dtype=np.float64), float(m)) for p, m in found]
 
     def natural_speed(self) -> float:
         """The spring's speed scale: η0 √(k/m) (linear) or √(c/m)/η0 (air springs).
@@ -1255,21 +874,7 @@ class Hopper:
         where that stiffness is not positive, √(2 V(η0/2)/m), the speed whose kinetic energy
         compresses the leg to half its length.
         """
-        law = self.spring
-        if isinstance(law, LinearSpring):
-            return _scale(self.eta0, law.k / self.m, law.k, self.m)
-        if isinstance(law, AirSpring | AirSpringLLS):
-            return _scale(1.0 / self.eta0, law.c / self.m, law.c, self.m, self.eta0)
-        stiffness = float(law.d2potential(self.eta0, eta0=self.eta0))
-        if stiffness > 0.0 and math.isfinite(stiffness):
-            return _scale(self.eta0, stiffness / self.m, stiffness, self.m)
-        energy = float(law.potential(0.5 * self.eta0, eta0=self.eta0))
-        if energy > 0.0 and math.isfinite(energy):
-            return _scale(1.0, 2.0 * energy / self.m, 2.0 * energy, self.m)
-        raise InvalidParameterError(
-            "this spring law has no speed scale (V''(eta0) <= 0 and V(eta0/2) <= 0): "
-            "give v_min and v_max"
-        )
+        return _gaits.natural_speed(self)
 
     def saddle_node_speed(
         self,
@@ -1317,11 +922,8 @@ class Hopper:
         8.139
 
         """
-        return self._speed_search(
-            self._core.saddle_node_speed,
-            (v_min, v_max, stance, scan, grid),
-            (rtol, atol, max_steps, method),
-        )
+        what = (v_min, v_max, stance, scan, grid)
+        return _gaits.critical_speed(self, "saddle-node", what, (rtol, atol, max_steps, method))
 
     def gap_onset_speed(
         self,
@@ -1369,11 +971,8 @@ class Hopper:
                 stance=stance, scan=scan, grid=grid, rtol=rtol, atol=atol,
                 max_steps=max_steps, method=method,
             )  # fmt: skip
-        return self._speed_search(
-            self._core.gap_onset_speed,
-            (v_min, v_max, stance, scan, grid),
-            (rtol, atol, max_steps, method),
-        )
+        what = (v_min, v_max, stance, scan, grid)
+        return _gaits.critical_speed(self, "gap-onset", what, (rtol, atol, max_steps, method))
 
     def branch(
         self,
@@ -1457,46 +1056,10 @@ class Hopper:
         ('touchdown-range', 10.606602)
 
         """
-        self._parameter_name(parameter)
-        stance = self._stance(stance)
-        lo_hi = value_range("range", range)
-        name, v_at = self._continuation_parameter(parameter, v, lo_hi)
-        n_points = size_int("max_points", max_points, 2, MAX_CONTINUATION_POINTS)
-        if self.pitching:
-            if stance != "gravity":
-                raise InvalidParameterError(
-                    "a pitching hopper (d > 0) has only the integrated stance: use stance='gravity'"
-                )
-            start = float_array("delta", delta)
-            if start.shape != (3,) or not np.all(np.isfinite(start)):
-                raise InvalidParameterError(
-                    "delta must be a pitching gait's finite (delta, theta, omega) "
-                    f"for a pitching hopper; got {show(delta)}"
-                )
-            pitch_raw = self._core.pitch_branch(
-                name,
-                v_at,
-                lo_hi,
-                real_parameter("at", at),
-                [float(x) for x in start],
-                real_parameter("step", step),
-                n_points,
-                *_integrator(rtol, atol, max_steps, method),
-            )
-            return pitching_branch_from_core(name, pitch_raw)
-        raw = self._core.branch(
-            name,
-            v_at,
-            lo_hi,
-            real_parameter("at", at),
-            real_parameter("delta", delta),
-            real_parameter("step", step),
-            n_points,
-            stance,
-            _search_grid(stance, None),
-            *_integrator(rtol, atol, max_steps, method),
-        )
-        return branch_from_core(name, raw)
+        start = (delta, at, range)
+        steps = (step, max_points)
+        settings = (rtol, atol, max_steps, method)
+        return _branches.branch(self, start, parameter, v, stance, steps, settings)
 
     def bifurcation_diagram(
         self,
@@ -1559,112 +1122,12 @@ class Hopper:
         (1, [8.139])
 
         """
-        self._parameter_name(parameter)
-        stance = self._stance(stance)
-        if self.pitching:
-            raise InvalidParameterError(
-                "bifurcation diagrams of the pitching map (d > 0) are not available; "
-                "follow its gaits with branch()"
-            )
-        lo_hi = value_range("range", range)
-        name, v_at = self._continuation_parameter(parameter, v, lo_hi)
-        n_seeds = size_int("seeds", seeds, 1, MAX_SEEDS)
-        n_gap = _gap_samples(gap_samples)
-        total = 2 * n_seeds + n_gap
-        raw = self._core.bifurcation_diagram(
-            name,
-            v_at,
-            lo_hi,
-            real_parameter("step", step),
-            size_int("max_points", max_points, 2, MAX_CONTINUATION_POINTS),
-            n_seeds,
-            n_gap,
-            stance,
-            _search_grid(stance, grid),
-            *_integrator(rtol, atol, max_steps, method),
-            thread_count(n_threads),
-            progress_callback(
-                progress, total, weight=5_000 if stance == "gravity" else 500, unit="step"
-            ),
+        over = (range, parameter, v)
+        sampling = (seeds, gap_samples, step, max_points, grid)
+        settings = (rtol, atol, max_steps, method)
+        return _branches.bifurcation_diagram(
+            self, over, stance, sampling, settings, n_threads, progress
         )
-        attrs = hopper_attrs(self, stance, _integrator(rtol, atol, max_steps, method))
-        attrs.update(seeds=n_seeds, gap_samples=n_gap)
-        if name != "v":
-            attrs["v"] = float(v_at)
-        return dataclasses.replace(diagram_from_core(name, lo_hi, raw), attrs=attrs)
-
-    def _parameter_names(self) -> tuple[str, ...]:
-        """The names a branch of this hopper's gaits can be followed in (``parameter=``)."""
-        law = self.spring
-        constants: tuple[str, ...] = ()
-        if isinstance(law, LinearSpring):
-            constants = ("k",)
-        elif isinstance(law, AirSpring | AirSpringLLS):
-            constants = ("c",)
-        elif isinstance(law, CustomSpring):
-            constants = tuple(law.parameters)
-        return ("v", *(("energy",) if self.pitching else ()), "beta", "eta0", "m", "g", *constants)
-
-    def _parameter_name(self, parameter: Any) -> str:
-        """``parameter``, checked before anything else: a misspelt name is the likeliest slip."""
-        name = text("parameter", parameter)
-        if name == "energy" and not self.pitching:
-            raise InvalidParameterError(
-                "parameter='energy' is for a pitching hopper; a point mass's energy is its speed"
-            )
-        names = self._parameter_names()
-        if name not in names:
-            raise InvalidParameterError(
-                f"parameter must be one of {', '.join(repr(n) for n in names)} for this hopper "
-                f"({type(self.spring).__name__}); got {show(name)}"
-            )
-        return name
-
-    def _continuation_parameter(
-        self, parameter: Any, v: Any, lo_hi: tuple[float, float]
-    ) -> tuple[str, float]:
-        """The parameter's name and the speed of a continuation over ``lo_hi``, checked.
-
-        Speeds obey the maps' rule: the range's ends for ``parameter="v"``, else ``v`` (at both
-        ends of a range of masses).
-        """
-        parameter = text("parameter", parameter)
-        if parameter in ("v", "energy") and (parameter == "v" or self.pitching):
-            if v is not None:
-                raise InvalidParameterError(f"v must not be given when parameter={parameter!r}")
-            if parameter == "v":
-                speed("range[0]", lo_hi[0], self.m)
-                speed("range[1]", lo_hi[1], self.m)
-            return parameter, 1.0
-        if v is None:
-            raise InvalidParameterError(f"v (the speed) is required when parameter={parameter!r}")
-        if parameter == "m":
-            for m in lo_hi:
-                if m > 0.0:  # a range of masses that is not positive is the core's to refuse
-                    speed("v", v, m)
-            return parameter, real_parameter("v", v)
-        return parameter, speed("v", v, self.m)
-
-    def _speed_search(
-        self,
-        search: Any,
-        what: tuple[float | None, float | None, str | None, int, int | None],
-        tolerances: tuple[float, float, int, str],
-    ) -> float | None:
-        v_min, v_max, stance, scan, grid = what
-        stance = self._stance(stance)
-        n_scan = size_int("scan", scan, 1, MAX_SCAN)
-        lo = speed("v_min", 0.02 * self.natural_speed() if v_min is None else v_min, self.m)
-        hi = speed("v_max", 20.0 * self.natural_speed() if v_max is None else v_max, self.m)
-        result: float | None = search(
-            lo,
-            hi,
-            n_scan,
-            stance,
-            _search_grid(stance, grid),
-            *_integrator(*tolerances),
-        )
-        return result
 
     def simulate(
         self,
@@ -1730,369 +1193,13 @@ class Hopper:
         (<Status.OK: 0>, 3)
 
         """
-        stance = self._stance(stance)
-        if (theta is not None or omega is not None) and not self.pitching:
-            raise InvalidParameterError(
-                "theta and omega are the pitch state of a pitching hopper (d > 0); "
-                "this hopper has d = 0"
-            )
-        strides = size_int("strides", strides, 1, MAX_STRIDES)
-        points = size_int("points", points, 2, MAX_PHASE_POINTS)
-        product_at_most("strides * points", (strides, points), MAX_RUN_SAMPLES)
-        raw = self._core.simulate(
-            stance,
-            real_parameter("v", v),
-            real_parameter("delta", delta),
-            0.0 if theta is None else real_parameter("theta", theta),
-            0.0 if omega is None else real_parameter("omega", omega),
-            strides,
-            points,
-            *_integrator(rtol, atol, max_steps, method),
-        )
-        run = trajectory_from_core(raw, self.d, self.units)
-        if run.status is Status.TOUCHDOWN_OUT_OF_RANGE and len(run.events) == 0:
-            # The first touchdown entered no stance: the arguments, not the run, are at fault.
-            raise self._out_of_range(v, delta, theta, omega)
-        return run
-
-    def _out_of_range(
-        self, v: Any, delta: Any, theta: Any = None, omega: Any = None
-    ) -> InvalidParameterError:
-        """The error of a scalar call whose touchdown (v, δ, θ, θ̇) enters no stance.
-
-        It states the range of δ that would: (β − π/2, β) for d = 0, and for a pitching body
-        the angles at which the hip moves towards the foot and the centre of mass swings
-        forward about it, at this v, θ and θ̇ (see :func:`_pitch_touchdown_intervals`).
-        """
-        got = show(float(delta))
-        if not self.pitching:
-            lo, hi = self.touchdown_range
-            return InvalidParameterError(
-                f"delta must lie in (β − π/2, β) = ({show(lo)}, {show(hi)}) rad; got {got}"
-            )
-        th = 0.0 if theta is None else float(theta)
-        om = 0.0 if omega is None else float(omega)
-        at = f"at v = {show(float(v))}, theta = {show(th)}, omega = {show(om)}"
-        leg = self.beta - th if self.protocol == "body" else self.beta
-        if not math.sin(leg) > 0.0:
-            return InvalidParameterError(
-                f"theta = {show(th)} places the leg at β − θ = {show(leg)} rad from the ground "
-                "(the body protocol), pointing up from the hip: no touchdown angle starts a "
-                "stance; sin(β − θ) must be > 0"
-            )
-        pieces = _pitch_touchdown_intervals(self.eta0, self.d, leg, float(v), th, om)
-        if not pieces:
-            return InvalidParameterError(
-                f"no touchdown angle delta starts a stance {at}: the hip moves away from the "
-                "foot or the body swings backwards about it; got delta = " + got
-            )
-        ranges = " or ".join(f"({show(a)}, {show(b)})" for a, b in pieces)
-        return InvalidParameterError(
-            f"delta must lie in {ranges} rad {at}, where the leg is compressed and the body "
-            f"swings forward over the foot; got {got}"
-        )
-
-    def _stance(self, stance: str | None) -> Stance:
-        """The stance model asked for, or the hopper's default.
-
-        The default is the integrated stance for a pitching hopper (its only model), the
-        gravity-free one otherwise.
-        """
-        if stance is None:
-            return "gravity" if self.pitching else "gravity-free"
-        _check_stance(stance)
-        return cast(Stance, stance)
-
-    def _evaluate(
-        self,
-        stage: str,
-        state: tuple[ArrayLike, ArrayLike, ArrayLike | None, ArrayLike | None],
-        stance: str | None,
-        derivative: bool,
-        tolerances: tuple[float, float, int, str],
-        n_threads: int | None,
-        progress: bool | None,
-    ) -> dict[str, Any]:
-        """Run one of the core's maps; scalars for scalar inputs, arrays otherwise.
-
-        A scalar call whose touchdown enters no stance raises (a batch marks the point).
-        """
-        stance = self._stance(stance)
-        threads = thread_count(n_threads)
-        derivative = flag("derivative", derivative)
-        progress_flag(progress)
-        v, delta, theta, omega = state
-        if (theta is not None or omega is not None) and not self.pitching:
-            raise InvalidParameterError(
-                "theta and omega are the pitch state of a pitching hopper (d > 0); "
-                "this hopper has d = 0"
-            )
-        if stance == "gravity":
-            out = self._exact(stage, state, derivative, tolerances, threads, progress)
-        elif self.pitching:
-            raise InvalidParameterError(
-                "the gravity-free map of section 2.1 needs d = 0 (the hip at the centre of "
-                "mass); use stance='gravity' for a pitching hopper"
-            )
-        else:
-            out = self._gravity_free(stage, v, delta, derivative, threads, progress)
-        if out["status"] is Status.TOUCHDOWN_OUT_OF_RANGE:  # a Status, not an array: scalar
-            raise self._out_of_range(v, delta, theta, omega)
-        return out
-
-    def _gravity_free(
-        self,
-        stage: str,
-        v: ArrayLike,
-        delta: ArrayLike,
-        derivative: bool,
-        threads: int | None,
-        progress: bool | None,
-    ) -> dict[str, Any]:
-        names = ("status", "v", "delta", "v_lo", "delta_lo", "sweep")
-        if _is_scalar(v) and _is_scalar(delta):
-            values8 = self._core.gravity_free_scalar(
-                stage, real_parameter("v", v), real_parameter("delta", delta), derivative
-            )
-            out: dict[str, Any] = dict(zip((*names, "ddelta", "dsweep"), values8, strict=True))
-            out["status"] = Status(int(values8[0]))
-            if not derivative:
-                out.pop("ddelta", None)
-                out.pop("dsweep", None)
-            return out
-        shape, scalar, (vf, df) = broadcast_points(v=v, delta=delta)
-        callback = progress_callback(progress, vf.size)
-        raw = self._core.gravity_free(stage, vf, df, derivative, threads, callback)
-        out = {name: _shape(arr, shape, scalar) for name, arr in raw.items() if name != "status"}
-        out["status"] = _status(raw["status"], shape, scalar)
-        return out
-
-    def _exact(
-        self,
-        stage: str,
-        state: tuple[ArrayLike, ArrayLike, ArrayLike | None, ArrayLike | None],
-        derivative: bool,
-        tolerances: tuple[float, float, int, str],
-        threads: int | None,
-        progress: bool | None,
-    ) -> dict[str, Any]:
-        """The exact maps (stance integrated with gravity) for d = 0 and d > 0."""
-        rtol_f, atol_f, steps, method = _integrator(*tolerances)
-        v, delta, theta, omega = state
-        pitching = self.pitching
-        dim = 4 if pitching else 2
-        if pitching:
-            theta = 0.0 if theta is None else theta
-            omega = 0.0 if omega is None else omega
-        given = [x for x in (theta, omega) if x is not None]
-        if _is_scalar(v) and _is_scalar(delta) and all(_is_scalar(x) for x in given):
-            th = real_parameter("theta", theta) if _is_scalar(theta) else None
-            om = real_parameter("omega", omega) if _is_scalar(omega) else None
-            status, nxt, lift, times, evals, jac, dlift = self._core.exact_scalar(
-                stage,
-                real_parameter("v", v),
-                real_parameter("delta", delta),
-                th,
-                om,
-                derivative,
-                rtol_f,
-                atol_f,
-                steps,
-                method,
-            )
-            out: dict[str, Any] = {"status": Status(status)}
-            out.update(zip(("v", "delta"), nxt[:2], strict=True))
-            if pitching:
-                out.update(zip(("theta", "omega"), nxt[2:], strict=True))
-            out.update(zip(("v_lo", "delta_lo", "sweep"), lift, strict=True))
-            out.update(zip(("t_stance", "t_flight"), times, strict=True))
-            out["evaluations"] = evals
-            if derivative:
-                j = np.asarray(jac, dtype=np.float64).reshape(dim, dim)
-                dl = np.asarray(dlift, dtype=np.float64).reshape(3, dim)
-                out.update(jacobian=j, ddelta=float(j[1, 1]), dsweep=float(dl[2, 1]))
-            return out
-        named: dict[str, Any] = {"v": v, "delta": delta}
-        if pitching:
-            named.update(theta=theta, omega=omega)
-        shape, scalar, flat = broadcast_points(**named)
-        th_f, om_f = (flat[2], flat[3]) if pitching else (None, None)
-        raw = self._core.exact(
-            stage,
-            flat[0],
-            flat[1],
-            th_f,
-            om_f,
-            derivative,
-            rtol_f,
-            atol_f,
-            steps,
-            method,
-            threads,
-            progress_callback(progress, flat[0].size),
-        )
-        columns = ["v", "delta", "v_lo", "delta_lo", "sweep", "t_stance", "t_flight"]
-        if pitching:
-            columns += ["theta", "omega"]
-        out = {name: _shape(raw[name], shape, scalar) for name in columns}
-        out["status"] = _status(raw["status"], shape, scalar)
-        evals = raw["evaluations"]
-        out["evaluations"] = int(evals[0]) if scalar else evals.reshape(shape)
-        if derivative:
-            j = raw["jacobian"].reshape((*shape, dim, dim))
-            dl = raw["dliftoff"].reshape((*shape, 3, dim))
-            out.update(jacobian=j, ddelta=j[..., 1, 1], dsweep=dl[..., 2, 1])
-        return out
-
-
-def _pitch_touchdown_intervals(
-    eta0: float, d: float, leg: float, v: float, theta: float, omega: float
-) -> list[tuple[float, float]]:
-    """The touchdown angles δ in (leg − π, leg + π) at which a pitching body enters a stance.
-
-    The leg is placed at ``leg`` from the ground (β, or β − θ for the body protocol), the hip
-    at η0 (−cos leg, sin leg) from the foot and the centre of mass d below the hip along the
-    body. A stance starts where the hip moves towards the foot, v cos(leg − δ) > d θ̇
-    cos(leg + θ), and the centre of mass swings forward about it, η0 sin(leg − δ) >
-    d cos(θ + δ). In u = leg − δ the first is an arc about u = 0 and the second the half
-    circle (α, α + π) with tan α = d cos(leg + θ) / (η0 − d sin(leg + θ)); for d = 0 their
-    intersection is δ ∈ (β − π/2, β). The core decides each touchdown; this only states the
-    range in messages.
-    """
-    ratio = d * omega * math.cos(leg + theta) / v
-    if ratio >= 1.0:
-        return []
-    half = math.pi if ratio < -1.0 else math.acos(ratio)
-    alpha = math.atan2(d * math.cos(leg + theta), eta0 - d * math.sin(leg + theta))
-    # The half circle within (−π, π]: one piece, or two where it wraps past π.
-    if alpha <= 0.0:
-        swings = [(alpha, alpha + math.pi)]
-    else:
-        swings = [(alpha, math.pi), (-math.pi, alpha - math.pi)]
-    pieces = []
-    for lo, hi in swings:
-        a, b = max(lo, -half), min(hi, half)
-        if a < b:
-            pieces.append((leg - b, leg - a))
-    pieces.sort()
-    # Pieces at both ends of the window are one interval across δ = leg ± π.
-    if len(pieces) == 2 and pieces[0][0] == leg - math.pi and pieces[1][1] == leg + math.pi:
-        pieces = [(pieces[1][0] - 2.0 * math.pi, pieces[0][1])]
-    return pieces
-
-
-def _scale(length: float, ratio: float, numerator: float, mass: float, over: float = 1.0) -> float:
-    """A speed scale ``length * sqrt(ratio)`` with ``ratio = numerator / mass``.
-
-    Where the product or the ratio leaves float range, the speed is taken from logarithms
-    (``over`` the length that ``length`` is the reciprocal of, for the air springs), and one
-    that is itself beyond float range is refused: the parameters are too extreme for a scan
-    by default.
-    """
-    v = length * math.sqrt(ratio)
-    if math.isfinite(v) and v > 0.0:
-        return v
-    log_length = math.log(length) if over == 1.0 else -math.log(over)
-    log_v = log_length + 0.5 * (math.log(numerator) - math.log(mass))
-    if -700.0 < log_v < 700.0:
-        v = math.exp(log_v)
-        if math.isfinite(v) and v > 0.0:
-            return v
-    raise InvalidParameterError(
-        f"this hopper's speed scale, about 10^{log_v / math.log(10.0):.0f}, is beyond float "
-        "range: give v_min and v_max"
-    )
-
-
-def _is_scalar(x: object) -> TypeGuard[float]:
-    """A plain real number (not a bool), taking the fast path that skips numpy."""
-    return isinstance(x, float | int) and not isinstance(x, bool)
+        touchdown = (v, delta, theta, omega)
+        settings = (rtol, atol, max_steps, method)
+        return _motion.simulate(self, touchdown, strides, stance, points, settings)
 
 
 def _rebuild_hopper(spring: Spring, kwargs: dict[str, Any]) -> Hopper:
     return Hopper(spring, **kwargs)
-
-
-def _check_stance(stance: str) -> None:
-    option("stance", stance, _STANCES)
-
-
-def _integrator(rtol: Any, atol: Any, max_steps: Any, method: Any) -> tuple[float, float, int, str]:
-    """The integrator settings, checked, in the order the core takes them."""
-    return (
-        real_parameter("rtol", rtol),
-        real_parameter("atol", atol),
-        size_int("max_steps", max_steps, 1, MAX_STEPS),
-        _check_method(method),
-    )
-
-
-def _search_grid(stance: str, grid: Any) -> int:
-    """Grid points of a fixed-point search: the given number (16 to 10^7), or the default.
-
-    The default is 512 for the gravity-free map and 128 for the exact one (each point costs a
-    stance integration there).
-    """
-    if grid is None:
-        return 512 if stance == "gravity-free" else 128
-    return size_int("grid", grid, 16, MAX_GRID)
-
-
-def _gap_samples(gap_samples: Any) -> int:
-    """A bifurcation diagram's gap samples: 0 (none) or 2 to 10^5."""
-    words = f"0 or an integer in [2, {bound_text(MAX_GAP_SAMPLES)}]"
-    n = size_int("gap_samples", gap_samples, 0, MAX_GAP_SAMPLES, words)
-    if n == 1:
-        raise InvalidParameterError(f"gap_samples must be {words}; got 1")
-    return n
-
-
-# The symmetric scan's default base grid (the core halves its cells where it must).
-SCAN_NODES = 32
-
-
-def _scan_nodes(scan: Any) -> tuple[int, int] | None:
-    """The symmetric scan's nodes (in δ, in s), checked; None when ``scan`` is 0."""
-    if scan is None:
-        return (SCAN_NODES, SCAN_NODES)
-    wrong = InvalidParameterError(f"scan must be an int or a pair of ints; got {show(scan)}")
-    if isinstance(scan, bool):
-        raise wrong
-    if isinstance(scan, (int, np.integer)):
-        pair: tuple[Any, ...] = (scan, scan)
-    elif isinstance(scan, (tuple, list)) or (isinstance(scan, np.ndarray) and scan.ndim == 1):
-        pair = tuple(scan)
-    else:
-        raise wrong
-    if len(pair) != 2 or not all(
-        isinstance(n, (int, np.integer)) and not isinstance(n, bool) for n in pair
-    ):
-        raise wrong
-    if pair == (0, 0):
-        return None
-    if not all(4 <= n <= 4096 for n in pair):
-        raise InvalidParameterError(
-            f"scan must be 0 or have nodes in [4, 4096] in δ and in s; got {show(scan)}"
-        )
-    return int(pair[0]), int(pair[1])
-
-
-def _check_method(method: Any) -> str:
-    return option("method", method, ("dop853", "dopri5"))
-
-
-def _shape(values: npt.NDArray[np.float64], shape: tuple[int, ...], scalar: bool) -> FloatOrArray:
-    if scalar:
-        return float(values[0])
-    return values.reshape(shape)
-
-
-def _status(
-    codes: npt.NDArray[np.int8], shape: tuple[int, ...], scalar: bool
-) -> Status | npt.NDArray[np.int8]:
-    if scalar:
-        return Status(int(codes[0]))
-    return codes.reshape(shape)
 
 
 __all__ = ["Hopper"]

@@ -23,13 +23,13 @@ import numpy.typing as npt
 from slipfast.springs import CustomSpring
 
 if TYPE_CHECKING:
-    from slipfast.hopper import Hopper
+    from slipfast._hopper_view import HopperView
 
 Attrs = dict[str, str | float | int]
 Variable = dict[str, Any]
 
 
-def hopper_attrs(hopper: Hopper, stance: str, integrator: tuple[Any, ...] | None) -> Attrs:
+def hopper_attrs(hopper: HopperView, stance: str, integrator: tuple[Any, ...] | None) -> Attrs:
     """The attributes of a sweep: the hopper's parameters, the stance model, the tolerances.
 
     ``integrator`` is ``(rtol, atol, max_steps, method)``; it is recorded for the integrated

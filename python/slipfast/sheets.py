@@ -15,6 +15,9 @@ from typing import Any
 import numpy as np
 import numpy.typing as npt
 
+from slipfast._branches import gap_sample_count
+from slipfast._gaits import search_grid
+from slipfast._options import integrator, options
 from slipfast._progress import progress_callback
 from slipfast._validate import (
     MAX_CONTINUATION_POINTS,
@@ -24,11 +27,11 @@ from slipfast._validate import (
     progress_flag,
     real_parameter,
     size_int,
-    thread_count,
     value_range,
 )
 from slipfast.bifurcation import BifurcationDiagram, diagram_from_core
 from slipfast.exceptions import InvalidParameterError
+from slipfast.hopper import Hopper
 from slipfast.springs import AirSpring, AirSpringLLS, LinearSpring, Spring
 
 Array = npt.NDArray[np.float64]
@@ -199,8 +202,6 @@ def sheet(
     [13.5, 17.57]
 
     """
-    from slipfast.hopper import Hopper, _gap_samples, _integrator, _search_grid
-
     kinds = {LinearSpring: ("linear", "k_tilde", "k"), AirSpring: ("air", "c_tilde", "c")}
     kinds[AirSpringLLS] = ("air_lls", "c_tilde", "c")
     if not isinstance(spring, type) or spring not in kinds:
@@ -225,17 +226,15 @@ def sheet(
         real_parameter("step", step),
         size_int("max_points", max_points, 2, MAX_CONTINUATION_POINTS),
         n_seeds,
-        _gap_samples(gap_samples),
-        stance,
-        _search_grid(stance, grid),
-        *_integrator(rtol, atol, max_steps, method),
-        thread_count(n_threads),
+        gap_sample_count(gap_samples),
+        search_grid(stance, grid),
+        options(stance, (rtol, atol, max_steps, method), n_threads),
         progress_callback(progress, g.size, weight=100_000 if stance == "gravity" else 5_000),
     )
     slices = [diagram_from_core(constant, (lo, hi), d) for d in raw]
     attrs: dict[str, Any] = {f"{group}_lo": lo, f"{group}_hi": hi, "seeds": n_seeds}
     if stance == "gravity":
-        rtol_f, atol_f, steps, method_s = _integrator(rtol, atol, max_steps, method)
+        rtol_f, atol_f, steps, method_s = integrator(rtol, atol, max_steps, method)
         attrs.update(rtol=rtol_f, atol=atol_f, max_steps=steps, method=method_s)
     return Sheet(law, group, float(beta), stance, g.copy(), slices, attrs)
 

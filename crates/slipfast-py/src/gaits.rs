@@ -1,9 +1,165 @@
-//! Conversion of the pitching body's periodic gaits and their branches into plain Python
-//! values.
+//! Periodic gaits: the point mass's fixed points, periodic orbits and critical speeds, and the
+//! pitching body's gaits, with their conversion into plain Python values.
 
-use slip_core::analysis::pitch_branches::{PitchBranch, PitchBranchPoint, PitchKind};
-use slip_core::analysis::pitch_gaits::{Gaits, PitchOrbit};
-use slip_core::analysis::pitch_symmetric::Window;
+use crate::hopper::PyHopper;
+use crate::options::PyOptions;
+use crate::run::run_watched;
+use pyo3::prelude::*;
+use slip_core::analysis::fixed_points;
+use slip_core::analysis::pitch_gaits::{self, Gaits, Level, PitchOrbit, Search};
+use slip_core::analysis::pitch_symmetric::{self, Scan, Window};
+use slip_core::for_law;
+
+/// The period-1 fixed points at speed `v` as (delta, multiplier) lists, increasing δ̄.
+pub fn fixed_points(
+    h: &PyHopper,
+    py: Python<'_>,
+    v: f64,
+    grid: usize,
+    options: &PyOptions,
+) -> PyResult<(Vec<f64>, Vec<f64>)> {
+    let model = options.fixed_point_model();
+    let fps = run_watched(
+        py,
+        h.work(options),
+        None,
+        |exec| for_law!(h.hopper, h => fixed_points::fixed_points(h, v, &model, grid, exec)),
+    )?;
+    Ok(fps.iter().map(|f| (f.delta, f.multiplier)).unzip())
+}
+
+/// The orbits of least period `period` at speed `v`: (points, multiplier) pairs.
+pub fn periodic_orbits(
+    h: &PyHopper,
+    py: Python<'_>,
+    (v, period): (f64, usize),
+    grid: usize,
+    options: &PyOptions,
+) -> PyResult<Vec<(Vec<f64>, f64)>> {
+    let model = options.fixed_point_model();
+    let orbits = run_watched(
+        py,
+        h.work(options),
+        None,
+        |exec| for_law!(h.hopper, h => fixed_points::periodic_orbits(h, v, &model, period, grid, exec)),
+    )?;
+    Ok(orbits
+        .into_iter()
+        .map(|o| (o.points, o.multiplier))
+        .collect())
+}
+
+/// Which critical speed a search finds.
+#[derive(Clone, Copy)]
+pub enum Speed {
+    SaddleNode,
+    GapOnset,
+}
+
+/// A critical speed in [v_lo, v_hi] from a scan of `scan` steps, or None.
+pub fn critical_speed(
+    h: &PyHopper,
+    py: Python<'_>,
+    which: Speed,
+    (v_lo, v_hi, scan): (f64, f64, usize),
+    grid: usize,
+    options: &PyOptions,
+) -> PyResult<Option<f64>> {
+    let model = options.fixed_point_model();
+    run_watched(py, h.work(options), None, |exec| {
+        for_law!(h.hopper, h => match which {
+            Speed::SaddleNode => fixed_points::saddle_node_speed(h, &model, v_lo, v_hi, scan, grid, exec),
+            Speed::GapOnset => fixed_points::gap_onset_speed(h, &model, v_lo, v_hi, scan, grid, exec),
+        })
+    })
+}
+
+/// What the pitching body's gait search is asked for: its level ("v" or "energy", at a value),
+/// the least period, the pitch rates per point-mass orbit, the guesses (δ, θ, θ̇) and the
+/// symmetric scan's nodes.
+pub struct PitchSearch {
+    pub level: String,
+    pub value: f64,
+    pub period: usize,
+    pub rates: usize,
+    pub guesses: Vec<[f64; 3]>,
+    pub scan: Option<(usize, usize)>,
+}
+
+/// The pitching body's orbits (see `slip_core::analysis::pitch_gaits`), each with its source
+/// and certificate, and the scan's window. `progress(total, unit)` returns the callback that
+/// is then called with the number of starts done (or None).
+pub fn pitch_orbits(
+    h: &PyHopper,
+    py: Python<'_>,
+    asked: PitchSearch,
+    options: &PyOptions,
+    progress: Option<Bound<'_, PyAny>>,
+) -> PyResult<GaitsTuple> {
+    let PitchSearch {
+        level,
+        value,
+        period,
+        rates,
+        guesses,
+        scan,
+    } = asked;
+    let level = match level.as_str() {
+        "v" => Level::Speed(value),
+        "energy" => Level::Energy(value),
+        other => {
+            return Err(crate::errors::to_py(slip_core::Error::InvalidOption {
+                name: "level",
+                value: other.to_owned(),
+                allowed: "'v', 'energy'",
+            }));
+        }
+    };
+    let opts = options.checked_integrator()?;
+    let scan = scan.map(|(deltas, turns)| Scan { deltas, turns });
+    let search = Search {
+        rates,
+        guesses,
+        scan,
+    };
+    let mut starts = run_watched(
+        py,
+        h.work(options),
+        None,
+        |exec| for_law!(h.hopper, h => pitch_gaits::starts(h, level, period, opts, &search, exec)),
+    )?;
+    // `progress(total, unit)` makes each phase's callback once its total is known.
+    let bar = |total: usize, unit: &str| -> PyResult<Option<Bound<'_, PyAny>>> {
+        Ok(match &progress {
+            Some(make) => Some(make.call1((total, unit))?).filter(|cb| !cb.is_none()),
+            None => None,
+        })
+    };
+    let mut window = None;
+    let mut scanned = 0;
+    if let Some(scan) = scan.filter(|_| period == 1) {
+        let callback = bar(pitch_symmetric::scan_rows(level, &scan), "row")?;
+        let mut symmetric = run_watched(
+            py,
+            h.work(options),
+            callback.as_ref(),
+            |exec| for_law!(h.hopper, h => pitch_symmetric::symmetric_starts(h, level, opts, &scan, exec)),
+        )?;
+        window = Some(symmetric.window);
+        scanned = symmetric.starts.len();
+        symmetric.starts.append(&mut starts);
+        starts = symmetric.starts;
+    }
+    let callback = bar(starts.len(), "start")?;
+    let found = run_watched(
+        py,
+        h.work(options),
+        callback.as_ref(),
+        |exec| for_law!(h.hopper, h => pitch_gaits::sourced_orbits_from(h, level, period, opts, &starts, scanned, exec)),
+    )?;
+    let gaits = for_law!(h.hopper, h => pitch_gaits::certify(h, window, found));
+    Ok(gaits_tuple(&gaits))
+}
 
 /// A gait as (touchdown states (v, δ, θ, θ̇) per stride, turns, energy, eigenvalues (re, im),
 /// multipliers (re, im)).
@@ -47,40 +203,5 @@ pub fn gaits_tuple(g: &Gaits) -> GaitsTuple {
             .map(|x| (orbit_tuple(&x.orbit), x.source.name(), x.certified))
             .collect(),
         g.window.as_ref().map(window_tuple),
-    )
-}
-
-/// A pitching branch point as (p, (v, δ, θ, θ̇), multipliers (re, im)).
-pub type PitchPointTuple = (f64, [f64; 4], Vec<(f64, f64)>);
-
-/// A pitching branch as (points, [(kind, point)], [(end, status code, p); 2]).
-pub type PitchBranchTuple = (
-    Vec<PitchPointTuple>,
-    Vec<(&'static str, PitchPointTuple)>,
-    [(&'static str, i8, f64); 2],
-);
-
-fn point_tuple(p: &PitchBranchPoint) -> PitchPointTuple {
-    let s = p.state;
-    (
-        p.p,
-        [s.v, s.delta, s.theta, s.omega],
-        p.multipliers.iter().map(|z| (z.re, z.im)).collect(),
-    )
-}
-
-pub fn pitch_branch_tuple(b: &PitchBranch) -> PitchBranchTuple {
-    let kind = |k: PitchKind| match k {
-        PitchKind::SaddleNode => "saddle-node",
-        PitchKind::PeriodDoubling => "period-doubling",
-        PitchKind::Torus => "torus",
-    };
-    (
-        b.points.iter().map(point_tuple).collect(),
-        b.special
-            .iter()
-            .map(|s| (kind(s.kind), point_tuple(&s.at)))
-            .collect(),
-        b.ends.map(|e| (e.why.name(), e.why.status().code(), e.p)),
     )
 }

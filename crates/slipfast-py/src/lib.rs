@@ -2,20 +2,28 @@
 //!
 //! The public API is `python/slipfast`; this module is its private `slipfast._core`.
 
+mod arrays;
 mod branches;
 mod callable;
 mod errors;
 mod gaits;
-mod model;
+mod hopper;
+mod maps;
+mod options;
 mod run;
+mod simulate;
+mod springs;
+mod sweeps;
+mod touchdown;
 
 use pyo3::prelude::*;
 
 /// The compiled core of slipfast.
 #[pymodule(gil_used = false)]
 fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
-    m.add_class::<model::PySpring>()?;
-    m.add_class::<model::PyHopper>()?;
+    m.add_class::<springs::PySpring>()?;
+    m.add_class::<hopper::PyHopper>()?;
+    m.add_class::<options::PyOptions>()?;
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     m.add("STATUS_CODES", status_codes())?;
     Ok(())
