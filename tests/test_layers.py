@@ -164,18 +164,5 @@ def test_every_module_of_the_core_sits_in_a_layer_and_uses_none_above_it():
     assert upward == [], upward
 
 
-# The one circle left in the Python package: Hopper.groups() returns Groups and
-# Groups.hopper() builds a Hopper. Issue 16 removes it with the façade's split of hopper.py;
-# until then no other circle may appear, and this one may not grow.
-KNOWN_PYTHON_CIRCLE = {
-    "slipfast.bifurcation",
-    "slipfast.hopper",
-    "slipfast.labelled",
-    "slipfast.nondimensional",
-    "slipfast.results",
-}
-
-
-def test_the_package_has_no_new_import_circles():
-    circles = _strongly_connected(python_graph())
-    assert all(c <= KNOWN_PYTHON_CIRCLE for c in circles), circles
+def test_the_package_has_no_import_circles():
+    assert _strongly_connected(python_graph()) == []

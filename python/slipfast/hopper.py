@@ -3,11 +3,12 @@
 from __future__ import annotations
 
 import math
+from dataclasses import dataclass
 from typing import Any, Literal, overload
 
 import numpy.typing as npt
 
-from slipfast import _branches, _gaits, _maps, _motion, _sweeps
+from slipfast import _branches, _gaits, _groups, _maps, _motion, _sweeps
 from slipfast import _core as _ext
 
 # The defaults and types of the signatures below, importable from here as before the
@@ -23,7 +24,6 @@ from slipfast._options import Stance as Stance
 from slipfast._validate import flag, option, pickled_state, real_parameter, show, text
 from slipfast.bifurcation import BifurcationDiagram, Branch, OrbitDiagram
 from slipfast.exceptions import InvalidParameterError
-from slipfast.nondimensional import Groups, groups_of, unit_hopper
 from slipfast.pitching import PitchingBranch, PitchingFixedPoints, PitchingOrbit
 from slipfast.results import Basins, FixedPoints, LyapunovResult, MapResult, Orbit, StanceResult
 from slipfast.springs import (
@@ -293,7 +293,7 @@ class Hopper:
         ``v0`` is a speed, finite and > 0 with m v0² in [1e-300, 1e300] (as for the maps), and
         the groups must come out finite and > 0.
         """
-        return groups_of(self, v0)
+        return Groups(*_groups.values(self, v0))
 
     @property
     def touchdown_range(self) -> tuple[float, float]:
@@ -1200,6 +1200,99 @@ class Hopper:
 
 def _rebuild_hopper(spring: Spring, kwargs: dict[str, Any]) -> Hopper:
     return Hopper(spring, **kwargs)
+
+
+# Groups lives beside the Hopper it builds and is built from: a method of each names the
+# other, and in two modules that would make each import the other. Its public home is
+# slipfast.nondimensional, which re-exports it and which it names as its module (below).
+@dataclass(frozen=True)
+class Groups:
+    """The nondimensional groups of a hopper at a characteristic speed v0 (section 4).
+
+    Attributes
+    ----------
+    spring : {"linear", "air", "air_lls"}
+        The spring law.
+    stiffness : float
+        k̃ = k η0²/(m v0²) for the linear spring (4.2); c̃ = c/(m v0² η0²) for the air springs
+        (4.5): the spring's energy scale over the touchdown kinetic energy.
+    g : float
+        g̃ = g η0 / v0², a Froude number.
+    beta : float
+        Touchdown leg angle β.
+    inertia : float or None
+        Ĩ = I / (m η0²).
+    d : float
+        d̃ = d / η0.
+    gamma : float
+        k̃/g̃ = k η0/(m g) (linear) or c̃/g̃ = c/(m g η0³) (air): fixed for a physical system,
+        independent of the speed (infinite when g = 0).
+    v0 : float
+        The characteristic speed the groups were formed at.
+    protocol : str
+        The leg-placement protocol (matters for d̃ > 0).
+
+    """
+
+    spring: str
+    stiffness: float
+    g: float
+    beta: float
+    inertia: float | None
+    d: float
+    gamma: float
+    v0: float
+    protocol: str = "inertial"
+
+    def hopper(self) -> Hopper:
+        """The nondimensional (unit) hopper with these groups."""
+        return unit_hopper(
+            _groups.spring_of(self.spring, self.stiffness),
+            g=self.g,
+            beta=self.beta,
+            d=self.d,
+            inertia=self.inertia,
+            protocol=self.protocol,
+        )
+
+    @property
+    def k(self) -> float:
+        """k̃ (linear spring only)."""
+        if self.spring != "linear":
+            raise AttributeError("k_tilde belongs to the linear spring; use .stiffness (c~)")
+        return self.stiffness
+
+    @property
+    def c(self) -> float:
+        """c̃ (air springs only)."""
+        if self.spring == "linear":
+            raise AttributeError("c_tilde belongs to the air springs; use .stiffness (k~)")
+        return self.stiffness
+
+
+# After the class is made: the dataclass decorator looks its module up while making it. Pickles
+# and help() then name the public home, as before Groups moved here.
+Groups.__module__ = "slipfast.nondimensional"
+
+
+def unit_hopper(
+    spring: Spring,
+    *,
+    g: float,
+    beta: float,
+    d: float = 0.0,
+    inertia: float | None = None,
+    protocol: str = "inertial",
+) -> Hopper:
+    """The nondimensional hopper: m = 1, η0 = 1, the spring's constant and g the groups.
+
+    It says so (``units="nondimensional"``), so that pictures label their axes x/η0, t/t0,
+    v̄/v0, ... instead of metres and seconds.
+    """
+    return Hopper(
+        spring, m=1.0, eta0=1.0, beta=beta, g=g, d=d, inertia=inertia, protocol=protocol,
+        units="nondimensional",
+    )  # fmt: skip
 
 
 __all__ = ["Hopper"]
