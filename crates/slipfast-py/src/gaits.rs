@@ -6,8 +6,8 @@ use crate::options::PyOptions;
 use crate::run::run_watched;
 use pyo3::prelude::*;
 use slip_core::analysis::fixed_points;
-use slip_core::analysis::pitch_gaits::{self, Gaits, Level, PitchOrbit, Search};
-use slip_core::analysis::pitch_symmetric::{self, Scan, Window};
+use slip_core::analysis::pitch_gaits::{Gaits, Level, Phases, PitchOrbit, Search};
+use slip_core::analysis::pitch_symmetric::{Scan, Window};
 use slip_core::for_law;
 
 /// The period-1 fixed points at speed `v` as (delta, multiplier) lists, increasing δ̄.
@@ -122,12 +122,6 @@ pub fn pitch_orbits(
         guesses,
         scan,
     };
-    let mut starts = run_watched(
-        py,
-        h.work(options),
-        None,
-        |exec| for_law!(h.hopper, h => pitch_gaits::starts(h, level, period, opts, &search, exec)),
-    )?;
     // `progress(total, unit)` makes each phase's callback once its total is known.
     let bar = |total: usize, unit: &str| -> PyResult<Option<Bound<'_, PyAny>>> {
         Ok(match &progress {
@@ -135,29 +129,18 @@ pub fn pitch_orbits(
             None => None,
         })
     };
-    let mut window = None;
-    let mut scanned = 0;
-    if let Some(scan) = scan.filter(|_| period == 1) {
-        let callback = bar(pitch_symmetric::scan_rows(level, &scan), "row")?;
-        let mut symmetric = run_watched(
-            py,
-            h.work(options),
-            callback.as_ref(),
-            |exec| for_law!(h.hopper, h => pitch_symmetric::symmetric_starts(h, level, opts, &scan, exec)),
-        )?;
-        window = Some(symmetric.window);
-        scanned = symmetric.starts.len();
-        symmetric.starts.append(&mut starts);
-        starts = symmetric.starts;
-    }
-    let callback = bar(starts.len(), "start")?;
-    let found = run_watched(
-        py,
-        h.work(options),
-        callback.as_ref(),
-        |exec| for_law!(h.hopper, h => pitch_gaits::sourced_orbits_from(h, level, period, opts, &starts, scanned, exec)),
-    )?;
-    let gaits = for_law!(h.hopper, h => pitch_gaits::certify(h, window, found));
+    let hp = h;
+    let gaits = for_law!(hp.hopper, h => {
+        let mut phases = run_watched(py, hp.work(options), None, |exec| {
+            Phases::new(h, level, period, opts, &search, exec)
+        })?;
+        if let Some(rows) = phases.scan_rows() {
+            let callback = bar(rows, "row")?;
+            run_watched(py, hp.work(options), callback.as_ref(), |exec| phases.scan(exec))?;
+        }
+        let callback = bar(phases.starts(), "start")?;
+        run_watched(py, hp.work(options), callback.as_ref(), |exec| phases.solve(exec))?
+    });
     Ok(gaits_tuple(&gaits))
 }
 

@@ -178,7 +178,17 @@ pub fn fates<S: Spring + Clone>(
     }
     let pitching = "basins of the pitching map (d > 0) are not available";
     let one = |i: usize| fate(hopper, v[i], delta0[i], model, how, exec.control());
-    starts::each(hopper, v, delta0, pitching, exec, chunk(model), &one, out)
+    starts::each(
+        hopper,
+        model,
+        v,
+        delta0,
+        pitching,
+        exec,
+        chunk(model),
+        &one,
+        out,
+    )
 }
 
 #[cfg(test)]

@@ -325,6 +325,7 @@ pub fn branch<S: Spring + Clone>(
     check_range(hopper, v, parameter, range)?;
     check_settings(settings)?;
     check_interval(range, at)?;
+    model.check()?;
     let line = Line {
         hopper,
         v,
@@ -468,6 +469,7 @@ pub fn diagram<S: Spring + Clone>(
 ) -> Result<Diagram, Error> {
     check_range(hopper, v, parameter, range)?;
     check_settings(settings)?;
+    model.check()?;
     if sampling.seeds == 0 || sampling.seeds > 10_000 {
         return Err(Error::InvalidParameter {
             name: "seeds",

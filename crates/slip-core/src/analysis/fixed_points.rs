@@ -85,13 +85,18 @@ pub fn fixed_points<S: Spring + Clone>(
     n: usize,
     exec: &Executor,
 ) -> Result<Vec<FixedPoint>, Error> {
-    check_search(hopper, v, n)?;
+    check_search(hopper, v, model, n)?;
     let map = PointMass::new(hopper, v, model);
     bracketed_roots(&map, hopper.params().beta, n, 1, exec)
 }
 
-/// The speed, grid and hopper of a point-mass search checked.
-fn check_search<S: Spring>(hopper: &Hopper<S>, v: f64, n: usize) -> Result<(), Error> {
+/// The speed, integrator, grid and hopper of a point-mass search checked.
+fn check_search<S: Spring>(
+    hopper: &Hopper<S>,
+    v: f64,
+    model: &Model,
+    n: usize,
+) -> Result<(), Error> {
     if v.is_nan() {
         return Err(Error::InvalidParameter {
             name: "v",
@@ -100,6 +105,7 @@ fn check_search<S: Spring>(hopper: &Hopper<S>, v: f64, n: usize) -> Result<(), E
         });
     }
     crate::maps::evaluate::check_speeds(hopper.params().m, &[v])?;
+    model.check()?;
     if n < 16 {
         return Err(Error::InvalidParameter {
             name: "grid",
@@ -367,7 +373,7 @@ pub fn periodic_orbits<S: Spring + Clone>(
 ) -> Result<Vec<PeriodicOrbit>, Error> {
     check_period("period", period)?;
     let n = n.saturating_mul(period);
-    check_search(hopper, v, n)?;
+    check_search(hopper, v, model, n)?;
     let map = PointMass::new(hopper, v, model);
     let roots = bracketed_roots(&map, hopper.params().beta, n, period, exec)?;
     let mut orbits: Vec<PeriodicOrbit> = Vec::new();
@@ -474,6 +480,7 @@ pub fn gap_onset_speed<S: Spring + Clone>(
             range: "an integer in [16, 10000000]",
         });
     }
+    model.check()?;
     lowest_speed(v_lo, v_hi, scan, exec, &|v| {
         Ok(least_margin(hopper, v, model, grid, exec)? < 0.0)
     })

@@ -165,7 +165,17 @@ pub fn exponents<S: Spring + Clone>(
     starts::check_tolerance("tol", rule.tol)?;
     let pitching = "Lyapunov exponents of the pitching map (d > 0) are not available";
     let one = |i: usize| exponent(hopper, v[i], delta0[i], model, rule, exec.control());
-    starts::each(hopper, v, delta0, pitching, exec, chunk(model), &one, out)
+    starts::each(
+        hopper,
+        model,
+        v,
+        delta0,
+        pitching,
+        exec,
+        chunk(model),
+        &one,
+        out,
+    )
 }
 
 #[cfg(test)]

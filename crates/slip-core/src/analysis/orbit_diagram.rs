@@ -131,6 +131,7 @@ pub fn orbits<S: Spring + Clone>(
     }
     crate::analysis::starts::check_starts(
         hopper,
+        model,
         v,
         delta0,
         "orbit diagrams of the pitching map (d > 0) are not available",

@@ -31,7 +31,7 @@
 //! the iteration would otherwise end up (the map is then near the identity in pitch).
 
 use crate::analysis::fixed_points::{self, Model};
-use crate::analysis::pitch_symmetric::{Scan, Scanned, Window, symmetric_starts};
+use crate::analysis::pitch_symmetric::{Scan, Scanned, Window, scan_rows, symmetric_starts};
 use crate::base::batch::Executor;
 use crate::base::control::Control;
 use crate::base::error::Error;
@@ -175,7 +175,7 @@ pub fn starts<S: Spring + Clone>(
     search: &Search,
     exec: &Executor,
 ) -> Result<Vec<[f64; 3]>, Error> {
-    check(hopper, level, period, &search.guesses)?;
+    check(hopper, level, period, opts, &search.guesses)?;
     if let Some(scan) = &search.scan {
         crate::analysis::pitch_symmetric::check_scan(scan)?;
     }
@@ -240,6 +240,7 @@ fn check<S: Spring>(
     hopper: &Hopper<S>,
     level: Level,
     period: usize,
+    opts: &StanceOptions,
     starts: &[[f64; 3]],
 ) -> Result<(), Error> {
     let p = hopper.params();
@@ -259,6 +260,7 @@ fn check<S: Spring>(
             range: "finite and > 0",
         });
     }
+    crate::maps::evaluate::check_stance_options(opts)?;
     fixed_points::check_period("period", period)?;
     if let Some(bad) = starts.iter().flatten().find(|g| !g.is_finite()) {
         return Err(Error::InvalidParameter {
@@ -298,19 +300,85 @@ pub fn pitch_gaits<S: Spring + Clone>(
     search: &Search,
     exec: &Executor,
 ) -> Result<Gaits, Error> {
-    let (mut all, window) = match search.scan {
-        Some(scan) if period == 1 => {
-            check(hopper, level, period, &search.guesses)?;
-            let Scanned { starts, window } =
-                symmetric_starts(hopper, level, opts, &scan, &exec.quiet())?;
-            (starts, Some(window))
-        }
-        _ => (Vec::new(), None),
-    };
-    let scanned = all.len();
-    all.extend(starts(hopper, level, period, opts, search, &exec.quiet())?);
-    let found = sourced_orbits_from(hopper, level, period, opts, &all, scanned, exec)?;
-    Ok(certify(hopper, window, found))
+    let mut phases = Phases::new(hopper, level, period, opts, search, &exec.quiet())?;
+    phases.scan(&exec.quiet())?;
+    phases.solve(exec)
+}
+
+/// A gait search in its phases, for a caller that watches each with its own progress: the
+/// multi-start's starts ([`Phases::new`]), the symmetric scan ([`Phases::scan`], period 1
+/// with a scan), and the solving of every start ([`Phases::solve`]).
+pub struct Phases<'a, S: Spring + Clone> {
+    hopper: &'a Hopper<S>,
+    level: Level,
+    period: usize,
+    opts: &'a StanceOptions,
+    scan: Option<Scan>,
+    starts: Vec<[f64; 3]>,
+    /// The first `scanned` starts are the scan's.
+    scanned: usize,
+    window: Option<Window>,
+}
+
+impl<'a, S: Spring + Clone> Phases<'a, S> {
+    /// The search checked, and the multi-start's starts.
+    pub fn new(
+        hopper: &'a Hopper<S>,
+        level: Level,
+        period: usize,
+        opts: &'a StanceOptions,
+        search: &Search,
+        exec: &Executor,
+    ) -> Result<Self, Error> {
+        Ok(Self {
+            starts: starts(hopper, level, period, opts, search, exec)?,
+            hopper,
+            level,
+            period,
+            opts,
+            scan: search.scan.filter(|_| period == 1),
+            scanned: 0,
+            window: None,
+        })
+    }
+
+    /// The rows the symmetric scan records as its progress, `None` without a scan.
+    pub fn scan_rows(&self) -> Option<usize> {
+        self.scan.map(|scan| scan_rows(self.level, &scan))
+    }
+
+    /// The symmetric scan's starts, put before the others (a gait they reach is the scan's).
+    pub fn scan(&mut self, exec: &Executor) -> Result<(), Error> {
+        let Some(scan) = self.scan else {
+            return Ok(());
+        };
+        let Scanned { mut starts, window } =
+            symmetric_starts(self.hopper, self.level, self.opts, &scan, exec)?;
+        self.scanned = starts.len();
+        starts.append(&mut self.starts);
+        self.starts = starts;
+        self.window = Some(window);
+        Ok(())
+    }
+
+    /// The starts to solve.
+    pub fn starts(&self) -> usize {
+        self.starts.len()
+    }
+
+    /// Every start solved (the progress recorded is the starts done), and the gaits certified.
+    pub fn solve(self, exec: &Executor) -> Result<Gaits, Error> {
+        let found = sourced_orbits_from(
+            self.hopper,
+            self.level,
+            self.period,
+            self.opts,
+            &self.starts,
+            self.scanned,
+            exec,
+        )?;
+        Ok(certify(self.hopper, self.window, found))
+    }
 }
 
 /// The gaits of `found` with their certificates from the scan's `window`.
@@ -361,7 +429,7 @@ pub fn sourced_orbits_from<S: Spring + Clone>(
     scanned: usize,
     exec: &Executor,
 ) -> Result<Vec<(PitchOrbit, Source)>, Error> {
-    check(hopper, level, period, starts)?;
+    check(hopper, level, period, opts, starts)?;
     let mut solved: Vec<Option<PitchOrbit>> = Vec::with_capacity(starts.len());
     let one = |s: &[f64; 3]| {
         solve(

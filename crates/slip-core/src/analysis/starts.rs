@@ -5,17 +5,21 @@
 use crate::base::batch::Executor;
 use crate::base::error::Error;
 use crate::maps::evaluate::{check_angles, check_speeds};
+use crate::maps::point_mass::Model;
 use crate::model::hopper::Hopper;
 use crate::model::spring::Spring;
 
-/// The starts checked: speeds and angles valid, and a point mass (d = 0), else the error
+/// The starts checked: the integrator's options, speeds and angles valid, and a point mass
+/// (d = 0), else the error
 /// `pitching` (the analysis's own words for a pitching hopper).
 pub(crate) fn check_starts<S: Spring>(
     hopper: &Hopper<S>,
+    model: &Model,
     v: &[f64],
     delta0: &[f64],
     pitching: &'static str,
 ) -> Result<(), Error> {
+    model.check()?;
     check_speeds(hopper.params().m, v)?;
     check_angles(delta0)?;
     if hopper.params().d != 0.0 {
@@ -51,6 +55,7 @@ pub(crate) fn check_tolerance(name: &'static str, value: f64) -> Result<(), Erro
 #[allow(clippy::too_many_arguments)]
 pub(crate) fn each<S: Spring, T: Copy + Send + Default, F: Fn(usize) -> T + Sync>(
     hopper: &Hopper<S>,
+    model: &Model,
     v: &[f64],
     delta0: &[f64],
     pitching: &'static str,
@@ -59,7 +64,7 @@ pub(crate) fn each<S: Spring, T: Copy + Send + Default, F: Fn(usize) -> T + Sync
     one: &F,
     out: &mut [T],
 ) -> Result<(), Error> {
-    check_starts(hopper, v, delta0, pitching)?;
+    check_starts(hopper, model, v, delta0, pitching)?;
     exec.map_chunked(out.len(), chunk, one, |start, recs: &[T]| {
         out[start..start + recs.len()].copy_from_slice(recs)
     })

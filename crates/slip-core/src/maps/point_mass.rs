@@ -2,6 +2,7 @@
 //! speed v̄ (N = 1): the gravity-free map (2.20) and the exact map with gravity in stance (2.6).
 //! Both have the touchdown range (0, β) as their domain and the gap (2.26) as a capability.
 
+use crate::base::error::Error;
 use crate::base::status::Status;
 use crate::maps::gravity_free;
 use crate::maps::return_map::{Jacobian, Linearised, ReturnMap, State};
@@ -32,6 +33,16 @@ pub struct PointMass<'a, S: Spring + Clone> {
     pub v: f64,
     /// Which map.
     pub model: Model,
+}
+
+impl Model {
+    /// The integrator's options checked, for the exact map: analyses check them on entry.
+    pub fn check(&self) -> Result<(), Error> {
+        match self {
+            Model::GravityFree => Ok(()),
+            Model::Gravity(opts) => crate::maps::evaluate::check_stance_options(opts),
+        }
+    }
 }
 
 impl<'a, S: Spring + Clone> PointMass<'a, S> {
