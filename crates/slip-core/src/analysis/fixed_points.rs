@@ -620,4 +620,28 @@ mod tests {
         let fps = fixed_points(&fig7(), 1.75, &Model::GravityFree, DEFAULT_GRID, &exec()).unwrap();
         assert!(fps.is_empty(), "{fps:?}");
     }
+
+    #[test]
+    fn an_integrator_out_of_range_is_refused_on_entry() {
+        let mut opts = crate::model::hybrid::StanceOptions::default();
+        opts.tol.rtol = 2.0;
+        let r = fixed_points(&fig7(), 5.0, &Model::Gravity(opts), DEFAULT_GRID, &exec());
+        assert!(
+            matches!(r, Err(Error::InvalidParameter { name: "rtol", .. })),
+            "{r:?}"
+        );
+        opts.tol.rtol = 1e-10;
+        opts.limits.max_steps = 0;
+        let r = gap_onset_speed(&fig7(), &Model::Gravity(opts), 1.0, 5.0, 8, 64, &exec());
+        assert!(
+            matches!(
+                r,
+                Err(Error::InvalidParameter {
+                    name: "max_steps",
+                    ..
+                })
+            ),
+            "{r:?}"
+        );
+    }
 }
