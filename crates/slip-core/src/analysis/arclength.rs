@@ -254,19 +254,9 @@ fn null_vector<const N: usize>(a: &Jacobian<N>, b: &State<N>) -> Option<Point<N>
             if col < N { a[(r, col)] } else { b[r] }
         }))
     };
-    let mut y = State::<N>::zeros();
-    for j in 0..N {
-        y[j] = if j.is_multiple_of(2) {
-            minor(j)
-        } else {
-            -minor(j)
-        };
-    }
-    let q = if N.is_multiple_of(2) {
-        minor(N)
-    } else {
-        -minor(N)
-    };
+    let sign = |j: usize| if j.is_multiple_of(2) { 1.0 } else { -1.0 };
+    let y = State::<N>::from_fn(|j, _| sign(j) * minor(j));
+    let q = sign(N) * minor(N);
     let t = Point { y, q };
     let n = t.dot(&t).sqrt();
     (n > 0.0 && n.is_finite()).then(|| Point {
@@ -314,48 +304,23 @@ fn bordered<const N: usize>(
     })
 }
 
-/// A located bifurcation: which test vanished, and the node there.
-pub(crate) struct Special<const N: usize, L> {
-    pub(crate) test: Kind,
-    pub(crate) at: Node<N, L>,
-}
-
-impl<const N: usize, L> Traced<N, L> {
-    /// The branch in the public types, each node made a point by `point`.
-    pub(crate) fn public<P>(&self, point: impl Fn(&Node<N, L>) -> P) -> Branch<P> {
-        let end = |e: &TracedEnd<N>| BranchEnd {
-            why: e.why,
-            p: e.p,
-            delta: e.x[0],
-        };
+impl<N> Branch<N> {
+    /// The branch with each point made another by `point` (the engine's nodes into the public
+    /// points).
+    pub(crate) fn public<P>(&self, point: impl Fn(&N) -> P) -> Branch<P> {
         Branch {
-            points: self.nodes.iter().map(&point).collect(),
+            points: self.points.iter().map(&point).collect(),
             special: self
                 .special
                 .iter()
                 .map(|s| SpecialPoint {
-                    kind: s.test,
+                    kind: s.kind,
                     at: point(&s.at),
                 })
                 .collect(),
-            ends: [end(&self.ends[0]), end(&self.ends[1])],
+            ends: self.ends,
         }
     }
-}
-
-/// A traced branch, in branch order, with its ends.
-pub(crate) struct Traced<const N: usize, L> {
-    pub(crate) nodes: Vec<Node<N, L>>,
-    pub(crate) special: Vec<Special<N, L>>,
-    pub(crate) ends: [TracedEnd<N>; 2],
-}
-
-/// One end: why, the parameter there, and the state there.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub(crate) struct TracedEnd<const N: usize> {
-    pub(crate) why: End,
-    pub(crate) p: f64,
-    pub(crate) x: State<N>,
 }
 
 /// One continuation problem: a family over [lo, hi], in the scale w.
@@ -372,7 +337,7 @@ type Lin<'a, F, const N: usize> = <<F as Family<N>>::Map<'a> as ReturnMap<N>>::L
 /// A node of a family's branch.
 type At<'a, F, const N: usize> = Node<N, Lin<'a, F, N>>;
 /// One direction of a branch: its nodes, its bifurcations and why it ended.
-type Half<'a, F, const N: usize> = (Vec<At<'a, F, N>>, Vec<Special<N, Lin<'a, F, N>>>, End);
+type Half<'a, F, const N: usize> = (Vec<At<'a, F, N>>, Vec<SpecialPoint<At<'a, F, N>>>, End);
 
 impl<'a, F: Family<N>, const N: usize> Problem<'a, F, N> {
     pub(crate) fn p(&self, q: f64) -> f64 {
@@ -530,7 +495,7 @@ impl<'a, F: Family<N>, const N: usize> Problem<'a, F, N> {
         t: &Point<N>,
         b: &At<'a, F, N>,
         tb: &Point<N>,
-        special: &mut Vec<Special<N, Lin<'a, F, N>>>,
+        special: &mut Vec<SpecialPoint<At<'a, F, N>>>,
     ) {
         let h = t.dot(&b.u.minus(&a.u));
         // Where the map's coordinates are its level's, a multiplier 1 is a fold: the branch
@@ -554,7 +519,7 @@ impl<'a, F: Family<N>, const N: usize> Problem<'a, F, N> {
             if test == Kind::Torus && !complex_pair_on_circle(&n.multipliers()) {
                 continue;
             }
-            special.push(Special { test, at: n });
+            special.push(SpecialPoint { kind: test, at: n });
         }
     }
 
@@ -648,13 +613,13 @@ impl<'a, F: Family<N>, const N: usize> Problem<'a, F, N> {
     /// branch leaving it there; where the map's derivative diverges towards the edge and the
     /// steps crawl, the branch's limit is the parameter value where the map at the edge
     /// becomes undefined, located by bisection from the last point outwards.
-    fn finish(&self, nodes: &[At<'a, F, N>], end: End) -> TracedEnd<N> {
+    fn finish(&self, nodes: &[At<'a, F, N>], end: End) -> BranchEnd {
         let last = &nodes[nodes.len() - 1];
         let x_last = self.x(&last.u.y);
-        let plain = TracedEnd {
+        let plain = BranchEnd {
             why: end,
             p: self.p(last.u.q),
-            x: x_last,
+            delta: x_last[0],
         };
         if !matches!(
             end,
@@ -665,7 +630,7 @@ impl<'a, F: Family<N>, const N: usize> Problem<'a, F, N> {
         let edge = match self.family.boundary(&x_last, self.p(last.u.q)) {
             Boundary::None => return plain,
             Boundary::Reached => {
-                return TracedEnd {
+                return BranchEnd {
                     why: End::TouchdownRange,
                     ..plain
                 };
@@ -704,10 +669,10 @@ impl<'a, F: Family<N>, const N: usize> Problem<'a, F, N> {
                 b = mid;
             }
         }
-        TracedEnd {
+        BranchEnd {
             why: End::TouchdownRange,
             p: self.p(a),
-            x: edge,
+            delta: edge[0],
         }
     }
 
@@ -716,7 +681,7 @@ impl<'a, F: Family<N>, const N: usize> Problem<'a, F, N> {
         &self,
         seed: &At<'a, F, N>,
         settings: &Settings,
-    ) -> Result<Traced<N, Lin<'a, F, N>>, Error> {
+    ) -> Result<Branch<At<'a, F, N>>, Error> {
         let mut half = *settings;
         half.max_points = settings.max_points.div_ceil(2).max(2);
         let (back, back_special, back_end) = self.trace(seed, -1.0, &half)?;
@@ -726,8 +691,8 @@ impl<'a, F: Family<N>, const N: usize> Problem<'a, F, N> {
         nodes.extend(fwd.into_iter().skip(1));
         let mut special: Vec<_> = back_special.into_iter().rev().collect();
         special.extend(fwd_special);
-        Ok(Traced {
-            nodes,
+        Ok(Branch {
+            points: nodes,
             special,
             ends,
         })
@@ -857,7 +822,7 @@ mod tests {
         traced
             .special
             .iter()
-            .map(|s| (s.test, e.at(&s.at).0))
+            .map(|s| (s.kind, e.at(&s.at).0))
             .collect()
     }
 
