@@ -2,7 +2,7 @@
 
 Run from the repository root after installing slipfast (``pip install .``)::
 
-    python benches/bench_custom_law.py [--repeats 7] [--markdown] [--quick]
+    python benches/bench_custom_law.py [--repeats 7] [--markdown] [--quick] [--json PATH]
 
 Two hoppers, each with the same potential given three ways:
 
@@ -19,7 +19,9 @@ touchdown range, on one thread and on all: ``sweep_angle``, ``return_map`` with 
 stance and with gravity in stance (the exact map at its default tolerances), each also with
 ``derivative=True``. In every repeat the three laws run one after the other, so machine noise
 hits them alike; each number is the median of ``--repeats``. The ratio columns are the custom
-law's time per evaluation over the built-in one's (larger is slower).
+law's time per evaluation over the built-in one's (larger is slower). ``--json PATH`` also writes
+the times per evaluation in seconds by name (see ``bench_json.py``), also when the agreement
+check below fails.
 
 Before timing, the custom laws' results are compared with the built-in law's on the same points
 (the first ``--callable-points`` for the callable law): the largest absolute difference of every
@@ -45,6 +47,7 @@ from typing import Any
 import numpy as np
 
 import slipfast
+from bench_json import Results
 
 M, BETA, G = 1.0, 1.25, 9.81
 K, ETA0_LINEAR = 100.0, 1.5
@@ -218,6 +221,7 @@ def main() -> int:
         default=1e-6,
         help="largest accepted |custom − built-in| / (1 + |built-in|), default 1e-6",
     )
+    parser.add_argument("--json", metavar="PATH", help="also write the times to PATH as JSON")
     args = parser.parse_args()
     quick = args.quick
     repeats = args.repeats or (3 if quick else 7)
@@ -230,6 +234,7 @@ def main() -> int:
     laws = make_laws()
     rng = np.random.default_rng(2026)
     time_rows: list[tuple[str, ...]] = []
+    out = Results()
     agree_rows: list[tuple[str, ...]] = []
     failed = False
     t_start = time.perf_counter()
@@ -273,6 +278,8 @@ def main() -> int:
                 t_b, t_f, t_c = median_times(fns, repeats)
                 e_b, e_f, e_c = t_b / n, t_f / n, t_c / nc
                 where = "1 thread" if threads == 1 else f"all threads ({n_cpu})"
+                for how, e in (("built-in", e_b), ("formula", e_f), ("callable", e_c)):
+                    out.add(f"{law.name}: {bench.label}, {where}, {how}, per eval", e)
                 time_rows.append((
                     f"{law.name}: {bench.label}, {where}",
                     fmt_time(e_b),
@@ -301,6 +308,7 @@ def main() -> int:
     header = ("benchmark", "points", "formula max abs diff", "formula mismatches",
               "callable points", "callable max abs diff", "callable mismatches")  # fmt: skip
     print_table(header, agree_rows, args.markdown)
+    out.write(args.json)
     if failed:
         print(
             f"\nFAILED: a custom law differs from the built-in one by more than "

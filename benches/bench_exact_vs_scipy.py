@@ -2,7 +2,7 @@
 
 Run from the repository root after installing slipfast (``pip install .``)::
 
-    python benches/bench_exact_vs_scipy.py [--repeats 7] [--markdown]
+    python benches/bench_exact_vs_scipy.py [--repeats 7] [--markdown] [--json PATH]
 
 Two maps, each on a set of touchdown states:
 
@@ -16,6 +16,7 @@ brackets) against the SciPy DOP853 references of ``tests/reference`` at rtol 1e-
 evaluations and time per map (one thread, a batch of the points, median of ``--repeats``) at several
 tolerances and both methods; and a plain ``solve_ivp(method="RK45")`` map at rtol = atol = 1e-8
 (terminal directional events, flight in closed form or by brentq), timed in the same process.
+``--json PATH`` also writes the times per map in seconds by name (see ``bench_json.py``).
 """
 
 from __future__ import annotations
@@ -35,6 +36,7 @@ from scipy.optimize import brentq
 sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "tests"))
 
 import slipfast
+from bench_json import Results
 from reference import scipy_gravity, scipy_pitch
 
 K, M, ETA0, BETA, G = 100.0, 1.0, 1.5, 1.0, 9.81
@@ -122,8 +124,10 @@ def main() -> int:
     parser.add_argument("--repeats", type=int, default=7)
     parser.add_argument("--batch", type=int, default=2000, help="slipfast maps per timing")
     parser.add_argument("--markdown", action="store_true")
+    parser.add_argument("--json", metavar="PATH", help="also write the times to PATH as JSON")
     args = parser.parse_args()
     rows: list[tuple[str, ...]] = []
+    timings = Results()
 
     # d = 0 -------------------------------------------------------------------------------
     point = slipfast.Hopper(slipfast.LinearSpring(K), m=M, eta0=ETA0, beta=BETA, g=G)
@@ -150,6 +154,7 @@ def main() -> int:
     rk_time_per = median_time(lambda: [rk45_point_mass(8.0, float(d), 1e-8) for d in deltas],
                               args.repeats) / deltas.size  # fmt: skip
     rk_time.append(rk_time_per)
+    timings.add("d = 0 SciPy RK45 1e-8, per map", rk_time_per, reference=True)
     rows.append(("d = 0", "SciPy RK45", "1e-8", f"{rk_err:.1e}", f"{np.mean(rk_nfev):.0f}",
                  f"{rk_time_per * 1e6:.0f} µs", "1×"))  # fmt: skip
     for method in ("dop853", "dopri5"):
@@ -158,10 +163,12 @@ def main() -> int:
             res = ours(tol, method)
             err = float(np.max(np.abs(res.delta[: deltas.size] - ref)))
             t = median_time(lambda m=method, tl=tol: ours(tl, m), args.repeats) / v_big.size
+            timings.add(f"d = 0 slipfast {method} {tol:g}, per map", t)
             rows.append(("d = 0", f"slipfast {method}", f"{tol:g}", f"{err:.1e}",
                          f"{np.mean(res.evaluations):.0f}", f"{t * 1e6:.2f} µs",
                          f"{rk_time_per / t:.0f}×"))  # fmt: skip
     t = median_time(lambda: ours(1e-8, "dop853", deriv=True), args.repeats) / v_big.size
+    timings.add("d = 0 slipfast dop853 + Jacobian 1e-8, per map", t)
     rows.append(("d = 0", "slipfast dop853 + Jacobian", "1e-8", "", "", f"{t * 1e6:.2f} µs",
                  f"{rk_time_per / t:.0f}×"))  # fmt: skip
 
@@ -187,6 +194,7 @@ def main() -> int:
         nf.append(nfev)
     rk_p = median_time(lambda: [rk45_pitch(tuple(float(s[i]) for s in states), 1e-8)
                                 for i in range(n)], args.repeats) / n  # fmt: skip
+    timings.add("d > 0 SciPy RK45 1e-8, per map", rk_p, reference=True)
     rows.append(("d > 0", "SciPy RK45", "1e-8", f"{rk_err:.1e} ({rk_derr:.1e})",
                  f"{np.mean(nf):.0f}", f"{rk_p * 1e6:.0f} µs", "1×"))  # fmt: skip
     reps = args.batch // n + 1
@@ -200,10 +208,12 @@ def main() -> int:
             derr = float(np.max(np.abs(got[:, 0] - pref_a[:, 0])))
             t = median_time(lambda m=method, tl=tol: ours(tl, m, pitch, big), args.repeats)
             t /= big[0].size
+            timings.add(f"d > 0 slipfast {method} {tol:g}, per map", t)
             rows.append(("d > 0", f"slipfast {method}", f"{tol:g}", f"{err:.1e} ({derr:.1e})",
                          f"{np.mean(res.evaluations):.0f}", f"{t * 1e6:.2f} µs",
                          f"{rk_p / t:.0f}×"))  # fmt: skip
     t = median_time(lambda: ours(1e-8, "dop853", pitch, big, True), args.repeats) / big[0].size
+    timings.add("d > 0 slipfast dop853 + Jacobian 1e-8, per map", t)
     rows.append(("d > 0", "slipfast dop853 + Jacobian", "1e-8", "", "", f"{t * 1e6:.2f} µs",
                  f"{rk_p / t:.0f}×"))  # fmt: skip
 
@@ -219,6 +229,7 @@ def main() -> int:
         print("  ".join(h.ljust(w) for h, w in zip(header, widths, strict=True)))
         for r in rows:
             print("  ".join(c.ljust(w) for c, w in zip(r, widths, strict=True)))
+    timings.write(args.json)
     return 0
 
 

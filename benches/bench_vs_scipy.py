@@ -2,12 +2,13 @@
 
 Run from the repository root after installing slipfast (``pip install .``)::
 
-    python benches/bench_vs_scipy.py [--repeats 7] [--markdown]
+    python benches/bench_vs_scipy.py [--repeats 7] [--markdown] [--json PATH]
 
 Both implementations evaluate the same random points of the gravity-free map (Figure 7's
 hopper: k = 100, m = 1, η0 = 1.5, β = 1.25). Each timing is the median of ``--repeats`` runs;
 the ratio column is SciPy's time per evaluation over slipfast's, measured side by side so that
-machine noise affects both alike.
+machine noise affects both alike. ``--json PATH`` also writes the times per evaluation in seconds
+by name (see ``bench_json.py``).
 """
 
 from __future__ import annotations
@@ -25,6 +26,7 @@ import numpy as np
 sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "tests"))
 
 import slipfast
+from bench_json import Results
 from reference import scipy_map
 
 K, M, ETA0, BETA, G = 100.0, 1.0, 1.5, 1.25, 9.81
@@ -44,6 +46,7 @@ def main() -> int:
     parser.add_argument("--repeats", type=int, default=7)
     parser.add_argument("--ref-points", type=int, default=400, help="points for SciPy")
     parser.add_argument("--markdown", action="store_true", help="print a Markdown table")
+    parser.add_argument("--json", metavar="PATH", help="also write the times to PATH as JSON")
     args = parser.parse_args()
 
     hopper = slipfast.Hopper(slipfast.LinearSpring(K), m=M, eta0=ETA0, beta=BETA, g=G)
@@ -108,6 +111,12 @@ def main() -> int:
         print(f"\n{'benchmark':52} {'SciPy/eval':>12} {'slipfast/eval':>14} {'ratio':>9}")
         for name, r, o, q in rows:
             print(f"{name:52} {r * 1e6:10.1f}µs {o * 1e9:12.0f}ns {q:8,.0f}×")
+    out = Results()
+    out.add("SciPy reference sweep_angle, per eval", t_ref_sweep / n_ref, reference=True)
+    out.add("SciPy reference return_map, per eval", t_ref_map / n_ref, reference=True)
+    for name, _, o, _ in rows:
+        out.add(f"{name}, per eval", o)
+    out.write(args.json)
     return 0
 
 
