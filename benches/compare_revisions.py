@@ -17,13 +17,13 @@ What it does
    (``SCRATCH/<sha>/target``): ``maturin build --release``, the wheel's ``_core.abi3.so``
    unpacked into ``src/python/slipfast/`` (the Python side runs with
    ``PYTHONPATH=SCRATCH/<sha>/src/python``, so the revisions may differ in Rust and in Python),
-   and ``cargo bench --no-run`` of the criterion crate in ``benches/``. The two revisions build
-   at the same time (the release profile's fat LTO links on one core). Without ``--after`` the
-   after side is the working tree, tracked changes and untracked files that are not ignored, as
-   a snapshot commit (``git commit-tree`` with a temporary index: neither the index, the
-   branch nor the files are touched); a clean working tree is just ``HEAD``. A worktree already
-   prepared at the same commit is reused, and cargo then rebuilds nothing, so a second run on
-   the same revisions skips the build time.
+   and ``cargo bench --benches --no-run`` of the criterion crate in ``benches/``. The two
+   revisions build at the same time (the release profile's fat LTO links on one core). Without
+   ``--after`` the after side is the working tree, tracked changes and untracked files that are
+   not ignored, as a snapshot commit (``git commit-tree`` with a temporary index: neither the
+   index, the branch nor the files are touched); a clean working tree is just ``HEAD``. A
+   worktree already prepared at the same commit is reused, and cargo then rebuilds nothing, so
+   a second run on the same revisions skips the build time.
 2. **Criterion**, ``--rounds`` times: every benchmark of every bench target (``--list`` of the
    executables ``cargo bench`` built) runs alone, ``--bench --exact ID`` with
    ``--warm-up-time``, ``--measurement-time``, ``--nresamples`` and ``--noplot``, before's and
@@ -65,8 +65,11 @@ Flags
 ``--criterion-filter RE`` only the criterion benchmarks whose id matches (``re.search``).
 ``--python-bench NAME`` only these scripts (repeatable; default the four above).
 ``--python-args NAME=ARGS`` the arguments of one script instead of its default (repeatable);
-                        defaults: ``--repeats 3`` for the first three, ``--quick`` for
-                        ``bench_custom_law.py``.
+                        defaults: ``bench_analysis.py --quick --repeats 3`` (without the
+                        Lyapunov sweep with gravity in stance, 30–55 s a run: add it back with
+                        ``--python-args 'bench_analysis.py=--repeats 3'``),
+                        ``bench_vs_scipy.py`` and ``bench_exact_vs_scipy.py`` ``--repeats 3``,
+                        ``bench_custom_law.py --quick``.
 ``--scripts newest|own`` which copy of each Python script runs (above).
 ``--skip-criterion``, ``--skip-python``  leave that half out.
 ``--python PATH``       the Python for maturin and the scripts (default this one).
@@ -76,11 +79,13 @@ Flags
 
 Time
 ----
-On the project's 2-core machine, a default run (``--rounds 3``) takes about 20–25 min from
-nothing: 7–8 min to build both revisions (in parallel; about 6 min for one alone), then per
-round about 1.5 min of criterion (49 benchmarks) and 1 min of Python per revision. A rerun on
-the same revisions reuses the builds. ``--rounds 1`` with ``--measurement-time 0.3
---warm-up-time 0.1`` checks that everything runs.
+On the project's 2-core machine a default run (``--rounds 3``) measures for about 14 min: per
+round about 3 min of criterion (49 benchmarks, two runs of about 1.8 s each) and 1.7 min of
+Python for the two revisions. Before that come the builds: about 6 min for one revision on a
+quiet machine, 8–12 min for the two side by side (19 min while others were building), so
+22–26 min in all from nothing; a rerun of the same revisions reuses the builds. The Lyapunov
+sweep with gravity adds 3–5 min. ``--rounds 1 --warm-up-time 0.1 --measurement-time 0.3``
+checks that everything runs.
 """
 
 from __future__ import annotations
@@ -108,7 +113,9 @@ from typing import Any
 HERE = Path(__file__).resolve().parent
 
 PYTHON_BENCHES: dict[str, list[str]] = {
-    "bench_analysis.py": ["--repeats", "3"],
+    # --quick leaves out the Lyapunov sweep with gravity in stance: 30-55 s a run, more than
+    # all the rest of the Python side together (--python-args 'bench_analysis.py=--repeats 3').
+    "bench_analysis.py": ["--quick", "--repeats", "3"],
     "bench_vs_scipy.py": ["--repeats", "3"],
     "bench_exact_vs_scipy.py": ["--repeats", "3"],
     "bench_custom_law.py": ["--quick"],
@@ -137,7 +144,8 @@ def fmt_seconds(s: float | None) -> str:
     for scale, unit in ((1.0, "s"), (1e-3, "ms"), (1e-6, "µs"), (1e-9, "ns")):
         if s >= scale or unit == "ns":
             x = s / scale
-            return f"{x:.3g} {unit}" if x < 1000 else f"{x:.0f} {unit}"
+            text = f"{x:.3g}"
+            return f"{text if 'e' not in text else f'{x:.0f}'} {unit}"
     raise AssertionError
 
 
@@ -239,7 +247,8 @@ def prepare_worktree(repo: Path, rev: Revision) -> None:
     src = rev.src
     if src.exists():
         try:
-            at = git(src, "rev-parse", "HEAD")
+            top = Path(git(src, "rev-parse", "--show-toplevel")).resolve()
+            at = git(src, "rev-parse", "HEAD") if top == src.resolve() else ""
             dirty = git(src, "status", "--porcelain", "--untracked-files=no")
         except subprocess.CalledProcessError:
             at, dirty = "", "?"
@@ -274,7 +283,7 @@ def build(rev: Revision, python: str, maturin: list[str], log_path: Path) -> Non
         if len(names) != 1:
             raise RuntimeError(f"{whl} holds {names or 'no'} slipfast/_core*.so")
         (pkg / Path(names[0]).name).write_bytes(z.read(names[0]))
-    cmd = ["cargo", "bench", "--manifest-path", "benches/Cargo.toml", "--no-run"]
+    cmd = ["cargo", "bench", "--manifest-path", "benches/Cargo.toml", "--benches", "--no-run"]
     cmd.append("--message-format=json-render-diagnostics")
     proc = run_logged(cmd, log_path, rev.src, env)
     if proc.returncode != 0:
