@@ -49,7 +49,7 @@ pub fn pitch_branch(
     settings: Settings,
     options: &PyOptions,
 ) -> PyResult<PitchBranchTuple> {
-    let opts = options.checked_integrator()?;
+    let opts = options.integrator();
     let parameter = match start.parameter {
         "v" => PitchParameter::Speed,
         "energy" => PitchParameter::Energy,

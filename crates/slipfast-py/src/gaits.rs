@@ -115,7 +115,7 @@ pub fn pitch_orbits(
             }));
         }
     };
-    let opts = options.checked_integrator()?;
+    let opts = options.integrator();
     let scan = scan.map(|(deltas, turns)| Scan { deltas, turns });
     let search = Search {
         rates,

@@ -132,12 +132,6 @@ impl PyOptions {
         }
     }
 
-    /// The integrator's settings, checked: for the calls that integrate whatever the stance.
-    pub fn checked_integrator(&self) -> PyResult<&StanceOptions> {
-        check_stance_options(&self.integrator).map_err(to_py)?;
-        Ok(&self.integrator)
-    }
-
     /// The threads asked for (rayon's global pool for None).
     pub fn executor(&self) -> Executor {
         self.exec.clone()
