@@ -20,6 +20,10 @@ pub const MAX_THREADS: usize = 1024;
 /// thread counts thus leaves a bounded number of idle threads behind.
 const CACHED_THREADS: usize = 256;
 
+/// Below this many points `fill` stays on the calling thread: cheap points are not worth a
+/// trip through the pool.
+const SMALL: usize = 256;
+
 #[derive(Clone)]
 enum Threads {
     /// rayon's global pool (one thread per core).
@@ -273,7 +277,7 @@ impl Executor {
             }
         };
         // Small inputs are not worth a trip through the pool, nor is a pool of one thread.
-        if out.len() < 256 || self.threads() == 1 {
+        if out.len() < SMALL || self.threads() == 1 {
             for (i, o) in out.iter_mut().enumerate() {
                 one(i, o);
             }
@@ -285,6 +289,29 @@ impl Executor {
         self.install(|| {
             out.par_iter_mut()
                 .with_min_len(min_len)
+                .enumerate()
+                .for_each(|(i, o)| one(i, o));
+        });
+    }
+
+    /// `out[i] = f(offset + i)` for every i, each point a task of its own on the pool, however
+    /// few: for dear points (a whole orbit each), where [`Executor::fill`] would keep a small
+    /// input on one thread.
+    fn fill_spread<R: Send, F: Fn(usize) -> R + Sync>(&self, out: &mut [R], offset: usize, f: &F) {
+        let one = |i: usize, o: &mut R| {
+            if !self.stopped() {
+                *o = f(offset + i);
+            }
+        };
+        if out.len() < 2 || self.threads() == 1 {
+            for (i, o) in out.iter_mut().enumerate() {
+                one(i, o);
+            }
+            return;
+        }
+        self.install(|| {
+            out.par_iter_mut()
+                .with_max_len(1)
                 .enumerate()
                 .for_each(|(i, o)| one(i, o));
         });
@@ -306,14 +333,26 @@ impl Executor {
         F: Fn(usize) -> R + Sync,
         W: FnMut(usize, &[R]),
     {
-        let chunk = chunk.max(1);
+        // A chunk below `fill`'s threshold is the caller's sign of dear points (orbits of
+        // thousands of strides, 1 to 64 between progress records): it is widened to four
+        // points per thread and spread over the pool, which `fill` would not do for so few.
+        let dear = chunk < SMALL;
+        let chunk = if dear {
+            chunk.max(4 * self.threads()).max(1)
+        } else {
+            chunk
+        };
         let mut buf = crate::base::memory::filled(chunk.min(n), R::default())?;
         let mut start = 0;
         while start < n {
             self.check()?;
             let len = chunk.min(n - start);
             let part = &mut buf[..len];
-            self.fill(part, start, f);
+            if dear {
+                self.fill_spread(part, start, f);
+            } else {
+                self.fill(part, start, f);
+            }
             self.check()?;
             write(start, part);
             start += len;
@@ -371,6 +410,27 @@ mod tests {
         assert_eq!(r, Err(Error::Interrupted));
         assert_eq!((out[255], out[256], out[999]), (256, 0, 0));
         assert_eq!(exec.control().done(), 256);
+    }
+
+    /// Dear points (a chunk of one, as an orbit with gravity in stance per point) still run on
+    /// every thread of the pool, in the order they are written.
+    #[test]
+    fn dear_points_in_small_chunks_are_spread_over_the_pool() {
+        let exec = Executor::new(Some(2)).unwrap();
+        let seen = Mutex::new(std::collections::HashSet::new());
+        let f = |i: usize| {
+            seen.lock().unwrap().insert(std::thread::current().id());
+            std::thread::sleep(std::time::Duration::from_millis(5));
+            i * 3
+        };
+        let mut out = vec![0usize; 40];
+        exec.map_chunked(40, 1, &f, |s, v: &[usize]| {
+            out[s..s + v.len()].copy_from_slice(v)
+        })
+        .unwrap();
+        assert!(out.iter().enumerate().all(|(i, &x)| x == 3 * i));
+        assert_eq!(seen.lock().unwrap().len(), 2);
+        assert_eq!(exec.control().done(), 40);
     }
 
     #[test]
