@@ -16,6 +16,7 @@ Examples
 """
 
 from slipfast._core import __version__
+from slipfast.atlases import atlas
 from slipfast.bifurcation import (
     BifurcationDiagram,
     BifurcationPoint,
@@ -89,6 +90,7 @@ __all__ = [
     "SymmetricWindow",
     "Trajectory",
     "__version__",
+    "atlas",
     "sheet",
 ]
 

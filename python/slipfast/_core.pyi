@@ -133,6 +133,28 @@ class Hopper:
         grid: int,
         options: Options,
     ) -> tuple[list[float], list[float]]: ...
+    def atlas(
+        self,
+        v: _F64,
+        delta0: _F64,
+        grid: int,
+        n_max: int,
+        tol: float,
+        full: bool,
+        options: Options,
+        progress: Callable[[int], None] | None = None,
+    ) -> tuple[
+        npt.NDArray[np.uint32],
+        _F64,
+        _F64,
+        npt.NDArray[np.int8],
+        npt.NDArray[np.int8],
+        _F64,
+        npt.NDArray[np.uint64],
+        npt.NDArray[np.int8],
+    ]: ...
+    @staticmethod
+    def max_gaits() -> int: ...
     def basins(
         self,
         v: _F64,

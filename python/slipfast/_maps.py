@@ -16,9 +16,18 @@ import numpy as np
 import numpy.typing as npt
 
 from slipfast import _core as _ext
+from slipfast._cluster import Points, run
 from slipfast._hopper_view import HopperView
-from slipfast._options import integrator, stance_of, threads
-from slipfast._progress import progress_callback
+from slipfast._lazy import Layout, blockwise, is_lazy
+from slipfast._options import (
+    DEFAULT_ATOL,
+    DEFAULT_MAX_STEPS,
+    DEFAULT_METHOD,
+    DEFAULT_RTOL,
+    integrator,
+    stance_of,
+    threads,
+)
 from slipfast._validate import (
     broadcast_points,
     flag,
@@ -65,6 +74,7 @@ def sweep_angle(
     derivative: Any,
     n_threads: Any,
     progress: Any,
+    client: Any = None,
 ) -> FloatOrArray | tuple[FloatOrArray, FloatOrArray]:
     """Δψ(v, δ), and ∂Δψ/∂δ when ``derivative``: see :meth:`slipfast.Hopper.sweep_angle`."""
     derivative = flag("derivative", derivative)
@@ -76,10 +86,13 @@ def sweep_angle(
             x, dx = hopper._core.sweep_angle_scalar(vs, ds, derivative)
         return (x, dx) if derivative else x
     progress_flag(progress)
+    if is_lazy(v, delta):
+        return lazy_sweep_angle(hopper, v, delta, derivative, n_threads)  # type: ignore[no-any-return]
     shape, scalar, (vf, df) = broadcast_points(v=v, delta=delta)
+    opts = threads(n_threads)
     with closed_range(hopper, df):
-        values, derivs = hopper._core.sweep_angle(
-            vf, df, derivative, threads(n_threads), progress_callback(progress, vf.size)
+        values, derivs = run(
+            client, hopper, "sweep_angle", (Points(vf), Points(df), derivative), opts, progress
         )
     out = shaped(values, shape, scalar)
     if derivs is not None:
@@ -100,9 +113,8 @@ def turning_point(
     progress_flag(progress)
     shape, scalar, (vf, df) = broadcast_points(v=v, delta=delta)
     with closed_range(hopper, df):
-        values = hopper._core.turning_point(
-            vf, df, threads(n_threads), progress_callback(progress, vf.size)
-        )
+        values = run(None, hopper, "turning_point", (Points(vf), Points(df)), threads(n_threads),
+                     progress)  # fmt: skip
     return shaped(values, shape, scalar)
 
 
@@ -135,9 +147,10 @@ def stance_map(
     settings: Settings,
     n_threads: int | None,
     progress: bool | None,
+    client: Any = None,
 ) -> StanceResult:
     """The stance map: see :meth:`slipfast.Hopper.stance_map`."""
-    r = evaluate(hopper, "stance", state, stance, derivative, settings, n_threads, progress)
+    r = evaluate(hopper, "stance", state, stance, derivative, settings, n_threads, progress, client)
     return StanceResult(
         r["v_lo"], r["delta_lo"], r["sweep"], r["status"], r.get("dsweep"), r.get("t_stance")
     )
@@ -151,9 +164,10 @@ def return_map(
     settings: Settings,
     n_threads: int | None,
     progress: bool | None,
+    client: Any = None,
 ) -> MapResult:
     """The return map: see :meth:`slipfast.Hopper.return_map`."""
-    r = evaluate(hopper, "return", state, stance, derivative, settings, n_threads, progress)
+    r = evaluate(hopper, "return", state, stance, derivative, settings, n_threads, progress, client)
     return MapResult(
         r["v"],
         r["delta"],
@@ -181,6 +195,7 @@ def evaluate(
     settings: Settings,
     n_threads: int | None,
     progress: bool | None,
+    client: Any = None,
 ) -> dict[str, Any]:
     """Run one of the core's maps; scalars for scalar inputs, arrays otherwise.
 
@@ -197,14 +212,14 @@ def evaluate(
             "this hopper has d = 0"
         )
     if stance == "gravity":
-        out = _exact(hopper, stage, state, derivative, settings, n, progress)
+        out = _exact(hopper, stage, state, derivative, settings, n, progress, client)
     elif hopper.pitching:
         raise InvalidParameterError(
             "the gravity-free map of section 2.1 needs d = 0 (the hip at the centre of "
             "mass); use stance='gravity' for a pitching hopper"
         )
     else:
-        out = _gravity_free(hopper, stage, v, delta, derivative, n, progress)
+        out = _gravity_free(hopper, stage, v, delta, derivative, n, progress, client)
     if out["status"] is Status.TOUCHDOWN_OUT_OF_RANGE:  # a Status, not an array: scalar
         raise out_of_range(hopper, v, delta, theta, omega)
     return out
@@ -218,6 +233,7 @@ def _gravity_free(
     derivative: bool,
     n_threads: int | None,
     progress: bool | None,
+    client: Any,
 ) -> dict[str, Any]:
     names = ("status", "v", "delta", "v_lo", "delta_lo", "sweep")
     if is_scalar(v) and is_scalar(delta):
@@ -230,9 +246,15 @@ def _gravity_free(
             out.pop("ddelta", None)
             out.pop("dsweep", None)
         return out
+    if is_lazy(v, delta):
+        return lazy_evaluate(hopper, stage, (v, delta, None, None), "gravity-free", derivative,
+                             (DEFAULT_RTOL, DEFAULT_ATOL, DEFAULT_MAX_STEPS, DEFAULT_METHOD),
+                             n_threads)  # fmt: skip
     shape, scalar, (vf, df) = broadcast_points(v=v, delta=delta)
-    callback = progress_callback(progress, vf.size)
-    raw = hopper._core.gravity_free(stage, vf, df, derivative, threads(n_threads), callback)
+    raw = run(
+        client, hopper, "gravity_free", (stage, Points(vf), Points(df), derivative),
+        threads(n_threads), progress,
+    )  # fmt: skip
     out = {name: shaped(arr, shape, scalar) for name, arr in raw.items() if name != "status"}
     out["status"] = statuses(raw["status"], shape, scalar)
     return out
@@ -246,6 +268,7 @@ def _exact(
     settings: Settings,
     n_threads: int | None,
     progress: bool | None,
+    client: Any,
 ) -> dict[str, Any]:
     """The exact maps (stance integrated with gravity) for d = 0 and d > 0."""
     checked = integrator(*settings)
@@ -280,22 +303,18 @@ def _exact(
             dl = np.asarray(dlift, dtype=np.float64).reshape(3, dim)
             out.update(jacobian=j, ddelta=float(j[1, 1]), dsweep=float(dl[2, 1]))
         return out
+    if is_lazy(v, delta, theta, omega):
+        return lazy_evaluate(hopper, stage, state, "gravity", derivative, settings, n_threads)
     named: dict[str, Any] = {"v": v, "delta": delta}
     if pitching:
         named.update(theta=theta, omega=omega)
     shape, scalar, flat = broadcast_points(**named)
-    th_f, om_f = (flat[2], flat[3]) if pitching else (None, None)
+    th_f, om_f = (Points(flat[2]), Points(flat[3])) if pitching else (None, None)
     opts = _ext.Options("gravity", *checked, n_threads)
-    raw = hopper._core.exact(
-        stage,
-        flat[0],
-        flat[1],
-        th_f,
-        om_f,
-        derivative,
-        opts,
-        progress_callback(progress, flat[0].size),
-    )
+    raw = run(
+        client, hopper, "exact", (stage, Points(flat[0]), Points(flat[1]), th_f, om_f, derivative),
+        opts, progress,
+    )  # fmt: skip
     columns = ["v", "delta", "v_lo", "delta_lo", "sweep", "t_stance", "t_flight"]
     if pitching:
         columns += ["theta", "omega"]
@@ -345,3 +364,49 @@ def out_of_range(
         f"delta must lie in {ranges} rad {at}, where the leg is compressed and the body "
         f"swings forward over the foot; got {got}"
     )
+
+
+def lazy_evaluate(
+    hopper: HopperView,
+    stage: str,
+    state: State,
+    stance: str | None,
+    derivative: bool,
+    settings: Settings,
+    n_threads: int | None,
+) -> dict[str, Any]:
+    """:func:`evaluate` of dask arrays: its columns as dask arrays (see ``_lazy``)."""
+    given = [i for i, x in enumerate(state) if x is not None]
+
+    def at(*blocks: Any) -> State:
+        full: list[Any] = [None] * 4
+        for i, b in zip(given, blocks, strict=True):
+            full[i] = b
+        return (full[0], full[1], full[2], full[3])
+
+    # The settings checked now, on an empty batch, which also gives the columns.
+    empty = evaluate(hopper, stage, at(*(np.empty(0) for _ in given)), stance, derivative,
+                     settings, n_threads, False)  # fmt: skip
+    layout = {k: (np.shape(a)[1:], np.asarray(a).dtype) for k, a in empty.items()}
+
+    def compute(*blocks: Any) -> dict[str, Any]:
+        return evaluate(hopper, stage, at(*blocks), stance, derivative, settings, n_threads, False)
+
+    return blockwise([state[i] for i in given], compute, layout)
+
+
+def lazy_sweep_angle(
+    hopper: HopperView, v: Any, delta: Any, derivative: bool, n_threads: Any
+) -> Any:
+    """Δψ (and ∂Δψ/∂δ) of dask arrays, as dask arrays."""
+    sweep_angle(hopper, np.empty(0), np.empty(0), derivative, n_threads, False)
+
+    def compute(vb: Any, db: Any) -> dict[str, Any]:
+        r = sweep_angle(hopper, vb, db, derivative, n_threads, False)
+        return {"sweep": r[0], "dsweep": r[1]} if isinstance(r, tuple) else {"sweep": r}
+
+    layout: Layout = {"sweep": ((), np.float64)}
+    if derivative:
+        layout["dsweep"] = ((), np.float64)
+    out = blockwise([v, delta], compute, layout)
+    return (out["sweep"], out["dsweep"]) if derivative else out["sweep"]

@@ -10,9 +10,10 @@ from typing import Any
 
 import numpy as np
 
+from slipfast._cluster import Points, resolve, run
 from slipfast._hopper_view import HopperView
+from slipfast._lazy import Layout, blockwise, dask_array
 from slipfast._options import options, settings_of, stance_of
-from slipfast._progress import progress_callback
 from slipfast._validate import (
     MAX_BASIN_STRIDES,
     MAX_ITERATIONS,
@@ -42,6 +43,7 @@ def basins(
     settings: Settings,
     n_threads: Any,
     progress: Any,
+    client: Any = None,
 ) -> Basins:
     """The fate of every start: see :meth:`slipfast.Hopper.basins`.
 
@@ -56,9 +58,11 @@ def basins(
     shape, _scalar, (vf, df) = broadcast_points(v=v, delta0=delta0)
     tol_f = real_parameter("tol", tol)
     opts = options(stance, settings, n_threads)
-    period, status, strides, delta = hopper._core.basins(
-        vf, df, n_max, k_max, tol_f, opts, progress_callback(progress, vf.size, weight=100)
-    )
+    client = resolve(client)
+    period, status, strides, delta = run(
+        client, hopper, "basins", (Points(vf), Points(df), n_max, k_max, tol_f), opts,
+        progress, weight=100,
+    )  # fmt: skip
     attrs = hopper_attrs(hopper, opts.stance, settings_of(opts))
     attrs.update(n_max=int(n_max), k_max=int(k_max), tol=float(tol))
     return Basins(
@@ -76,6 +80,7 @@ def lyapunov(
     settings: Settings,
     n_threads: Any,
     progress: Any,
+    client: Any = None,
 ) -> LyapunovResult:
     """Lyapunov exponents: see :meth:`slipfast.Hopper.lyapunov`.
 
@@ -91,9 +96,11 @@ def lyapunov(
     shape, scalar, (vf, df) = broadcast_points(v=v, delta0=d0)
     tol_f = real_parameter("tol", tol)
     opts = options(stance, settings, n_threads)
-    exp, its, st = hopper._core.lyapunov(
-        vf, df, n_max, tol_f, full, opts, progress_callback(progress, vf.size, weight=1000)
-    )
+    client = resolve(client)
+    exp, its, st = run(
+        client, hopper, "lyapunov", (Points(vf), Points(df), n_max, tol_f, full), opts,
+        progress, weight=1000,
+    )  # fmt: skip
     attrs = hopper_attrs(hopper, opts.stance, settings_of(opts))
     attrs.update(n_max=int(n_max), tol=float(tol), full=int(full))
     inputs = {"v": vf.reshape(shape), "delta0": df.reshape(shape)}
@@ -114,6 +121,7 @@ def orbit_diagram(
     settings: Settings,
     n_threads: Any,
     progress: Any,
+    client: Any = None,
 ) -> OrbitDiagram:
     """The orbit diagram: see :meth:`slipfast.Hopper.orbit_diagram`.
 
@@ -131,16 +139,42 @@ def orbit_diagram(
         raise InvalidParameterError(f"v must be one-dimensional; got shape {shape}")
     product_at_most("len(v) * keep", (vf.size, n_keep), MAX_ORBIT_POINTS, ": split the speeds")
     opts = options(stance, settings, n_threads)
-    points, status = hopper._core.orbit_diagram(
-        vf,
-        df,
-        n_transient,
-        n_keep,
-        opts,
-        progress_callback(progress, vf.size, weight=n_transient + n_keep),
-    )
+    client = resolve(client)
+    points, status = run(
+        client, hopper, "orbit_diagram", (Points(vf), Points(df), n_transient, n_keep), opts,
+        progress, weight=n_transient + n_keep,
+    )  # fmt: skip
     attrs = hopper_attrs(hopper, opts.stance, settings_of(opts))
     attrs.update(transient=n_transient)
     if df.size and np.all(df == df[0]):
         attrs["delta0"] = float(df[0])
     return OrbitDiagram(vf.copy(), points.reshape(vf.size, n_keep), status, attrs)
+
+
+def lazy_lyapunov(
+    hopper: HopperView,
+    starts: tuple[Any, Any],
+    rule: tuple[Any, Any, Any],
+    stance: str | None,
+    settings: Settings,
+    n_threads: Any,
+) -> LyapunovResult:
+    """Lyapunov exponents of dask arrays: a result of dask arrays (see ``_lazy``)."""
+    v, delta0 = starts
+    d0 = 0.5 * hopper.beta if delta0 is None else delta0
+    # The settings checked now, on an empty batch, which also gives the attributes.
+    empty = lyapunov(hopper, (np.empty(0), np.empty(0)), rule, stance, settings, n_threads, False)
+
+    def compute(vb: Any, db: Any) -> dict[str, Any]:
+        r = lyapunov(hopper, (vb, db), rule, stance, settings, n_threads, False)
+        return {"exponent": r.exponent, "iterations": r.iterations, "status": r.status}
+
+    layout: Layout = {
+        "exponent": ((), np.float64),
+        "iterations": ((), np.uint64),
+        "status": ((), np.int8),
+    }
+    out = blockwise([v, d0], compute, layout)
+    da = dask_array()
+    v_b, d_b = da.broadcast_arrays(*(da.asarray(x, dtype=np.float64) for x in (v, d0)))
+    return LyapunovResult(**out, inputs={"v": v_b, "delta0": d_b}, attrs=empty.attrs)

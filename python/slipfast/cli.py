@@ -58,15 +58,16 @@ makes at most 10^6 rows.
 from __future__ import annotations
 
 import argparse
+import contextlib
 import csv
 import io
 import json
 import math
 import sys
 import tomllib
-from collections.abc import Sequence
+from collections.abc import Iterator, Sequence
 from pathlib import Path
-from typing import Any, NoReturn
+from typing import Any, NoReturn, cast
 
 import numpy as np
 
@@ -449,7 +450,9 @@ def cmd_fixed_points(h: Hopper, args: argparse.Namespace) -> Table:
 def cmd_lyapunov(h: Hopper, args: argparse.Namespace) -> Table:
     """Lyapunov rows: v, λ, K, status."""
     v = _speeds(args)
-    res = h.lyapunov(v, n_max=args.n_max, tol=args.tol, stance=args.stance, progress=False)
+    bar = _progress(args) if args.client else False
+    res = h.lyapunov(v, n_max=args.n_max, tol=args.tol, stance=args.stance, progress=bar,
+                     client=args.client)  # fmt: skip
     exp = np.atleast_1d(res.exponent)
     its = np.atleast_1d(res.iterations)
     st = np.atleast_1d(res.status)
@@ -587,6 +590,98 @@ def _examples(*lines: str) -> str:
     return "examples:\n" + "\n".join(f"  {line}" for line in lines)
 
 
+def _cluster_options(p: argparse.ArgumentParser) -> None:
+    c = p.add_argument_group("cluster (default: this machine's cores, no dask)")
+    where = c.add_mutually_exclusive_group()
+    where.add_argument(
+        "--workers",
+        type=int,
+        metavar="N",
+        help="run on a dask LocalCluster of N worker processes (default: none)",
+    )
+    where.add_argument(
+        "--scheduler",
+        metavar="ADDRESS",
+        help="run on the dask scheduler at ADDRESS, e.g. tcp://HOST:8786 (default: none)",
+    )
+    c.add_argument(
+        "--no-progress",
+        action="store_true",
+        help="no progress bar over the chunks (default: a bar when tqdm is installed)",
+    )
+
+
+@contextlib.contextmanager
+def _client(args: argparse.Namespace) -> Iterator[Any]:
+    """The dask client of --workers or --scheduler (closed after), or None."""
+    workers, address = getattr(args, "workers", None), getattr(args, "scheduler", None)
+    if workers is None and address is None:
+        yield None
+        return
+    from slipfast.distributed import local_cluster
+
+    if workers is not None:
+        if workers < 1:
+            raise UsageError(f"--workers must be at least 1; got {workers}")
+        client = local_cluster(workers, quiet=False)
+    else:
+        import distributed
+
+        try:
+            client = distributed.Client(address, timeout=30)  # type: ignore[no-untyped-call]
+        except (OSError, TimeoutError, ValueError) as err:
+            raise UsageError(f"cannot reach the scheduler at {address}: {err}") from None
+        print(f"slipfast: dask dashboard: {client.dashboard_link}", file=sys.stderr)
+    with client:
+        yield client
+
+
+def _progress(args: argparse.Namespace) -> bool | None:
+    """No bar with --no-progress, else a bar when it helps (on stderr)."""
+    return False if getattr(args, "no_progress", False) else None
+
+
+def cmd_atlas(h: Hopper, args: argparse.Namespace) -> Table:
+    """Atlas rows, one per grid point: the axes, gaits, stable gaits, gap, exponent, status."""
+    axes: dict[str, np.ndarray] = {}
+    for name, *numbers in args.axis:
+        if name in axes or name == "v":
+            raise UsageError(f"--axis {name}: each axis once, and the speed by --v or --v-range")
+        try:
+            lo, hi, n = (float(x) for x in numbers)
+        except ValueError:
+            raise UsageError(
+                f"--axis {name} needs numbers LO HI N; got {' '.join(numbers)}"
+            ) from None
+        values = _range(f"--axis {name}", lo, hi, n)
+        if name in (args.log or []):
+            if lo <= 0.0:
+                raise UsageError(f"--log {name} needs LO > 0; got {lo:.6g}")
+            values = np.geomspace(lo, hi, values.size)
+        axes[name] = values
+    unknown = set(args.log or []) - set(axes)
+    if unknown:
+        raise UsageError(f"--log {sorted(unknown)[0]} names no --axis")
+    axes["v"] = _speeds(args)
+    from slipfast.atlases import atlas as slipfast_atlas
+
+    ds = cast(Any, slipfast_atlas)(
+        h, stance=args.stance, n_max=args.n_max, tol=args.tol, client=args.client,
+        progress=_progress(args), store=args.store, **axes,
+    )  # fmt: skip
+    flat = ds.stack(point=list(axes)).transpose("point", "gait")
+    cols = [*axes, "gaits", "stable_gaits", "gap_open", "exponent", "status"]
+    rows = []
+    for i in range(flat.sizes["point"]):
+        cell = flat.isel(point=i)
+        gap = int(cell.gap_open)
+        rows.append([
+            *(float(cell[n]) for n in axes), int(cell.gaits), int(cell.stable.sum()),
+            None if gap < 0 else bool(gap), float(cell.exponent), Status(int(cell.status)).name,
+        ])  # fmt: skip
+    return cols, rows
+
+
 def parser() -> argparse.ArgumentParser:
     """The command line."""
     raw = argparse.RawDescriptionHelpFormatter
@@ -700,7 +795,62 @@ def parser() -> argparse.ArgumentParser:
         help="ε of (3.2): stop when the exponent changes by less, per stride (default %(default)s)",
     )
     _hopper_options(p)
+    _cluster_options(p)
     p.set_defaults(run=cmd_lyapunov)
+
+    p = sub.add_parser(
+        "atlas",
+        help="gaits, gap and exponent over a grid of parameters",
+        formatter_class=raw,
+        description="At every point of a grid over the hopper's parameters and the speed: the\n"
+        "period-1 gaits, which are stable, whether the gap is open, and the Lyapunov\n"
+        "exponent (3.1) of the orbit from δ = β/2.\n\n"
+        "columns: the grid's axes, gaits (how many), stable_gaits, gap_open (true, false, or\n"
+        "empty where undecided), exponent, status (of the orbit).",
+        epilog=_examples(
+            "slipfast atlas --axis beta 0.9 1.3 5 --v-range 4 6 5",
+            "slipfast atlas --axis k 50 500 20 --log k --v 5 --workers 2 --format csv",
+            "slipfast atlas --axis beta 0.9 1.3 50 --v-range 4 6 50 --store atlas.zarr \\",
+            "    --scheduler tcp://HOST:8786          # resumable: run it again to go on",
+        ),
+    )
+    p.add_argument(
+        "--axis",
+        nargs=4,
+        action="append",
+        required=True,
+        metavar=("NAME", "LO", "HI", "N"),
+        help="a grid axis: N values of the parameter NAME (beta, eta0, m, g, k, c, or a custom "
+        "spring's parameter) from LO to HI, in its unit as for the hopper options; repeat "
+        "for each axis (required)",
+    )
+    p.add_argument(
+        "--log",
+        action="append",
+        metavar="NAME",
+        help="space the axis NAME geometrically (default: evenly)",
+    )
+    speeds(p, "default 5, Figure 6(c)'s")
+    p.add_argument(
+        "--n-max",
+        type=int,
+        default=10_000,
+        help="N̄ of (3.2): the most strides per point (default %(default)s)",
+    )
+    p.add_argument(
+        "--tol",
+        type=float,
+        default=1e-6,
+        help="ε of (3.2): stop when the exponent changes by less (default %(default)s)",
+    )
+    p.add_argument(
+        "--store",
+        metavar="DIR",
+        help="a Zarr store the atlas writes as it goes and resumes from (default: none)",
+    )
+    _hopper_options(p)
+    _cluster_options(p)
+    p.set_defaults(run=cmd_atlas)
 
     p = sub.add_parser(
         "bifurcation",
@@ -822,7 +972,8 @@ def main(argv: Sequence[str] | None = None) -> int:
             if Path(args.output).is_dir():
                 raise FileFailure(f"cannot write {args.output}: Is a directory")
         hopper = hopper_from(args)
-        cols, rows = args.run(hopper, args)
+        with _client(args) as args.client:
+            cols, rows = args.run(hopper, args)
         text = render(cols, rows, args.format)
         if args.output is not None:
             try:
@@ -839,8 +990,9 @@ def main(argv: Sequence[str] | None = None) -> int:
     except FileFailure as err:
         _error(args.command, err)
         return EXIT_IO
-    except ValueError as err:
-        # The library's InvalidParameterError names the parameter and its range.
+    except (ValueError, ImportError) as err:
+        # The library's InvalidParameterError names the parameter and its range; an
+        # ImportError names the extra that brings what is missing.
         _error(args.command, err)
         return EXIT_USAGE
     return EXIT_OK

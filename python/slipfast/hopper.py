@@ -8,7 +8,7 @@ from typing import Any, Literal, overload
 
 import numpy.typing as npt
 
-from slipfast import _branches, _gaits, _groups, _maps, _motion, _sweeps
+from slipfast import _branches, _gaits, _groups, _lazy, _maps, _motion, _sweeps
 from slipfast import _core as _ext
 
 # The defaults and types of the signatures below, importable from here as before the
@@ -317,6 +317,7 @@ class Hopper:
         derivative: Literal[False] = False,
         n_threads: int | None = None,
         progress: bool | None = None,
+        client: Any = None,
     ) -> FloatOrArray: ...
 
     @overload
@@ -328,6 +329,7 @@ class Hopper:
         derivative: Literal[True],
         n_threads: int | None = None,
         progress: bool | None = None,
+        client: Any = None,
     ) -> tuple[FloatOrArray, FloatOrArray]: ...
 
     def sweep_angle(
@@ -338,6 +340,7 @@ class Hopper:
         derivative: bool = False,
         n_threads: int | None = None,
         progress: bool | None = None,
+        client: Any = None,
     ) -> FloatOrArray | tuple[FloatOrArray, FloatOrArray]:
         """The leg's sweep angle Δψ(v, δ) of the gravity-free stance, the quadrature (2.10).
 
@@ -358,6 +361,8 @@ class Hopper:
             Threads to use, 1 to 1024 (default: all cores).
         progress : bool, optional
             Show a progress bar (default: only for very large inputs, when tqdm is installed).
+        client : dask.distributed.Client or "auto", optional
+            Run a batch on a dask cluster, as for :meth:`return_map`.
 
         Returns
         -------
@@ -372,7 +377,7 @@ class Hopper:
             points.
 
         """
-        return _maps.sweep_angle(self, v, delta, derivative, n_threads, progress)
+        return _maps.sweep_angle(self, v, delta, derivative, n_threads, progress, client)
 
     def turning_point(
         self,
@@ -409,6 +414,7 @@ class Hopper:
         method: Method = DEFAULT_METHOD,
         n_threads: int | None = None,
         progress: bool | None = None,
+        client: Any = None,
     ) -> StanceResult:
         """The stance map: touchdown (v, δ) to liftoff (v_LO, δ_LO), (2.18) or (2.6).
 
@@ -420,7 +426,9 @@ class Hopper:
         """
         state = (v, delta, theta, omega)
         settings = (rtol, atol, max_steps, method)
-        return _maps.stance_map(self, state, stance, derivative, settings, n_threads, progress)
+        return _maps.stance_map(
+            self, state, stance, derivative, settings, n_threads, progress, client
+        )
 
     def return_map(
         self,
@@ -437,6 +445,7 @@ class Hopper:
         method: Method = DEFAULT_METHOD,
         n_threads: int | None = None,
         progress: bool | None = None,
+        client: Any = None,
     ) -> MapResult:
         """The touchdown-to-touchdown return map P.
 
@@ -488,6 +497,12 @@ class Hopper:
             Threads to use, 1 to 1024 (default: all cores).
         progress : bool, optional
             Show a progress bar (default: only for very large inputs, when tqdm is installed).
+        client : dask.distributed.Client or "auto", optional
+            Run a batch on a dask cluster (see :mod:`slipfast.distributed`): the points are
+            split into chunks of at least 0.2 s of work, timed by a pilot run here, computed
+            by the workers on one thread each and joined into the same result, bit for bit.
+            "auto" uses dask's current client if there is one, else runs here. A scalar call
+            runs here. Needs ``pip install 'slipfast[distributed]'``.
 
         Returns
         -------
@@ -509,7 +524,9 @@ class Hopper:
         """
         state = (v, delta, theta, omega)
         settings = (rtol, atol, max_steps, method)
-        return _maps.return_map(self, state, stance, derivative, settings, n_threads, progress)
+        return _maps.return_map(
+            self, state, stance, derivative, settings, n_threads, progress, client
+        )
 
     def fixed_points(
         self,
@@ -662,6 +679,7 @@ class Hopper:
         method: Method = DEFAULT_METHOD,
         n_threads: int | None = None,
         progress: bool | None = None,
+        client: Any = None,
     ) -> Basins:
         """The fate of every start (v̄, δ0): domains of attraction (Figure 13).
 
@@ -682,6 +700,12 @@ class Hopper:
             As for :meth:`return_map`: the integrator of ``stance="gravity"`` is by default
             ``method="dop853"`` (Dormand–Prince 8(5,3)) with ``rtol=1e-10``, ``atol=1e-12``,
             ``max_steps=100000``.
+        client : dask.distributed.Client or "auto", optional
+            Run on a dask cluster (see :mod:`slipfast.distributed`): the points are split into
+            chunks of at least 0.2 s of work, timed by a pilot run here, computed by the
+            workers on one thread each and joined into the same result, bit for bit. "auto"
+            uses dask's current client if there is one, else runs here. Default: here, on
+            ``n_threads`` threads. Needs ``pip install 'slipfast[distributed]'``.
 
         Returns
         -------
@@ -691,7 +715,9 @@ class Hopper:
         """
         settling = (n_max, k_max, tol)
         settings = (rtol, atol, max_steps, method)
-        return _sweeps.basins(self, (v, delta0), settling, stance, settings, n_threads, progress)
+        return _sweeps.basins(
+            self, (v, delta0), settling, stance, settings, n_threads, progress, client
+        )
 
     def lyapunov(
         self,
@@ -708,6 +734,7 @@ class Hopper:
         method: Method = DEFAULT_METHOD,
         n_threads: int | None = None,
         progress: bool | None = None,
+        client: Any = None,
     ) -> LyapunovResult:
         """Lyapunov exponents of δ ↦ P₂(v̄, δ) by (3.1), with the stopping rule (3.2).
 
@@ -732,6 +759,12 @@ class Hopper:
             As for :meth:`return_map`: the integrator of ``stance="gravity"`` is by default
             ``method="dop853"`` (Dormand–Prince 8(5,3)) with ``rtol=1e-10``, ``atol=1e-12``,
             ``max_steps=100000``.
+        client : dask.distributed.Client or "auto", optional
+            Run on a dask cluster (see :mod:`slipfast.distributed`): the points are split into
+            chunks of at least 0.2 s of work, timed by a pilot run here, computed by the
+            workers on one thread each and joined into the same result, bit for bit. "auto"
+            uses dask's current client if there is one, else runs here. Default: here, on
+            ``n_threads`` threads. Needs ``pip install 'slipfast[distributed]'``.
 
         Returns
         -------
@@ -749,7 +782,11 @@ class Hopper:
         """
         rule = (n_max, tol, full)
         settings = (rtol, atol, max_steps, method)
-        return _sweeps.lyapunov(self, (v, delta0), rule, stance, settings, n_threads, progress)
+        if _lazy.is_lazy(v, delta0):
+            return _sweeps.lazy_lyapunov(self, (v, delta0), rule, stance, settings, n_threads)
+        return _sweeps.lyapunov(
+            self, (v, delta0), rule, stance, settings, n_threads, progress, client
+        )
 
     def orbit_diagram(
         self,
@@ -765,6 +802,7 @@ class Hopper:
         method: Method = DEFAULT_METHOD,
         n_threads: int | None = None,
         progress: bool | None = None,
+        client: Any = None,
     ) -> OrbitDiagram:
         """The orbit diagram: ``keep`` touchdown angles per speed after ``transient`` strides.
 
@@ -784,6 +822,12 @@ class Hopper:
             As for :meth:`return_map`: the integrator of ``stance="gravity"`` is by default
             ``method="dop853"`` (Dormand–Prince 8(5,3)) with ``rtol=1e-10``, ``atol=1e-12``,
             ``max_steps=100000``.
+        client : dask.distributed.Client or "auto", optional
+            Run on a dask cluster (see :mod:`slipfast.distributed`): the points are split into
+            chunks of at least 0.2 s of work, timed by a pilot run here, computed by the
+            workers on one thread each and joined into the same result, bit for bit. "auto"
+            uses dask's current client if there is one, else runs here. Default: here, on
+            ``n_threads`` threads. Needs ``pip install 'slipfast[distributed]'``.
 
         Returns
         -------
@@ -802,7 +846,7 @@ class Hopper:
         strides = (transient, keep)
         settings = (rtol, atol, max_steps, method)
         return _sweeps.orbit_diagram(
-            self, (v, delta0), strides, stance, settings, n_threads, progress
+            self, (v, delta0), strides, stance, settings, n_threads, progress, client
         )
 
     def periodic_orbits(

@@ -16,9 +16,9 @@ import numpy as np
 import numpy.typing as npt
 
 from slipfast._branches import gap_sample_count
+from slipfast._cluster import Points, resolve, run
 from slipfast._gaits import search_grid
 from slipfast._options import integrator, options
-from slipfast._progress import progress_callback
 from slipfast._validate import (
     MAX_CONTINUATION_POINTS,
     MAX_SEEDS,
@@ -163,6 +163,7 @@ def sheet(
     method: str = "dop853",
     n_threads: int | None = None,
     progress: bool | None = None,
+    client: Any = None,
 ) -> Sheet:
     """The sheet of period-1 gaits over (k̃ or c̃, g̃) at ``beta`` (Figures 14, 15).
 
@@ -188,6 +189,9 @@ def sheet(
         As for :meth:`slipfast.Hopper.bifurcation_diagram`, per slice.
     rtol, atol, max_steps, method, n_threads, progress
         As for :meth:`slipfast.Hopper.return_map`; the bar counts slices.
+    client : dask.distributed.Client or "auto", optional
+        Compute the slices on a dask cluster, as :meth:`slipfast.Hopper.lyapunov` does its
+        speeds (see :mod:`slipfast.distributed`); the sheet is the same, bit for bit.
 
     Returns
     -------
@@ -218,19 +222,18 @@ def sheet(
     n_seeds = size_int("seeds", seeds, 1, MAX_SEEDS)
     unit = Hopper(spring(lo), m=1.0, eta0=1.0, beta=real_parameter("beta", beta), g=float(g[0]))
 
-    raw = unit._core.sheet(
-        constant,
-        1.0,
-        (lo, hi),
-        [float(x) for x in g],
+    sampling = (
         real_parameter("step", step),
         size_int("max_points", max_points, 2, MAX_CONTINUATION_POINTS),
         n_seeds,
         gap_sample_count(gap_samples),
         search_grid(stance, grid),
-        options(stance, (rtol, atol, max_steps, method), n_threads),
-        progress_callback(progress, g.size, weight=100_000 if stance == "gravity" else 5_000),
     )
+    opts = options(stance, (rtol, atol, max_steps, method), n_threads)
+    raw = run(
+        resolve(client), unit, "sheet", (constant, 1.0, (lo, hi), Points([float(x) for x in g]),
+        *sampling), opts, progress, weight=100_000 if stance == "gravity" else 5_000,
+    )  # fmt: skip
     slices = [diagram_from_core(constant, (lo, hi), d) for d in raw]
     attrs: dict[str, Any] = {f"{group}_lo": lo, f"{group}_hi": hi, "seeds": n_seeds}
     if stance == "gravity":

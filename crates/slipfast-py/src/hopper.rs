@@ -14,7 +14,7 @@ use crate::options::PyOptions;
 use crate::run::{Work, run_here, run_watched};
 use crate::simulate;
 use crate::springs::PySpring;
-use crate::sweeps::{self, FateArrays, LyapunovArrays, OrbitArrays};
+use crate::sweeps::{self, AtlasArrays, FateArrays, LyapunovArrays, OrbitArrays};
 use crate::touchdown::{self, RangeTuple};
 use numpy::{PyArray1, PyReadonlyArray1};
 use pyo3::prelude::*;
@@ -454,6 +454,33 @@ impl PyHopper {
     ) -> PyResult<OrbitArrays<'py>> {
         let sampling = Sampling { transient, keep };
         sweeps::orbit_diagram(self, py, (v, delta0), sampling, options, progress)
+    }
+
+    /// Atlas cells at every (v[i], delta0[i]): gait counts, δ̄ and multipliers (`max_gaits()`
+    /// per speed, row-major), the search's status, the gap, and the exponent's columns.
+    #[pyo3(signature = (v, delta0, grid, n_max, tol, full, options, progress=None))]
+    #[allow(clippy::too_many_arguments)]
+    fn atlas<'py>(
+        &self,
+        py: Python<'py>,
+        v: PyReadonlyArray1<'py, f64>,
+        delta0: PyReadonlyArray1<'py, f64>,
+        grid: usize,
+        n_max: usize,
+        tol: f64,
+        full: bool,
+        options: &PyOptions,
+        progress: Option<Bound<'py, PyAny>>,
+    ) -> PyResult<AtlasArrays<'py>> {
+        let rule = Rule { n_max, tol, full };
+        let settings = slip_core::analysis::atlas::Settings { grid, rule };
+        sweeps::atlas(self, py, (v, delta0), settings, options, progress)
+    }
+
+    /// The most gaits an atlas cell keeps (it counts them all).
+    #[staticmethod]
+    fn max_gaits() -> usize {
+        slip_core::analysis::atlas::MAX_GAITS
     }
 
     /// Fates of the starts (v[i], delta0[i]): (period, status, strides, delta) arrays.

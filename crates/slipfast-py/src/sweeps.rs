@@ -8,6 +8,7 @@ use crate::options::PyOptions;
 use crate::run::run_watched;
 use numpy::{PyArray1, PyReadonlyArray1};
 use pyo3::prelude::*;
+use slip_core::analysis::atlas::{self, Cell, MAX_GAITS};
 use slip_core::analysis::basins::{self, Fate, Settling};
 use slip_core::analysis::lyapunov::{self, Exponent, Rule};
 use slip_core::analysis::orbit_diagram::{self, Sampling};
@@ -33,6 +34,59 @@ pub type FateArrays<'py> = (
     Bound<'py, PyArray1<u32>>,
     Bound<'py, PyArray1<f64>>,
 );
+
+/// The columns of an atlas: gait counts, their δ̄ and multipliers (`MAX_GAITS` per speed,
+/// row-major), the search's status, the gap (1 open, 0 closed, −1 undecided), and the
+/// exponent, its iterations and status.
+pub type AtlasArrays<'py> = (
+    Bound<'py, PyArray1<u32>>,
+    Bound<'py, PyArray1<f64>>,
+    Bound<'py, PyArray1<f64>>,
+    Bound<'py, PyArray1<i8>>,
+    Bound<'py, PyArray1<i8>>,
+    Bound<'py, PyArray1<f64>>,
+    Bound<'py, PyArray1<u64>>,
+    Bound<'py, PyArray1<i8>>,
+);
+
+/// The atlas cells at every start: gaits, gap and exponent.
+pub fn atlas<'py>(
+    h: &PyHopper,
+    py: Python<'py>,
+    (v, delta0): Starts<'py>,
+    settings: atlas::Settings,
+    options: &PyOptions,
+    progress: Option<Bound<'py, PyAny>>,
+) -> PyResult<AtlasArrays<'py>> {
+    let model = options.fixed_point_model();
+    let (v, delta0) = (v.as_slice()?, delta0.as_slice()?);
+    let mut out = filled_checked(py, v.len(), Cell::default())?;
+    run_watched(
+        py,
+        h.work(options),
+        progress.as_ref(),
+        |exec| for_law!(h.hopper, h => atlas::cells(h, v, delta0, &model, &settings, exec, &mut out)),
+    )?;
+    let gaits = |f: fn(&slip_core::analysis::fixed_points::FixedPoint) -> f64| {
+        let mut col = filled_checked(py, out.len() * MAX_GAITS, f64::NAN)?;
+        for (row, c) in col.chunks_mut(MAX_GAITS).zip(&out) {
+            for (x, g) in row.iter_mut().zip(&c.gaits) {
+                *x = f(g);
+            }
+        }
+        column(py, col)
+    };
+    Ok((
+        column_of(py, &out, |c| c.count as u32)?,
+        gaits(|g| g.delta)?,
+        gaits(|g| g.multiplier)?,
+        column_of(py, &out, |c| c.search.code())?,
+        column_of(py, &out, |c| c.gap_open.map_or(-1, i8::from))?,
+        column_of(py, &out, |c| c.exponent.exponent)?,
+        column_of(py, &out, |c| c.exponent.iterations as u64)?,
+        column_of(py, &out, |c| c.exponent.status.code())?,
+    ))
+}
 
 /// Lyapunov exponents (3.1)–(3.2) at every start.
 pub fn lyapunov<'py>(

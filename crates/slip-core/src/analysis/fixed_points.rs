@@ -106,6 +106,17 @@ fn check_search<S: Spring>(
     }
     crate::maps::evaluate::check_speeds(hopper.params().m, &[v])?;
     model.check()?;
+    check_grid(n)?;
+    if hopper.params().d != 0.0 {
+        return Err(Error::InvalidInput(
+            "the pitching map (d > 0) has four dimensions: its gaits are pitch_gaits::pitch_orbits",
+        ));
+    }
+    Ok(())
+}
+
+/// A search grid of `n` points: at least 16, at most [`MAX_GRID`].
+pub(crate) fn check_grid(n: usize) -> Result<(), Error> {
     if n < 16 {
         return Err(Error::InvalidParameter {
             name: "grid",
@@ -119,11 +130,6 @@ fn check_search<S: Spring>(
             value: n as f64,
             range: "at most 10000000 points (times the period for periodic orbits)",
         });
-    }
-    if hopper.params().d != 0.0 {
-        return Err(Error::InvalidInput(
-            "the pitching map (d > 0) has four dimensions: its gaits are pitch_gaits::pitch_orbits",
-        ));
     }
     Ok(())
 }

@@ -143,6 +143,18 @@ pub fn chunk(model: &Model) -> usize {
     }
 }
 
+/// A rule's N̄ in [2, 10¹²] and its ε finite and > 0.
+pub(crate) fn check_rule(rule: &Rule) -> Result<(), Error> {
+    if !(2..=crate::maps::evaluate::MAX_ITERATIONS).contains(&rule.n_max) {
+        return Err(Error::InvalidParameter {
+            name: "n_max",
+            value: rule.n_max as f64,
+            range: "an integer in [2, 1e12]",
+        });
+    }
+    starts::check_tolerance("tol", rule.tol)
+}
+
 /// The exponents at every (v[i], δ0[i]), in parallel, into `out`.
 #[allow(clippy::too_many_arguments)]
 pub fn exponents<S: Spring + Clone>(
@@ -155,14 +167,7 @@ pub fn exponents<S: Spring + Clone>(
     out: &mut [Exponent],
 ) -> Result<(), Error> {
     starts::check_lengths(v, delta0, out.len())?;
-    if !(2..=crate::maps::evaluate::MAX_ITERATIONS).contains(&rule.n_max) {
-        return Err(Error::InvalidParameter {
-            name: "n_max",
-            value: rule.n_max as f64,
-            range: "an integer in [2, 1e12]",
-        });
-    }
-    starts::check_tolerance("tol", rule.tol)?;
+    check_rule(rule)?;
     let pitching = "Lyapunov exponents of the pitching map (d > 0) are not available";
     let one = |i: usize| exponent(hopper, v[i], delta0[i], model, rule, exec.control());
     starts::each(

@@ -1,8 +1,9 @@
 //! The analysis layer, over the maps: fixed points and periodic orbits, continuation of
 //! branches and their bifurcations, Lyapunov exponents, basins and orbit diagrams, for the
-//! point mass and the pitching body.
+//! point mass and the pitching body, and the atlas of all of them over many speeds.
 
 pub mod arclength;
+pub mod atlas;
 pub mod basins;
 pub mod continuation;
 pub mod fixed_points;
