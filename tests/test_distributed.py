@@ -339,6 +339,44 @@ def test_ctrl_c_cancels_the_clusters_tasks_and_returns_promptly(tmp_path: Path):
     assert got["queued"] == 0  # the rest of the sweep was cancelled, not left to run
 
 
+def test_many_python_threads_share_one_client(client, small_chunks):
+    speeds = np.linspace(1.515, 1.7162, 48)
+    local = FIG12.lyapunov(speeds, n_max=3000, full=True, progress=False)
+    results: list[object] = []
+    errors: list[BaseException] = []
+
+    def one() -> None:
+        try:
+            results.append(
+                FIG12.lyapunov(speeds, n_max=3000, full=True, progress=False, client=client)
+            )
+        except BaseException as err:  # reported below
+            errors.append(err)
+
+    threads = [threading.Thread(target=one) for _ in range(6)]
+    for t in threads:
+        t.start()
+    for t in threads:
+        t.join(timeout=120)
+    assert not errors and len(results) == 6
+    for r in results:
+        assert_identical(local, r)
+
+
+def test_progress_over_chunks_reaches_the_whole_sweep(client, small_chunks, monkeypatch):
+    seen: list[int] = []
+
+    def bar(progress, total, weight=1.0, unit="pt"):
+        assert progress is True
+        return lambda done: seen.append((done, total))
+
+    monkeypatch.setattr(_cluster, "progress_callback", bar)
+    FIG12.lyapunov(np.linspace(1.515, 1.7162, 100), n_max=500, progress=True, client=client)
+    assert seen[-1] == (100, 100)
+    assert [d for d, _ in seen] == sorted(d for d, _ in seen)  # it only moves forward
+    assert len(seen) >= 3  # one step per chunk, not one at the end
+
+
 # ---------------------------------------------------------------- dask arrays
 
 

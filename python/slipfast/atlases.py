@@ -307,6 +307,8 @@ def atlas(
     progress_flag(progress)
     client = _cluster.resolve(client)
     threads = thread_count(n_threads)
+    if store is None:
+        fits_in_memory(plan)
     target = None if store is None else Target.open(os.fspath(store), plan, attrs)
     if target is not None and target.complete():
         return target.dataset()
@@ -315,13 +317,13 @@ def atlas(
     else:
         tile = tile_shape(plan.shape, pilot(plan), workers(client, threads))
     tiles = tiles_of(plan.shape, tile)
-    todo = [i for i in range(len(tiles)) if target is None or not target.done(i)]
+    marked = np.zeros(len(tiles), dtype=bool) if target is None else target.marked()
+    todo = [i for i in range(len(tiles)) if not marked[i]]
     weight = 1.0 + plan.core[1] * (1.0 if plan.core[3] else 0.1)
     update = progress_callback(progress, math.prod(plan.shape), weight=weight)
-    if target is None:
-        fits_in_memory(plan)
     result = None if target is not None else empty(plan.shape, plan.max_gaits)
-    done = sum(points(tiles[i]) for i in range(len(tiles)) if i not in set(todo))
+    pending = set(todo)
+    done = sum(points(t) for i, t in enumerate(tiles) if i not in pending)
 
     def keep(i: int, part: dict[str, npt.NDArray[Any]]) -> None:
         nonlocal done
@@ -668,11 +670,12 @@ class Target:
         # The dask variables' layout only; the coordinates and the marks are written now.
         ds.to_zarr(path, mode="w-", compute=False, encoding=encoding, consolidated=False)
 
-    def done(self, i: int) -> bool:
-        return bool(self.marks[i])
+    def marked(self) -> npt.NDArray[np.bool_]:
+        """Which tiles are done, read at once."""
+        return np.asarray(self.marks[:] == 1)
 
     def complete(self) -> bool:
-        return bool(np.all(self.marks[:] == 1))
+        return bool(np.all(self.marked()))
 
     def write(self, i: int, tile: tuple[slice, ...], part: dict[str, npt.NDArray[Any]]) -> None:
         """Write a finished tile: its values first, then its mark.
