@@ -239,7 +239,6 @@ def _on_cluster(
     weight: float,
     unit: str,
 ) -> Any:
-    distributed = distributed_module()
     fields = options_fields(opts)
     sendable(hopper)
     whole, per_point = pilot(hopper, method, args, fields, total)
@@ -255,22 +254,33 @@ def _on_cluster(
         client.submit(chunk_task, remote, method, sliced(args, a, b), fields, pure=False)
         for a, b in itertools.pairwise(bounds)
     ]
-    index = {f.key: i for i, f in enumerate(futures)}
     results: list[Any] = [None] * len(futures)
+
+    def keep(i: int, result: Any) -> None:
+        nonlocal done
+        results[i] = result
+        done += bounds[i + 1] - bounds[i]
+        if update is not None:
+            update(done)
+
+    gather(client, futures, keep)
+    return join(results)
+
+
+def gather(client: Any, futures: list[Any], keep: Callable[[int, Any], None]) -> None:
+    """``keep(i, result)`` for each of ``futures`` as it ends (i its place in the list).
+
+    On Ctrl-C, or a task's error, every task of the list still queued or running on the
+    cluster is cancelled before the exception goes on.
+    """
+    distributed = distributed_module()
+    index = {f.key: i for i, f in enumerate(futures)}
     try:
         for future in distributed.as_completed(futures, loop=client.loop):
-            i = index[future.key]
-            results[i] = future.result()
-            done += bounds[i + 1] - bounds[i]
-            if update is not None:
-                update(done)
+            keep(index[future.key], future.result())
     except BaseException:
-        # Ctrl-C, or a chunk's error: nothing of this sweep is left queued on the cluster.
         client.cancel(futures, force=True)
         raise
-    finally:
-        del remote
-    return join(results)
 
 
 def sendable(hopper: Any) -> None:

@@ -11,7 +11,6 @@ from __future__ import annotations
 
 import math
 import os
-import time
 from collections.abc import Callable, Iterator, Mapping
 from concurrent.futures import FIRST_COMPLETED, Future, ThreadPoolExecutor, wait
 from dataclasses import dataclass
@@ -139,14 +138,13 @@ def tile_task(plan: Plan, tile: tuple[slice, ...]) -> dict[str, npt.NDArray[Any]
     shape = tuple(len(range(*s.indices(n))) for s, n in zip(tile, plan.shape, strict=True))
     out = empty(shape, plan.max_gaits)
     ranges = [range(*s.indices(n)) for s, n in zip(outer, plan.shape[:-1], strict=True)]
+    k, width = plan.max_gaits, core_max_gaits()
     for local, index in enumerate_product(ranges):
         hopper = plan.hopper_at(index)
         d0 = 0.5 * hopper.beta if plan.delta0 is None else plan.delta0
         cols = hopper._core.atlas(v, np.full(v.size, d0), grid, n_max, tol, full, opts, None)
         count, delta, mult, search, gap, exponent, its, status = cols
         row = out_row(out, local)
-        k = plan.max_gaits
-        width = core_max_gaits()
         row["gaits"][...] = count
         row["delta"][...] = delta.reshape(v.size, width)[:, :k]
         row["multiplier"][...] = mult.reshape(v.size, width)[:, :k]
@@ -382,26 +380,13 @@ def workers(client: Any, threads: int | None) -> int:
 
 
 def pilot(plan: Plan) -> float:
-    """Seconds per grid point, timed here on the first hopper at speeds spread over the grid.
-
-    The samples grow as :func:`slipfast._cluster.pilot`'s do, sized by the cost so far.
-    """
+    """Seconds per grid point, timed here on the first hopper by :func:`slipfast._cluster.pilot`."""
     first = plan.hopper_at(tuple(0 for _ in plan.shape[:-1]))
     d0 = 0.5 * first.beta if plan.delta0 is None else plan.delta0
-    grid, n_max, tol, full = plan.core
-    opts = _cluster.core_options(plan.fields, 1)
     speeds = plan.values[-1]
-    m, spent, sampled = 1, 0.0, 0
-    while spent < _cluster.PILOT_SECONDS and sampled < 4 * speeds.size:
-        at = np.unique(np.linspace(0, speeds.size - 1, m).round().astype(np.int64))
-        v = np.ascontiguousarray(speeds[at])
-        t0 = time.perf_counter()
-        first._core.atlas(v, np.full(v.size, d0), grid, n_max, tol, full, opts, None)
-        spent += time.perf_counter() - t0
-        sampled += at.size
-        budget = (_cluster.PILOT_SECONDS - spent) * sampled / max(spent, 1e-9)
-        m = max(m + 1, min(4 * m, math.ceil(budget)))
-    return spent / sampled
+    args = (_cluster.Points(speeds), _cluster.Points(np.full(speeds.size, d0)), *plan.core)
+    _, per_point = _cluster.pilot(first, "atlas", args, plan.fields, speeds.size)
+    return per_point
 
 
 def run_here(
@@ -437,17 +422,10 @@ def run_on(
     keep: Callable[[int, dict[str, npt.NDArray[Any]]], None],
 ) -> None:
     """The tiles on the cluster's workers, kept as they end."""
-    distributed = _cluster.distributed_module()
     _cluster.sendable(plan.base)
     [remote] = client.scatter([plan], broadcast=True, hash=False)
     futures = [client.submit(tile_task, remote, tiles[i], pure=False) for i in todo]
-    index = dict(zip(futures, todo, strict=True))
-    try:
-        for future in distributed.as_completed(futures, loop=client.loop):
-            keep(index[future], future.result())
-    except BaseException:
-        client.cancel(futures, force=True)
-        raise
+    _cluster.gather(client, futures, lambda k, part: keep(todo[k], part))
 
 
 def make_plan(

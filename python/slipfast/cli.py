@@ -590,6 +590,22 @@ def _examples(*lines: str) -> str:
     return "examples:\n" + "\n".join(f"  {line}" for line in lines)
 
 
+def _rule_options(p: argparse.ArgumentParser, per: str) -> None:
+    """The Lyapunov exponent's rule (3.2): --n-max and --tol."""
+    p.add_argument(
+        "--n-max",
+        type=int,
+        default=10_000,
+        help=f"N̄ of (3.2): the most strides per {per} (default %(default)s)",
+    )
+    p.add_argument(
+        "--tol",
+        type=float,
+        default=1e-6,
+        help="ε of (3.2): stop when the exponent changes by less, per stride (default %(default)s)",
+    )
+
+
 def _cluster_options(p: argparse.ArgumentParser) -> None:
     c = p.add_argument_group("cluster (default: this machine's cores, no dask)")
     where = c.add_mutually_exclusive_group()
@@ -782,18 +798,7 @@ def parser() -> argparse.ArgumentParser:
         ),
     )
     speeds(p, "no default: give --v or --v-range")
-    p.add_argument(
-        "--n-max",
-        type=int,
-        default=10_000,
-        help="N̄ of (3.2): the most strides per speed (default %(default)s)",
-    )
-    p.add_argument(
-        "--tol",
-        type=float,
-        default=1e-6,
-        help="ε of (3.2): stop when the exponent changes by less, per stride (default %(default)s)",
-    )
+    _rule_options(p, "speed")
     _hopper_options(p)
     _cluster_options(p)
     p.set_defaults(run=cmd_lyapunov)
@@ -831,18 +836,7 @@ def parser() -> argparse.ArgumentParser:
         help="space the axis NAME geometrically (default: evenly)",
     )
     speeds(p, "default 5, Figure 6(c)'s")
-    p.add_argument(
-        "--n-max",
-        type=int,
-        default=10_000,
-        help="N̄ of (3.2): the most strides per point (default %(default)s)",
-    )
-    p.add_argument(
-        "--tol",
-        type=float,
-        default=1e-6,
-        help="ε of (3.2): stop when the exponent changes by less (default %(default)s)",
-    )
+    _rule_options(p, "point")
     p.add_argument(
         "--store",
         metavar="DIR",
